@@ -1,0 +1,18 @@
+# The GiNaC-based generator: mechanism loading, derivation, optimisation, emission.
+add_library(generator STATIC
+  expression.cpp
+  mechanism.cpp
+  trajectory_loader.cpp
+  slp.cpp
+  kk.cpp
+  kinematics.cpp
+  newton_euler.cpp
+  khalil_ibrahim.cpp
+  noc.cpp
+  ir.cpp
+  emit_cpp.cpp
+  models.cpp
+)
+target_include_directories(generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(generator PUBLIC pkmdyn::common PkgConfig::GINAC yaml-cpp fmt::fmt
+                                PRIVATE pkmdyn_warnings)
