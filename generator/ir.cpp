@@ -1,1 +1,393 @@
-// placeholder
+#include "pkmdyn/generator/ir.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <stdexcept>
+#include <tuple>
+#include <unordered_map>
+
+namespace pkmdyn::gen {
+
+using namespace GiNaC;
+
+const char* op_name(op_kind k) {
+  switch (k) {
+    case op_kind::input: return "input";
+    case op_kind::constant: return "constant";
+    case op_kind::add: return "add";
+    case op_kind::sub: return "sub";
+    case op_kind::neg: return "neg";
+    case op_kind::mul: return "mul";
+    case op_kind::div: return "div";
+    case op_kind::sin: return "sin";
+    case op_kind::cos: return "cos";
+    case op_kind::tan: return "tan";
+    case op_kind::sqrt: return "sqrt";
+    case op_kind::atan2: return "atan2";
+    case op_kind::acos: return "acos";
+    case op_kind::asin: return "asin";
+  }
+  return "?";
+}
+
+namespace {
+
+
+struct node_key {
+  op_kind op;
+  int a, b, array, slot;
+  std::uint64_t bits;
+  bool operator==(const node_key& o) const {
+    return op == o.op && a == o.a && b == o.b && array == o.array && slot == o.slot && bits == o.bits;
+  }
+};
+struct node_key_hash {
+  std::size_t operator()(const node_key& k) const {
+    std::size_t h = static_cast<std::size_t>(k.op);
+    for (std::uint64_t v : {std::uint64_t(k.a), std::uint64_t(k.b), std::uint64_t(k.array), std::uint64_t(k.slot), k.bits})
+      h = h * 1000003u ^ std::hash<std::uint64_t>()(v);
+    return h;
+  }
+};
+
+class lowering {
+ public:
+  explicit lowering(const program& p) : p_(p) {}
+
+  ir_function run(const std::string& name, const std::string& doc) {
+    f_.name = name;
+    f_.doc = doc;
+    for (std::size_t a = 0; a < p_.inputs().size(); ++a) {
+      const auto& in = p_.inputs()[a];
+      f_.inputs.push_back({in.name, in.doc, {}, in.symbols.size()});
+      for (std::size_t s = 0; s < in.symbols.size(); ++s) {
+        atoms_.emplace(in.symbols[s], atom{"i" + std::to_string(a) + "_" + std::to_string(s), -1,
+                                            static_cast<int>(a), static_cast<int>(s), false});
+      }
+    }
+    const auto& temps = p_.temporaries();
+    for (std::size_t k = 0; k < temps.size(); ++k)
+      atoms_.emplace(temps[k].symbol, atom{"t" + std::to_string(k), static_cast<int>(k), -1, -1, false});
+    temp_refs_.assign(temps.size(), ir_ref{});
+    temp_done_.assign(temps.size(), false);
+    for (const auto& g : p_.guards()) {
+      ir_ref r = convert(g.value);
+      if (!g.absolute && r.negated) r = {emit(op_kind::neg, r.node), false};
+      f_.guards.push_back({r.node, g.at_least, g.threshold, g.status, g.reason, g.absolute});
+    }
+    for (const auto& o : p_.outputs()) {
+      ir_array arr{o.name, o.doc, {}, o.values.size()};
+      for (const ex& v : o.values) arr.values.push_back(convert(v));
+      f_.outputs.push_back(arr);
+    }
+    prune();
+    return f_;
+  }
+
+ private:
+  struct atom {
+    std::string key;
+    int temp;  // temporary index or -1
+    int array, slot;
+    bool unused;
+  };
+
+  // Canonical structural key: independent of GiNaC's internal term order.
+  std::string key(const ex& e) {
+    if (is_a<symbol>(e)) {
+      auto it = atoms_.find(e);
+      if (it == atoms_.end()) throw std::logic_error("lower: unknown symbol " + ex_to<symbol>(e).get_name());
+      return it->second.key;
+    }
+    if (is_a<numeric>(e)) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", ex_to<numeric>(e).to_double());
+      return buf;
+    }
+    std::vector<std::string> parts;
+    for (std::size_t i = 0; i < e.nops(); ++i) parts.push_back(key(e.op(i)));
+    std::string head;
+    if (is_a<add>(e) || is_a<GiNaC::mul>(e)) {
+      std::sort(parts.begin(), parts.end());
+      head = is_a<add>(e) ? "+" : "*";
+    } else if (is_a<power>(e)) {
+      head = "^";
+    } else if (is_a<function>(e)) {
+      head = ex_to<function>(e).get_name();
+    } else {
+      throw std::logic_error("lower: unsupported expression node");
+    }
+    std::string s = head + "(";
+    for (const auto& part : parts) s += part + ",";
+    return s + ")";
+  }
+
+  static bool has_symbols(const ex& e) {
+    for (const_preorder_iterator i = e.preorder_begin(); i != e.preorder_end(); ++i)
+      if (is_a<symbol>(*i)) return true;
+    return false;
+  }
+
+  int emit(op_kind op, int a = -1, int b = -1, double value = 0.0, int array = -1, int slot = -1) {
+    if ((op == op_kind::add || op == op_kind::mul) && a > b) std::swap(a, b);
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &value, sizeof bits);
+    node_key k{op, a, b, array, slot, bits};
+    auto it = hash_.find(k);
+    if (it != hash_.end()) return it->second;
+    f_.nodes.push_back({op, a, b, value, array, slot});
+    const int id = static_cast<int>(f_.nodes.size()) - 1;
+    hash_.emplace(k, id);
+    return id;
+  }
+
+  int materialise(ir_ref r) { return r.negated ? emit(op_kind::neg, r.node) : r.node; }
+
+  ir_ref constant(double v) {
+    if (v < 0) return {emit(op_kind::constant, -1, -1, -v), true};
+    return {emit(op_kind::constant, -1, -1, v), false};
+  }
+
+  ir_ref convert_atom(const ex& e) {
+    auto it = atoms_.find(e);
+    if (it == atoms_.end()) throw std::logic_error("lower: unknown symbol " + ex_to<symbol>(e).get_name());
+    const atom& a = it->second;
+    if (a.temp < 0) return {emit(op_kind::input, -1, -1, 0.0, a.array, a.slot), false};
+    if (!temp_done_[a.temp]) {
+      // Lower the definition on first use, so dead temporaries never appear.
+      temp_refs_[a.temp] = convert(p_.temporaries()[a.temp].definition);
+      temp_done_[a.temp] = true;
+    }
+    return temp_refs_[a.temp];
+  }
+
+  // Sum of signed terms: positives first, then subtractions.
+  ir_ref sum(std::vector<ir_ref> terms) {
+    std::stable_partition(terms.begin(), terms.end(), [](const ir_ref& r) { return !r.negated; });
+    if (terms.empty()) return constant(0.0);
+    ir_ref acc = terms[0];
+    for (std::size_t i = 1; i < terms.size(); ++i) {
+      const ir_ref& t = terms[i];
+      if (!acc.negated)
+        acc = {emit(t.negated ? op_kind::sub : op_kind::add, acc.node, t.node), false};
+      else  // every remaining term is negative: -(a) - b = -(a + b)
+        acc = {emit(op_kind::add, acc.node, t.node), true};
+    }
+    return acc;
+  }
+
+  ir_ref product(std::vector<ir_ref> factors) {
+    bool neg = false;
+    int acc = -1;
+    for (const auto& f : factors) {
+      neg ^= f.negated;
+      acc = acc < 0 ? f.node : emit(op_kind::mul, acc, f.node);
+    }
+    return {acc, neg};
+  }
+
+  std::vector<ex> sorted_operands(const ex& e) {
+    std::vector<std::pair<std::string, ex>> ops;
+    for (std::size_t i = 0; i < e.nops(); ++i) ops.emplace_back(key(e.op(i)), e.op(i));
+    std::stable_sort(ops.begin(), ops.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<ex> r;
+    for (auto& o : ops) r.push_back(o.second);
+    return r;
+  }
+
+  ir_ref convert(const ex& e) {
+    if (is_a<numeric>(e)) {
+      const numeric& n = ex_to<numeric>(e);
+      if (!n.is_real()) throw std::logic_error("lower: complex constant");
+      return constant(n.to_double());
+    }
+    if (is_a<symbol>(e)) return convert_atom(e);
+    if (!has_symbols(e)) {
+      const ex v = e.evalf();
+      if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real()) throw std::logic_error("lower: non-real constant");
+      return constant(ex_to<numeric>(v).to_double());
+    }
+    if (is_a<add>(e)) {
+      std::vector<ir_ref> terms;
+      double c = 0.0;
+      for (const ex& t : sorted_operands(e)) {
+        if (!has_symbols(t)) {
+          c += ex_to<numeric>(t.evalf()).to_double();
+          continue;
+        }
+        terms.push_back(convert(t));
+      }
+      if (c != 0.0) terms.push_back(constant(c));
+      return sum(terms);
+    }
+    if (is_a<GiNaC::mul>(e)) {
+      double c = 1.0;
+      std::vector<ir_ref> num, den;
+      for (const ex& f : sorted_operands(e)) {
+        if (!has_symbols(f)) {
+          c *= ex_to<numeric>(f.evalf()).to_double();
+          continue;
+        }
+        if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) {
+          den.push_back(convert(pow(f.op(0), -f.op(1))));
+          continue;
+        }
+        num.push_back(convert(f));
+      }
+      bool neg = c < 0;
+      c = std::fabs(c);
+      if (c != 1.0) num.insert(num.begin(), constant(c));
+      ir_ref r = num.empty() ? constant(1.0) : product(num);
+      if (!den.empty()) {
+        ir_ref d = product(den);
+        r = {emit(op_kind::div, r.node, d.node), r.negated != d.negated};
+      }
+      r.negated ^= neg;
+      return r;
+    }
+    if (is_a<power>(e)) {
+      const ex base = e.op(0), expo = e.op(1);
+      if (!is_a<numeric>(expo)) throw std::logic_error("lower: symbolic exponent is not supported");
+      const numeric n = ex_to<numeric>(expo);
+      if (n.is_integer()) {
+        long k = n.to_long();
+        if (k < 0) {
+          ir_ref d = convert(pow(base, -k));
+          return {emit(op_kind::div, constant(1.0).node, d.node), d.negated};
+        }
+        ir_ref b = convert(base);
+        std::vector<ir_ref> f(static_cast<std::size_t>(k), b);
+        return product(f);
+      }
+      if (n == numeric(1, 2)) return {emit(op_kind::sqrt, materialise(convert(base))), false};
+      if (n == numeric(-1, 2)) {
+        int s = emit(op_kind::sqrt, materialise(convert(base)));
+        return {emit(op_kind::div, constant(1.0).node, s), false};
+      }
+      throw std::logic_error("lower: unsupported exponent");
+    }
+    if (is_a<function>(e)) {
+      const std::string fn = ex_to<function>(e).get_name();
+      static const std::map<std::string, op_kind> unary = {{"sin", op_kind::sin}, {"cos", op_kind::cos},
+                                                           {"tan", op_kind::tan}, {"acos", op_kind::acos},
+                                                           {"asin", op_kind::asin}};
+      auto u = unary.find(fn);
+      if (u != unary.end()) return {emit(u->second, materialise(convert(e.op(0)))), false};
+      if (fn == "atan2") {
+        int y = materialise(convert(e.op(0)));
+        int x = materialise(convert(e.op(1)));
+        return {emit(op_kind::atan2, y, x), false};
+      }
+      throw std::logic_error("lower: unsupported function " + fn);
+    }
+    throw std::logic_error("lower: unsupported expression node");
+  }
+
+  // Dead-code elimination: keep what outputs and guards reach, renumber in order.
+  void prune() {
+    std::vector<char> live(f_.nodes.size(), 0);
+    std::function<void(int)> mark = [&](int n) {
+      std::vector<int> stack{n};
+      while (!stack.empty()) {
+        int k = stack.back();
+        stack.pop_back();
+        if (k < 0 || live[k]) continue;
+        live[k] = 1;
+        stack.push_back(f_.nodes[k].a);
+        stack.push_back(f_.nodes[k].b);
+      }
+    };
+    for (const auto& g : f_.guards) mark(g.node);
+    for (const auto& o : f_.outputs)
+      for (const auto& r : o.values) mark(r.node);
+    std::vector<int> remap(f_.nodes.size(), -1);
+    std::vector<ir_node> kept;
+    for (std::size_t k = 0; k < f_.nodes.size(); ++k) {
+      if (!live[k]) continue;
+      ir_node n = f_.nodes[k];
+      if (n.a >= 0) n.a = remap[n.a];
+      if (n.b >= 0) n.b = remap[n.b];
+      remap[k] = static_cast<int>(kept.size());
+      kept.push_back(n);
+    }
+    f_.nodes = std::move(kept);
+    for (auto& g : f_.guards) g.node = remap[g.node];
+    for (auto& o : f_.outputs)
+      for (auto& r : o.values) r.node = remap[r.node];
+  }
+
+  const program& p_;
+  ir_function f_;
+  std::map<ex, atom, ex_is_less> atoms_;
+  std::vector<ir_ref> temp_refs_;
+  std::vector<bool> temp_done_;
+  std::unordered_map<node_key, int, node_key_hash> hash_;
+};
+
+}  // namespace
+
+ir_function lower(const program& p, const std::string& name, const std::string& doc) {
+  return lowering(p).run(name, doc);
+}
+
+op_counts ir_function::counts() const {
+  op_counts c;
+  for (const auto& n : nodes) {
+    switch (n.op) {
+      case op_kind::add:
+      case op_kind::sub:
+      case op_kind::neg: ++c.add; break;
+      case op_kind::mul: ++c.mul; break;
+      case op_kind::div: ++c.div; break;
+      case op_kind::input:
+      case op_kind::constant: break;
+      default: ++c.calls[op_name(n.op)];
+    }
+  }
+  for (const auto& o : outputs)
+    for (const auto& r : o.values)
+      if (r.negated && !(nodes[r.node].op == op_kind::constant)) ++c.add;
+  return c;
+}
+
+int ir_function::evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const {
+  if (in.size() != inputs.size()) throw std::invalid_argument(name + ": wrong number of input arrays");
+  for (std::size_t a = 0; a < in.size(); ++a)
+    if (in[a].size() != inputs[a].size)
+      throw std::invalid_argument(name + ": input " + inputs[a].name + " needs " + std::to_string(inputs[a].size) + " values");
+  std::vector<double> v(nodes.size());
+  std::vector<std::vector<const ir_guard*>> guards_at(nodes.size());
+  for (const auto& g : guards) guards_at[g.node].push_back(&g);
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    const ir_node& n = nodes[k];
+    const double a = n.a >= 0 ? v[n.a] : 0.0, b = n.b >= 0 ? v[n.b] : 0.0;
+    switch (n.op) {
+      case op_kind::input: v[k] = in[n.array][n.slot]; break;
+      case op_kind::constant: v[k] = n.value; break;
+      case op_kind::add: v[k] = a + b; break;
+      case op_kind::sub: v[k] = a - b; break;
+      case op_kind::neg: v[k] = -a; break;
+      case op_kind::mul: v[k] = a * b; break;
+      case op_kind::div: v[k] = a / b; break;
+      case op_kind::sin: v[k] = std::sin(a); break;
+      case op_kind::cos: v[k] = std::cos(a); break;
+      case op_kind::tan: v[k] = std::tan(a); break;
+      case op_kind::sqrt: v[k] = std::sqrt(a); break;
+      case op_kind::atan2: v[k] = std::atan2(a, b); break;
+      case op_kind::acos: v[k] = std::acos(a); break;
+      case op_kind::asin: v[k] = std::asin(a); break;
+    }
+    for (const ir_guard* g : guards_at[k]) {
+      const double m = g->absolute ? std::fabs(v[k]) : v[k];
+      if (g->at_least ? !(m >= g->threshold) : !(m <= g->threshold)) return g->status;
+    }
+  }
+  out.assign(outputs.size(), {});
+  for (std::size_t o = 0; o < outputs.size(); ++o)
+    for (const auto& r : outputs[o].values) out[o].push_back(r.negated ? -v[r.node] : v[r.node]);
+  return 0;
+}
+
+}  // namespace pkmdyn::gen

@@ -1,1 +1,313 @@
-// placeholder
+#include "pkmdyn/generator/kinematics.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pkmdyn::gen {
+
+using namespace GiNaC;
+
+leg_frames leg_geometry(program& p, const sym_leg& leg, const joint_values& q) {
+  leg_frames f;
+  for (int j = 0; j < 3; ++j) {
+    f.local[j] = joint_transform(p, leg.joints[j], q[j]);
+    if (j == 0) {
+      f.B_R[0] = f.local[0].R;
+      f.r_B[0] = f.local[0].p;
+    } else {
+      f.B_R[j] = p.name(mul(f.B_R[j - 1], f.local[j].R));
+      f.r_B[j] = p.name(f.r_B[j - 1] + p.name(mul(f.B_R[j - 1], f.local[j].p)));
+    }
+  }
+  return f;
+}
+
+std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_frames& f, const joint_values& qd,
+                                      const joint_values& qdd, const vec3& base_vd) {
+  std::array<body_motion, 3> out;
+  body_motion prev{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}, base_vd};
+  for (int j = 0; j < 3; ++j) {
+    const mat3& R = f.local[j].R;
+    const vec3& r = f.local[j].p;
+    const bool revolute = leg.joints[j].type == joint_type::revolute;
+    const vec3 z_qd = {0, 0, qd[j]}, z_qdd = {0, 0, qdd[j]};
+    body_motion b;
+    const vec3 w_in = p.name(mul_t(R, prev.w));  // antecedent's rate in this frame
+    const vec3 wr = p.name(cross(prev.w, r));
+    const vec3 u = p.name(cross(prev.wd, r) + cross(prev.w, wr));
+    const vec3 v_base = p.name(mul_t(R, prev.v + wr));
+    const vec3 vd_base = p.name(mul_t(R, p.name(prev.vd + u)));
+    const vec3 wd_base = p.name(mul_t(R, prev.wd));
+    if (revolute) {
+      b.w = p.name(w_in + z_qd);
+      b.wd = p.name(wd_base + z_qdd + cross(w_in, z_qd));
+      b.v = v_base;
+      b.vd = vd_base;
+    } else {
+      b.w = w_in;
+      b.wd = wd_base;
+      b.v = p.name(v_base + z_qd);
+      b.vd = p.name(vd_base + z_qdd + ex(2) * cross(w_in, z_qd));
+    }
+    out[j] = b;
+    prev = b;
+  }
+  return out;
+}
+
+mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f) {
+  mat3 J;
+  for (int k = 0; k < 3; ++k) {
+    const vec3 z = column(f.B_R[k], 2);
+    vec3 c = z;
+    if (leg.joints[k].type == joint_type::revolute) c = p.name(cross(z, p.name(f.r_B[2] - f.r_B[k])));
+    for (int i = 0; i < 3; ++i) J[3 * i + k] = c[i];
+  }
+  return J;
+}
+
+leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg) {
+  const vec3 c1 = column(J, 0), c2 = column(J, 1), c3 = column(J, 2);
+  const vec3 a1 = p.name(cross(c2, c3)), a2 = p.name(cross(c3, c1)), a3 = p.name(cross(c1, c2));
+  leg_inverse inv;
+  inv.det = p.name(dot(c1, a1));
+  if (threshold)
+    p.guard(inv.det, true, *threshold, status_leg_singular, "leg " + std::to_string(leg + 1) + " singular: det J_3i is zero");
+  const ex inv_det = p.name(pow(inv.det, -1));
+  inv.rows = {p.name(inv_det * a1), p.name(inv_det * a2), p.name(inv_det * a3)};
+  return inv;
+}
+
+vec3 vertex_offset(program& p, const platform_motion& m, const sym_leg& leg) { return p.name(mul(m.R, leg.vertex)); }
+
+std::array<ex, 6> platform_row(program& p, const vec3& r, const vec3& rho) {
+  const vec3 a = p.name(cross(rho, r));
+  return {r[0], r[1], r[2], a[0], a[1], a[2]};
+}
+
+std::vector<ex> inverse_manipulator_jacobian(program& p, const sym_mechanism& m, const std::vector<leg_inverse>& inv,
+                                             const std::vector<vec3>& rho) {
+  std::vector<ex> A;
+  for (std::size_t i = 0; i < m.legs.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (m.legs[i].joints[k].active) {
+        auto row = platform_row(p, inv[i].rows[k], rho[i]);
+        A.insert(A.end(), row.begin(), row.end());
+      }
+  if (A.size() != 36) throw std::logic_error("inverse_manipulator_jacobian: the mechanism needs six active joints");
+  return A;
+}
+
+bool has_closed_form_igm(const sym_leg& leg) {
+  if (leg.joints.size() != 3) return false;
+  const auto& j1 = leg.joints[0];
+  const auto& j2 = leg.joints[1];
+  const auto& j3 = leg.joints[2];
+  auto zero = [](const ex& e) { return e.is_zero(); };
+  const bool axis3_parallel = zero(j3.alpha) || (j3.alpha - Pi).is_zero();
+  return j1.type == joint_type::revolute && j2.type == joint_type::revolute && j3.type == joint_type::prismatic &&
+         zero(j2.gamma) && zero(j2.b) && zero(j2.alpha) && zero(j3.gamma) && zero(j3.b) && axis3_parallel;
+}
+
+joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& vertex_B, int leg_index) {
+  if (!has_closed_form_igm(leg))
+    throw std::logic_error("leg " + std::to_string(leg_index + 1) + " is not a 2R-P leg: no closed-form inverse geometry");
+  const auto& j1 = leg.joints[0];
+  const ex cg = cos(j1.gamma), sg = sin(j1.gamma), ca = cos(j1.alpha), sa = sin(j1.alpha);
+  // Frame 1 with its joint at zero: F = Rz(gamma) Tz(b) Rx(alpha) Tx(d) Tz(r).
+  const mat3 R_F = mul(mat3{cg, -sg, 0, sg, cg, 0, 0, 0, 1}, mat3{1, 0, 0, 0, ca, -sa, 0, sa, ca});
+  const vec3 o_F = mul(mat3{cg, -sg, 0, sg, cg, 0, 0, 0, 1}, vec3{j1.d, -sa * j1.r, j1.b + ca * j1.r});
+  const vec3 x = p.name(mul_t(R_F, p.name(vertex_B - o_F)));
+  const ex d2 = leg.joints[1].d, d3 = leg.joints[2].d, r2 = leg.joints[1].r;
+  const ex c_a3 = cos(leg.joints[2].alpha);  // +1 or -1
+  const ex l = p.name(c_a3 * (x[2] - r2));
+  const ex rr = p.name(x[0] * x[0] + x[1] * x[1]);
+  const ex cb = p.name((rr - d2 * d2 - d3 * d3) * pow(2 * d2 * d3, -1));
+  p.guard(cb, false, 1.0, status_unreachable, "leg " + std::to_string(leg_index + 1) + " cannot reach the vertex");
+  const ex sb = p.name(leg.elbow * sqrt(p.name(1 - cb * cb)));
+  const ex beta_b = p.name(leg.elbow * acos(cb));
+  const ex beta_a = p.name(atan2(x[1], x[0]) - atan2(p.name(d3 * sb), p.name(d2 + d3 * cb)));
+  return {beta_a, beta_b, l};
+}
+
+lu_factors lu_factor(program& p, const std::vector<ex>& A, const pivot_order& order, bool guard) {
+  lu_factors f;
+  f.order = order;
+  f.lu.resize(36);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) f.lu[6 * i + j] = A[6 * order.row[i] + order.col[j]];
+  for (int k = 0; k < 6; ++k) {
+    const ex piv = f.lu[6 * k + k];
+    if (guard)
+      p.guard(piv, true, order.threshold[k], status_parallel_singular,
+              "parallel singularity: pivot " + std::to_string(k + 1) + " of J_M^-1 vanishes");
+    f.inv_pivot[k] = p.name(pow(piv, -1));
+    for (int i = k + 1; i < 6; ++i) {
+      const ex l = p.name(f.lu[6 * i + k] * f.inv_pivot[k]);
+      f.lu[6 * i + k] = l;
+      if (l.is_zero()) continue;
+      for (int j = k + 1; j < 6; ++j) f.lu[6 * i + j] = p.name(f.lu[6 * i + j] - l * f.lu[6 * k + j]);
+    }
+  }
+  return f;
+}
+
+std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex, 6>& y) {
+  std::array<ex, 6> z;
+  for (int i = 0; i < 6; ++i) {
+    ex s = y[f.order.row[i]];
+    for (int j = 0; j < i; ++j) s -= f.lu[6 * i + j] * z[j];
+    z[i] = p.name(s);
+  }
+  std::array<ex, 6> x;
+  for (int i = 5; i >= 0; --i) {
+    ex s = z[i];
+    for (int j = i + 1; j < 6; ++j) s -= f.lu[6 * i + j] * x[j];
+    x[i] = p.name(p.name(s) * f.inv_pivot[i]);
+  }
+  std::array<ex, 6> r;
+  for (int j = 0; j < 6; ++j) r[f.order.col[j]] = x[j];
+  return r;
+}
+
+std::vector<ex> transpose6(const std::vector<ex>& A) {
+  std::vector<ex> T(36);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) T[6 * j + i] = A[6 * i + j];
+  return T;
+}
+
+pivot_order choose_pivots(const std::vector<double>& A0, double parallel_condition) {
+  std::vector<double> A = A0;
+  pivot_order o;
+  std::array<int, 6> rows{0, 1, 2, 3, 4, 5}, cols{0, 1, 2, 3, 4, 5};
+  for (int k = 0; k < 6; ++k) {
+    int bi = k, bj = k;
+    double best = -1;
+    for (int i = k; i < 6; ++i)
+      for (int j = k; j < 6; ++j)
+        if (std::fabs(A[6 * i + j]) > best) {
+          best = std::fabs(A[6 * i + j]);
+          bi = i;
+          bj = j;
+        }
+    for (int j = 0; j < 6; ++j) std::swap(A[6 * k + j], A[6 * bi + j]);
+    std::swap(rows[k], rows[bi]);
+    for (int i = 0; i < 6; ++i) std::swap(A[6 * i + k], A[6 * i + bj]);
+    std::swap(cols[k], cols[bj]);
+    const double piv = A[6 * k + k];
+    o.threshold[k] = std::fabs(piv) / parallel_condition;
+    for (int i = k + 1; i < 6; ++i) {
+      const double l = A[6 * i + k] / piv;
+      for (int j = k; j < 6; ++j) A[6 * i + j] -= l * A[6 * k + j];
+    }
+  }
+  o.row = rows;
+  o.col = cols;
+  return o;
+}
+
+}  // namespace pkmdyn::gen
+
+namespace pkmdyn::gen {
+
+platform_motion declare_platform_inputs(program& p, bool rates, std::array<ex, 6>* wrench) {
+  platform_motion m;
+  auto R = p.input("R", 9, "B_R_P, orientation of the platform frame P in B, row-major (1)");
+  auto pos = p.input("p", 3, "origin of P in B (m)");
+  for (int k = 0; k < 9; ++k) m.R[k] = R[k];
+  for (int k = 0; k < 3; ++k) m.p[k] = pos[k];
+  if (!rates) return m;
+  auto v = p.input("v", 3, "velocity of P's origin, in B (m/s)");
+  auto w = p.input("omega", 3, "angular velocity of the platform, in B (rad/s)");
+  auto vd = p.input("vdot", 3, "acceleration of P's origin, in B (m/s^2)");
+  auto wd = p.input("omegadot", 3, "angular acceleration of the platform, in B (rad/s^2)");
+  for (int k = 0; k < 3; ++k) {
+    m.v[k] = v[k];
+    m.w[k] = w[k];
+    m.vd[k] = vd[k];
+    m.wd[k] = wd[k];
+  }
+  if (wrench) {
+    auto wr = p.input("wrench", 6,
+                      "external wrench on the platform from its environment, in B: force (N), then moment about "
+                      "P's origin (N m)");
+    for (int k = 0; k < 6; ++k) {
+      (*wrench)[k] = wr[k];
+      p.set_constant(wr[k]);
+    }
+  }
+  // d/dt B_R_P = hat(omega) B_R_P.
+  for (int c = 0; c < 3; ++c) {
+    const vec3 col = column(m.R, c);
+    const vec3 d = cross(m.w, col);
+    for (int r = 0; r < 3; ++r) p.set_derivative(m.R[3 * r + c], d[r]);
+  }
+  for (int k = 0; k < 3; ++k) {
+    p.set_derivative(m.p[k], m.v[k]);
+    p.set_derivative(m.v[k], m.vd[k]);
+    p.set_derivative(m.w[k], m.wd[k]);
+  }
+  return m;
+}
+
+mechanism_motion declare_motion_inputs(program& p, std::size_t legs) {
+  mechanism_motion x;
+  const std::size_t n = 3 * legs;
+  auto q = p.input("q", n, "joint positions, leg by leg in KK order (rad for R, m for P)");
+  auto qd = p.input("qd", n, "joint rates, same order (rad/s, m/s)");
+  auto qdd = p.input("qdd", n, "joint accelerations, same order (rad/s^2, m/s^2)");
+  for (std::size_t i = 0; i < legs; ++i) {
+    joint_values a, b, c;
+    for (int k = 0; k < 3; ++k) {
+      a[k] = q[3 * i + k];
+      b[k] = qd[3 * i + k];
+      c[k] = qdd[3 * i + k];
+      p.set_derivative(a[k], b[k]);
+      p.set_derivative(b[k], c[k]);
+    }
+    x.q.push_back(a);
+    x.qd.push_back(b);
+    x.qdd.push_back(c);
+  }
+  x.platform = declare_platform_inputs(p, true, &x.wrench);
+  return x;
+}
+
+solved_kinematics solve_kinematics(program& p, const sym_mechanism& m, const platform_motion& x,
+                                   const std::array<ex, 6>& wrench, const reference_values& ref) {
+  solved_kinematics s;
+  s.motion.platform = x;
+  s.motion.wrench = wrench;
+  const vec3 zero = {0, 0, 0};
+  for (std::size_t i = 0; i < m.legs.size(); ++i) {
+    const auto& leg = m.legs[i];
+    const vec3 rho = vertex_offset(p, x, leg);
+    s.rho.push_back(rho);
+    const vec3 vertex = p.name(x.p + rho);
+    const joint_values q = leg_inverse_geometry(p, leg, vertex, static_cast<int>(i));
+    const leg_frames f = leg_geometry(p, leg, q);
+    const leg_inverse inv =
+        invert_leg_jacobian(p, leg_jacobian(p, leg, f), ref.det_threshold.at(i), static_cast<int>(i));
+    // Vertex velocity v + omega x rho and acceleration, both in B.
+    const vec3 wr = p.name(cross(x.w, rho));
+    const vec3 v_vertex = p.name(x.v + wr);
+    const vec3 a_vertex = p.name(x.vd + cross(x.wd, rho) + cross(x.w, wr));
+    joint_values qd, qdd;
+    for (int k = 0; k < 3; ++k) qd[k] = p.name(dot(inv.rows[k], v_vertex));
+    // Velocity-product part of the vertex acceleration: the leg with zero joint accelerations.
+    const auto bias = leg_motion(p, leg, f, qd, {0, 0, 0}, zero);
+    const vec3 bias_B = p.name(mul(f.B_R[2], bias[2].vd));
+    const vec3 rhs = p.name(a_vertex - bias_B);
+    for (int k = 0; k < 3; ++k) qdd[k] = p.name(dot(inv.rows[k], rhs));
+    s.motion.q.push_back(q);
+    s.motion.qd.push_back(qd);
+    s.motion.qdd.push_back(qdd);
+    s.frames.push_back(f);
+    s.inverse.push_back(inv);
+  }
+  s.jm_inverse = inverse_manipulator_jacobian(p, m, s.inverse, s.rho);
+  return s;
+}
+
+}  // namespace pkmdyn::gen

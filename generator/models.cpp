@@ -1,1 +1,238 @@
-// placeholder
+#include "pkmdyn/generator/models.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "pkmdyn/generator/khalil_ibrahim.hpp"
+#include "pkmdyn/generator/noc.hpp"
+#include "pkmdyn/trajectory.hpp"
+
+namespace pkmdyn::gen {
+
+using namespace GiNaC;
+
+namespace {
+
+bool all_closed_form(const sym_mechanism& s) {
+  for (const auto& leg : s.legs)
+    if (!has_closed_form_igm(leg)) return false;
+  return true;
+}
+
+std::vector<ex> flatten(const std::vector<joint_values>& v) {
+  std::vector<ex> r;
+  for (const auto& a : v) r.insert(r.end(), a.begin(), a.end());
+  return r;
+}
+
+// Inverse of a small numeric matrix (row-major), Gauss–Jordan with pivoting.
+std::vector<double> invert(std::vector<double> A, std::size_t n) {
+  std::vector<double> I(n * n, 0.0);
+  for (std::size_t k = 0; k < n; ++k) I[k * n + k] = 1.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t piv = k;
+    for (std::size_t i = k + 1; i < n; ++i)
+      if (std::fabs(A[i * n + k]) > std::fabs(A[piv * n + k])) piv = i;
+    if (A[piv * n + k] == 0.0) throw std::invalid_argument("motors matrix is singular");
+    for (std::size_t j = 0; j < n; ++j) {
+      std::swap(A[k * n + j], A[piv * n + j]);
+      std::swap(I[k * n + j], I[piv * n + j]);
+    }
+    const double d = A[k * n + k];
+    for (std::size_t j = 0; j < n; ++j) {
+      A[k * n + j] /= d;
+      I[k * n + j] /= d;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i == k) continue;
+      const double f = A[i * n + k];
+      for (std::size_t j = 0; j < n; ++j) {
+        A[i * n + j] -= f * A[k * n + j];
+        I[i * n + j] -= f * I[k * n + j];
+      }
+    }
+  }
+  return I;
+}
+
+const char* lambda_doc = "virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)";
+
+}  // namespace
+
+std::vector<ex> motor_torques(const mechanism_description& m, const std::vector<ex>& lambda) {
+  std::vector<ex> tau;
+  std::size_t offset = 0;
+  for (const auto& leg : m.legs) {
+    const std::size_t n = leg.active_count();
+    std::vector<double> A = leg.motors;
+    if (A.size() != n * n) {
+      A.assign(n * n, 0.0);
+      for (std::size_t k = 0; k < n; ++k) A[k * n + k] = 1.0;
+    }
+    const std::vector<double> Ai = invert(A, n);
+    // tau = A^-T lambda: tau_r = sum_c Ai[c][r] lambda_c.
+    for (std::size_t r = 0; r < n; ++r) {
+      ex s = 0;
+      for (std::size_t c = 0; c < n; ++c) s += number(Ai[c * n + r]) * lambda.at(offset + c);
+      tau.push_back(s);
+    }
+    offset += n;
+  }
+  return tau;
+}
+
+reference_values compute_reference_values(const mechanism_description& m) {
+  reference_values ref;
+  ref.det_threshold.assign(m.legs.size(), 0.0);
+  program p;
+  const sym_mechanism s = make_symbolic(m, emission_mode::fixed, p);
+  if (!m.home || !all_closed_form(s)) return ref;
+  const platform_motion x = declare_platform_inputs(p, false, nullptr);
+  std::vector<ex> dets;
+  std::vector<leg_inverse> inv;
+  std::vector<vec3> rho;
+  for (std::size_t i = 0; i < s.legs.size(); ++i) {
+    rho.push_back(vertex_offset(p, x, s.legs[i]));
+    const joint_values q = leg_inverse_geometry(p, s.legs[i], p.name(x.p + rho.back()), static_cast<int>(i));
+    const leg_frames f = leg_geometry(p, s.legs[i], q);
+    inv.push_back(invert_leg_jacobian(p, leg_jacobian(p, s.legs[i], f), std::nullopt, static_cast<int>(i)));
+    dets.push_back(inv.back().det);
+  }
+  p.output("det", dets, "");
+  p.output("jm_inverse", inverse_manipulator_jacobian(p, s, inv, rho), "");
+  const ir_function f = lower(p, "reference", "");
+  const auto& h = *m.home;
+  pose_coordinates c;
+  for (int k = 0; k < 6; ++k) c.x[k] = h[k];
+  const platform_state st = platform_state_from_coordinates(c);
+  std::vector<std::vector<double>> out;
+  const int status = f.evaluate({std::vector<double>(st.R.begin(), st.R.end()), {h[0], h[1], h[2]}}, out);
+  if (status != 0) throw std::invalid_argument(m.source + ": the home pose is not assembled (status " +
+                                               std::to_string(status) + ")");
+  for (std::size_t i = 0; i < m.legs.size(); ++i)
+    ref.det_threshold[i] = std::fabs(out[0][i]) * m.limits.leg_condition;
+  // The solve is with (J_M^-1)^T.
+  std::vector<double> At(36);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) At[6 * j + i] = out[1][6 * i + j];
+  ref.pivots = choose_pivots(At, m.limits.parallel_condition);
+  return ref;
+}
+
+std::vector<std::string> function_names(const mechanism_description& m, bool with_base) {
+  program p;
+  const bool closed = all_closed_form(make_symbolic(m, emission_mode::fixed, p));
+  std::vector<std::string> names;
+  if (closed) names = {"igm", "kinematics"};
+  std::vector<std::string> params = {"full"};
+  if (with_base) params.push_back("base");
+  for (const auto& par : params) {
+    names.push_back("idm_ki_" + par);
+    names.push_back("idm_noc_" + par);
+    names.push_back("idm_noc_" + par + "_dense");
+    names.push_back("inertia_noc_" + par);
+    if (closed) {
+      names.push_back("pipeline_ki_" + par);
+      names.push_back("pipeline_noc_" + par);
+    }
+  }
+  return names;
+}
+
+namespace {
+
+// Replaces the standard parameters by the base ones in their slots (others 0).
+void use_base_parameters(program& p, sym_mechanism& s, const base_placement& base, emission_mode mode,
+                         const mechanism_description& m) {
+  std::vector<ex> chi = s.standard_parameters();
+  std::vector<ex> placed(chi.size(), 0);
+  if (mode == emission_mode::fixed) {
+    // Numbers: the base values are the grouped sums, which the caller provides
+    // through the standard values of the slots; fixed mode uses the full set.
+    (void)m;
+    (void)p;
+    return;
+  }
+  std::string doc = "base inertial parameters, in the order of `pkmdyn baseparams`:";
+  for (const auto& n : base.names) doc += " " + n;
+  auto b = p.input("chi_base", base.slot.size(), doc);
+  for (std::size_t k = 0; k < base.slot.size(); ++k) {
+    p.set_constant(b[k]);
+    placed.at(base.slot[k]) = b[k];
+  }
+  s.set_standard_parameters(placed);
+}
+
+}  // namespace
+
+model_function build_function(const mechanism_description& m, const std::string& name, emission_mode mode,
+                              const reference_values& ref, const base_placement* base) {
+  model_function f;
+  f.name = name;
+  f.mode = mode;
+  const bool is_base = name.find("_base") != std::string::npos;
+  if (is_base && !base) throw std::logic_error(name + ": needs the base-parameter placement");
+  f.params = name.rfind("igm", 0) == 0 || name == "kinematics" ? "" : (is_base ? "base" : "full");
+  f.method = name.find("_ki") != std::string::npos ? "ki" : (name.find("noc") != std::string::npos ? "noc" : "");
+  program p;
+  std::string doc;
+  const bool pipeline = name.rfind("pipeline_", 0) == 0;
+  const bool idm = name.rfind("idm_", 0) == 0 || name.rfind("inertia_", 0) == 0;
+  if (name == "igm") {
+    const platform_motion x = declare_platform_inputs(p, false, nullptr);
+    sym_mechanism s = make_symbolic(m, mode, p, false);
+    std::vector<ex> q;
+    for (std::size_t i = 0; i < s.legs.size(); ++i) {
+      const vec3 rho = vertex_offset(p, x, s.legs[i]);
+      const auto qi = leg_inverse_geometry(p, s.legs[i], p.name(x.p + rho), static_cast<int>(i));
+      q.insert(q.end(), qi.begin(), qi.end());
+    }
+    p.output("q", q, "joint positions, leg by leg in KK order (rad for R, m for P)");
+    doc = "Inverse geometric model: joint positions of every leg for the platform pose.";
+  } else if (name == "kinematics" || pipeline) {
+    std::array<ex, 6> wrench;
+    const platform_motion x = declare_platform_inputs(p, true, pipeline ? &wrench : nullptr);
+    sym_mechanism s = make_symbolic(m, mode, p, pipeline);
+    if (is_base) use_base_parameters(p, s, *base, mode, m);
+    const solved_kinematics k = solve_kinematics(p, s, x, wrench, ref);
+    p.output("q", flatten(k.motion.q), "joint positions, leg by leg in KK order (rad for R, m for P)");
+    if (!pipeline) {
+      p.output("qd", flatten(k.motion.qd), "joint rates, same order (rad/s, m/s)");
+      p.output("qdd", flatten(k.motion.qdd), "joint accelerations, same order (rad/s^2, m/s^2)");
+      doc = "Kinematics: joint positions, rates and accelerations imposed by the platform motion.";
+    } else {
+      const std::vector<ex> lambda = f.method == "ki" ? ki_lambda(p, s, k.motion, ref) : noc_lambda(p, s, k.motion, ref);
+      p.output("lambda", lambda, lambda_doc);
+      p.output("tau", motor_torques(m, lambda), "motor torques tau = A^-T lambda, leg by leg (N m)");
+      doc = "Fused pipeline: inverse geometry, kinematics and the " + std::string(f.method == "ki" ? "Khalil-Ibrahim" : "NOC projection") +
+            " inverse dynamics from the platform motion.";
+    }
+  } else if (idm) {
+    const mechanism_motion x = declare_motion_inputs(p, m.legs.size());
+    sym_mechanism s = make_symbolic(m, mode, p);
+    if (is_base) use_base_parameters(p, s, *base, mode, m);
+    if (name.rfind("inertia_", 0) == 0) {
+      p.output("inertia", noc_inertia(p, s, x, ref), "generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major");
+      doc = "Generalised inertia matrix I_M = S^T M S (NOC).";
+    } else {
+      std::vector<ex> lambda;
+      if (f.method == "ki") {
+        lambda = ki_lambda(p, s, x, ref);
+        doc = "Inverse dynamics by Khalil-Ibrahim (Eq. 40): free legs by recursive Newton-Euler, the platform wrench, J_M^T.";
+      } else if (name.find("_dense") != std::string::npos) {
+        lambda = noc_dense_lambda(p, s, x, ref);
+        doc = "Inverse dynamics by the NOC, dense form: I_M qddot_A + C_M qdot_A - lambda_g, the paper's way.";
+      } else {
+        lambda = noc_lambda(p, s, x, ref);
+        doc = "Inverse dynamics by the NOC projection lambda = sum_b S_b^T w_b.";
+      }
+      p.output("lambda", lambda, lambda_doc);
+    }
+  } else {
+    throw std::invalid_argument("unknown function " + name);
+  }
+  f.ir = lower(p, name, doc);
+  return f;
+}
+
+}  // namespace pkmdyn::gen

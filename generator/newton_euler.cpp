@@ -1,1 +1,58 @@
-// placeholder
+#include "pkmdyn/generator/newton_euler.hpp"
+
+namespace pkmdyn::gen {
+
+namespace {
+vec3 inertia_times(const chi_vector& c, const vec3& w) {
+  return {c[0] * w[0] + c[1] * w[1] + c[2] * w[2], c[1] * w[0] + c[3] * w[1] + c[4] * w[2],
+          c[2] * w[0] + c[4] * w[1] + c[5] * w[2]};
+}
+}  // namespace
+
+wrench body_wrench(program& p, const chi_vector& chi, const body_motion& m) {
+  const vec3 eta = {chi[6], chi[7], chi[8]};
+  const ex mass = chi[9];
+  const vec3 w_eta = p.name(cross(m.w, eta));
+  wrench out;
+  out.f = p.name(mass * m.vd + cross(m.wd, eta) + cross(m.w, w_eta));
+  const vec3 Jw = p.name(inertia_times(chi, m.w));
+  out.n = p.name(inertia_times(chi, m.wd) + cross(m.w, Jw) + cross(eta, m.vd));
+  return out;
+}
+
+joint_values leg_inverse_dynamics(program& p, const sym_leg& leg, const leg_frames& f,
+                                  const std::array<body_motion, 3>& motion) {
+  joint_values h;
+  vec3 F = {0, 0, 0}, N = {0, 0, 0};
+  for (int j = 2; j >= 0; --j) {
+    const wrench w = body_wrench(p, leg.chi[j], motion[j]);
+    if (j == 2) {
+      F = w.f;
+      N = w.n;
+    } else {
+      // Child's wrench brought into this frame and about this origin.
+      const vec3 Fc = p.name(mul(f.local[j + 1].R, F));
+      const vec3 Nc = p.name(mul(f.local[j + 1].R, N));
+      F = p.name(w.f + Fc);
+      N = p.name(w.n + Nc + cross(f.local[j + 1].p, Fc));
+    }
+    h[j] = leg.joints[j].type == joint_type::revolute ? N[2] : F[2];
+  }
+  return h;
+}
+
+wrench platform_wrench(program& p, const chi_vector& chi, const platform_motion& m, const vec3& gravity,
+                       const std::array<ex, 6>& ext) {
+  body_motion bm;
+  bm.w = p.name(mul_t(m.R, m.w));
+  bm.wd = p.name(mul_t(m.R, m.wd));
+  bm.vd = p.name(mul_t(m.R, p.name(m.vd - gravity)));
+  bm.v = {0, 0, 0};
+  const wrench w = body_wrench(p, chi, bm);
+  wrench out;
+  out.f = p.name(mul(m.R, w.f) - vec3{ext[0], ext[1], ext[2]});
+  out.n = p.name(mul(m.R, w.n) - vec3{ext[3], ext[4], ext[5]});
+  return out;
+}
+
+}  // namespace pkmdyn::gen

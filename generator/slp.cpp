@@ -1,1 +1,116 @@
-// placeholder
+#include "pkmdyn/generator/slp.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pkmdyn::gen {
+
+using namespace GiNaC;
+
+std::vector<ex> program::input(const std::string& name, std::size_t n, const std::string& doc) {
+  slp_input in{name, doc, {}};
+  for (std::size_t k = 0; k < n; ++k) in.symbols.push_back(symbol(name + "_" + std::to_string(k)));
+  inputs_.push_back(in);
+  return in.symbols;
+}
+
+namespace {
+bool is_trivial(const ex& e) {
+  if (is_a<numeric>(e) || is_a<symbol>(e)) return true;
+  // A number times a symbol folds into whatever consumes it.
+  return is_a<GiNaC::mul>(e) && e.nops() == 2 &&
+         ((is_a<numeric>(e.op(0)) && is_a<symbol>(e.op(1))) ||
+          (is_a<symbol>(e.op(0)) && is_a<numeric>(e.op(1))));
+}
+}  // namespace
+
+ex program::name(const ex& e) {
+  if (is_trivial(e)) return e;
+  auto it = memo_.find(e);
+  if (it != memo_.end()) return it->second;
+  const ex s = symbol("t" + std::to_string(temps_.size()));
+  temps_.push_back({s, e});
+  memo_.emplace(e, s);
+  temp_index_.emplace(s, temps_.size() - 1);
+  return s;
+}
+
+vec3 program::name(const vec3& v) { return {name(v[0]), name(v[1]), name(v[2])}; }
+
+mat3 program::name(const mat3& m) {
+  mat3 r;
+  for (int k = 0; k < 9; ++k) r[k] = name(m[k]);
+  return r;
+}
+
+void program::output(const std::string& name, std::vector<ex> values, const std::string& doc) {
+  outputs_.push_back({name, doc, std::move(values)});
+}
+
+void program::guard(const ex& value, bool at_least, double threshold, int status, const std::string& reason,
+                    bool absolute) {
+  guards_.push_back({value, at_least, threshold, status, reason, absolute});
+}
+
+bool program::is_temporary(const ex& s) const { return temp_index_.count(s) != 0; }
+
+void program::set_derivative(const ex& s, const ex& d) { derivative_[s] = d; }
+
+ex program::dt(const ex& e) {
+  if (is_a<numeric>(e)) return 0;
+  if (is_a<symbol>(e)) {
+    auto it = derivative_.find(e);
+    if (it != derivative_.end()) return it->second;
+    auto ti = temp_index_.find(e);
+    if (ti == temp_index_.end())
+      throw std::logic_error("program::dt: no time derivative declared for input " + ex_to<symbol>(e).get_name());
+    // Copy: the recursion below may grow temps_.
+    const ex def = temps_[ti->second].definition;
+    const ex d = name(dt(def));
+    derivative_[e] = d;
+    return d;
+  }
+  // Chain rule over the symbols of a one-step expression.
+  exset symbols;
+  for (const_preorder_iterator i = e.preorder_begin(); i != e.preorder_end(); ++i)
+    if (is_a<symbol>(*i)) symbols.insert(*i);
+  ex sum = 0;
+  for (const ex& s : symbols) {
+    const ex ds = dt(s);
+    if (ds.is_zero()) continue;
+    sum += e.diff(ex_to<symbol>(s)) * ds;
+  }
+  return sum;
+}
+
+vec3 operator+(const vec3& a, const vec3& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
+vec3 operator-(const vec3& a, const vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+vec3 operator*(const ex& s, const vec3& a) { return {s * a[0], s * a[1], s * a[2]}; }
+vec3 cross(const vec3& a, const vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+ex dot(const vec3& a, const vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+vec3 mul(const mat3& m, const vec3& v) {
+  return {m[0] * v[0] + m[1] * v[1] + m[2] * v[2], m[3] * v[0] + m[4] * v[1] + m[5] * v[2],
+          m[6] * v[0] + m[7] * v[1] + m[8] * v[2]};
+}
+vec3 mul_t(const mat3& m, const vec3& v) {
+  return {m[0] * v[0] + m[3] * v[1] + m[6] * v[2], m[1] * v[0] + m[4] * v[1] + m[7] * v[2],
+          m[2] * v[0] + m[5] * v[1] + m[8] * v[2]};
+}
+mat3 mul(const mat3& a, const mat3& b) {
+  mat3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
+  return r;
+}
+vec3 column(const mat3& m, int c) { return {m[c], m[3 + c], m[6 + c]}; }
+mat3 identity3() { return {1, 0, 0, 0, 1, 0, 0, 0, 1}; }
+
+ex number(double v) {
+  if (v == 0.0) return 0;
+  if (std::nearbyint(v) == v && std::fabs(v) < 1e9) return numeric(static_cast<long>(v));
+  return numeric(v);
+}
+
+}  // namespace pkmdyn::gen

@@ -9,11 +9,15 @@ target_include_directories(runtime PUBLIC
 target_link_libraries(runtime PUBLIC pkmdyn::common Eigen3::Eigen PRIVATE pkmdyn_warnings)
 
 # Independent numeric reference (MuJoCo): shares no derivation with the generator.
-find_package(mujoco QUIET)
-if(mujoco_FOUND)
+# Debian's mujoco CMake package names include paths of optional -dev packages
+# (libqhull_r); the library and header are all the reference needs.
+find_library(MUJOCO_LIBRARY mujoco)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+if(MUJOCO_LIBRARY AND MUJOCO_INCLUDE_DIR)
   add_library(reference STATIC
     src/reference_mujoco.cpp
   )
   target_include_directories(reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(reference PUBLIC runtime mujoco::mujoco PRIVATE pkmdyn_warnings)
+  target_include_directories(reference SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(reference PUBLIC runtime ${MUJOCO_LIBRARY} PRIVATE pkmdyn_warnings)
 endif()

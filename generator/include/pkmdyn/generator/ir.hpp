@@ -1,0 +1,75 @@
+// The intermediate representation every generated function goes through:
+// binary straight-line code, hash-consed (common subexpressions share a node),
+// pruned to what the outputs and guards need, counted, evaluated and printed.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "pkmdyn/generator/slp.hpp"
+
+namespace pkmdyn::gen {
+
+enum class op_kind { input, constant, add, sub, neg, mul, div, sin, cos, tan, sqrt, atan2, acos, asin };
+
+const char* op_name(op_kind k);
+
+struct ir_node {
+  op_kind op = op_kind::constant;
+  int a = -1, b = -1;   // operand nodes (earlier in the list)
+  double value = 0.0;   // constant
+  int array = -1, slot = -1;  // input
+};
+
+// A node reference whose sign folds into its consumer (so negations are free
+// where an addition can absorb them).
+struct ir_ref {
+  int node = -1;
+  bool negated = false;
+};
+
+struct ir_array {
+  std::string name;
+  std::string doc;
+  std::vector<ir_ref> values;  // outputs only
+  std::size_t size = 0;
+};
+
+struct ir_guard {
+  int node = -1;
+  bool at_least = true;
+  double threshold = 0.0;
+  int status = 0;
+  std::string reason;
+  bool absolute = true;
+};
+
+struct op_counts {
+  long mul = 0, div = 0, add = 0;
+  std::map<std::string, long> calls;
+  bool operator==(const op_counts& o) const {
+    return mul == o.mul && div == o.div && add == o.add && calls == o.calls;
+  }
+};
+
+struct ir_function {
+  std::string name;
+  std::string doc;
+  std::vector<ir_array> inputs;
+  std::vector<ir_array> outputs;
+  std::vector<ir_node> nodes;  // topological order
+  std::vector<ir_guard> guards;
+
+  op_counts counts() const;
+  // Runs the program; returns the status, fills outputs (one vector per output array).
+  int evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const;
+};
+
+// Lowers an SLP to IR with common-subexpression elimination, then drops the
+// nodes no output or guard needs. Term order is canonical (it follows the
+// program's own input and temporary numbering, never GiNaC's hash order), so
+// the result is the same in every process.
+ir_function lower(const program& p, const std::string& name, const std::string& doc);
+
+}  // namespace pkmdyn::gen

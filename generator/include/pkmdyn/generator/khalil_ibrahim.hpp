@@ -1,0 +1,28 @@
+// Khalil–Ibrahim inverse dynamics (Sect. 4.2, Eq. 40): free legs by recursive
+// Newton–Euler, the platform's wrench, and the 6x6 solve with (J_M^-1)^T.
+#pragma once
+
+#include "pkmdyn/generator/newton_euler.hpp"
+
+namespace pkmdyn::gen {
+
+// lambda = h_a + J_M^T (w_P + sum_i J_ti^T J_3i^-T(:, passive) h_i,p).
+// Reads q, qd, qdd of every joint, R, omega, vdot, omegadot and the wrench
+// (not p or v: the legs' own frames carry the positions).
+std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_motion& x, const reference_values& ref);
+
+// The rows of J_3i^-1, J_M^-1 and rho from the joint positions of a motion.
+struct leg_jacobians {
+  std::vector<leg_frames> frames;
+  std::vector<leg_inverse> inverse;
+  std::vector<vec3> rho;
+  std::vector<ex> jm_inverse;
+};
+leg_jacobians jacobians_from_joints(program& p, const sym_mechanism& m, const mechanism_motion& x,
+                                    const reference_values& ref);
+
+// x = J_M^T y by the LU solve with (J_M^-1)^T.
+std::array<ex, 6> apply_jm_transpose(program& p, const std::vector<ex>& jm_inverse, const std::array<ex, 6>& y,
+                                     const reference_values& ref);
+
+}  // namespace pkmdyn::gen

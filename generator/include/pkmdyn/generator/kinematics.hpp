@@ -1,0 +1,123 @@
+// Symbolic kinematics of the legs and the platform (mepam-model.md sections 2–3):
+// frames, recursive twists and accelerations, J_3i, J_ti, J_M^-1, the inverse
+// geometry of 2R-P legs, and the joint rates and accelerations a platform
+// motion imposes.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "pkmdyn/generator/kk.hpp"
+
+namespace pkmdyn::gen {
+
+using joint_values = std::array<ex, 3>;
+
+// Platform motion, every vector in B; R = B_R_P.
+struct platform_motion {
+  mat3 R;
+  vec3 p, v, w, vd, wd;
+};
+
+// Frames of one leg for given joint values.
+struct leg_frames {
+  std::array<kk_transform, 3> local;  // j-1_R_j, origin of j in j-1
+  std::array<mat3, 3> B_R;            // B_R_j
+  std::array<vec3, 3> r_B;            // origin of frame j in B
+};
+leg_frames leg_geometry(program& p, const sym_leg& leg, const joint_values& q);
+
+// Twist and acceleration of a body in its own frame: angular w, wd; linear
+// velocity v and acceleration vd of the frame origin.
+struct body_motion {
+  vec3 w, wd, v, vd;
+};
+// Forward recursion from the base (at rest, linear acceleration base_vd in B,
+// e.g. -g to fold gravity in) along the leg.
+std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_frames& f, const joint_values& qd,
+                                      const joint_values& qdd, const vec3& base_vd);
+
+// J_3i in B: v_vertex = J_3i qdot_i; columns z_k x (r_3 - r_k) (R) or z_k (P).
+mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f);
+
+// Rows of J_3i^-1 (adjugate over the determinant). Guards the determinant
+// against the leg-singular threshold when `threshold` is given.
+struct leg_inverse {
+  std::array<vec3, 3> rows;  // rows of J_3i^-1, in B
+  ex det;
+};
+leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg);
+
+// rho_i = B_R_P b_i.
+vec3 vertex_offset(program& p, const platform_motion& m, const sym_leg& leg);
+
+// Row r of J_3i^-1 times J_ti = [1, -hat(rho)]: [r, rho x r].
+std::array<ex, 6> platform_row(program& p, const vec3& r, const vec3& rho);
+
+// J_M^-1 (6 x 6, row-major): the active rows of J_3i^-1 J_ti, legs in order.
+std::vector<ex> inverse_manipulator_jacobian(program& p, const sym_mechanism& m, const std::vector<leg_inverse>& inv,
+                                             const std::vector<vec3>& rho);
+
+// Closed-form inverse geometry of a 2R-P leg (planar 2R arm, prismatic axis
+// parallel to its joint axes). Guards unreachable poses.
+bool has_closed_form_igm(const sym_leg& leg);
+joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& vertex_B, int leg_index);
+
+// A 6x6 linear solve A x = y as straight-line LU with a pivot order fixed at
+// generation time (complete pivoting on a numeric A at the reference pose).
+struct pivot_order {
+  std::array<int, 6> row{0, 1, 2, 3, 4, 5}, col{0, 1, 2, 3, 4, 5};
+  std::array<double, 6> threshold{};  // |pivot| below this: parallel singular
+};
+struct lu_factors {
+  std::vector<ex> lu;  // 36, permuted, row-major; strictly lower part holds l_ik
+  std::array<ex, 6> inv_pivot;
+  pivot_order order;
+};
+lu_factors lu_factor(program& p, const std::vector<ex>& A, const pivot_order& order, bool guard);
+std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex, 6>& y);
+std::vector<ex> transpose6(const std::vector<ex>& A);
+// Chooses the pivot order by complete pivoting on a numeric 6x6 matrix.
+pivot_order choose_pivots(const std::vector<double>& A, double parallel_condition);
+
+}  // namespace pkmdyn::gen
+
+namespace pkmdyn::gen {
+
+// The inputs of an inverse dynamic model: every joint's position, rate and
+// acceleration (leg by leg, KK order), the platform motion and the external
+// wrench on the platform (force, then moment about P's origin, in B).
+struct mechanism_motion {
+  std::vector<joint_values> q, qd, qdd;
+  platform_motion platform;
+  std::array<ex, 6> wrench;
+};
+
+// Declares the idm inputs q, qd, qdd (3 per leg), R, p, v, omega, vdot,
+// omegadot and wrench, with their time derivatives for program::dt.
+mechanism_motion declare_motion_inputs(program& p, std::size_t legs);
+// Declares the pipeline inputs: platform pose, then (with `rates`) twist and
+// acceleration, then (with a `wrench` to fill) the external wrench.
+platform_motion declare_platform_inputs(program& p, bool rates, std::array<ex, 6>* wrench);
+
+// Values fixed at generation time from a numeric evaluation at the reference
+// pose: thresholds of the singularity guards and the LU pivot order.
+struct reference_values {
+  std::vector<double> det_threshold;  // per leg, |det J_3i| below: leg singular
+  pivot_order pivots;                 // for the solve with (J_M^-1)^T
+};
+
+// Everything the kinematics gives from a platform motion: joint values,
+// rates, accelerations, with the guards of the inverse geometry and the
+// singularity checks.
+struct solved_kinematics {
+  mechanism_motion motion;
+  std::vector<leg_frames> frames;
+  std::vector<leg_inverse> inverse;
+  std::vector<vec3> rho;
+  std::vector<ex> jm_inverse;  // 36, row-major
+};
+solved_kinematics solve_kinematics(program& p, const sym_mechanism& m, const platform_motion& x,
+                                   const std::array<ex, 6>& wrench, const reference_values& ref);
+
+}  // namespace pkmdyn::gen

@@ -1,0 +1,117 @@
+// The straight-line program (SLP) under construction: GiNaC is used one
+// recursion step at a time. Every non-trivial value a derivation step produces
+// is given a fresh temporary symbol by `name`, so expressions never grow past
+// one step and the recorded definitions already form straight-line code.
+#pragma once
+
+#include <ginac/ginac.h>
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace pkmdyn::gen {
+
+using GiNaC::ex;
+
+using vec3 = std::array<ex, 3>;
+using mat3 = std::array<ex, 9>;  // row-major
+
+// A named input array of the generated function (e.g. "q", 9 entries).
+struct slp_input {
+  std::string name;
+  std::string doc;  // shape, frame, unit
+  std::vector<ex> symbols;
+};
+
+struct slp_output {
+  std::string name;
+  std::string doc;
+  std::vector<ex> values;
+};
+
+// A runtime check the generated code performs before it goes on: returns
+// `status` unless |value| >= threshold (at_least) or |value| <= threshold
+// (at most); without `absolute`, the signed value is compared.
+struct slp_guard {
+  ex value;
+  bool at_least = true;
+  double threshold = 0.0;
+  int status = 0;
+  std::string reason;
+  bool absolute = true;
+};
+
+// Status codes of every generated function (interfaces.md section 4).
+enum status_code : int {
+  status_ok = 0,
+  status_unreachable = -1,
+  status_leg_singular = -2,
+  status_parallel_singular = -3,
+  status_out_of_range = -4,
+};
+
+class program {
+ public:
+  program() = default;
+  program(const program&) = delete;
+  program& operator=(const program&) = delete;
+
+  // Declares an input array of n scalars, in creation order.
+  std::vector<ex> input(const std::string& name, std::size_t n, const std::string& doc);
+  // A temporary for e unless e is a number, a symbol or a number times a symbol.
+  // Identical definitions share one temporary (hash-consing).
+  ex name(const ex& e);
+  vec3 name(const vec3& v);
+  mat3 name(const mat3& m);
+
+  void output(const std::string& name, std::vector<ex> values, const std::string& doc);
+  void guard(const ex& value, bool at_least, double threshold, int status, const std::string& reason,
+             bool absolute = true);
+
+  // Time derivative of e along the motion: d/dt of every symbol it holds.
+  // Inputs get their derivative from set_derivative; undeclared ones throw.
+  ex dt(const ex& e);
+  void set_derivative(const ex& symbol, const ex& derivative);
+  void set_constant(const ex& symbol) { set_derivative(symbol, 0); }
+
+  struct temporary {
+    ex symbol;
+    ex definition;
+  };
+  const std::vector<slp_input>& inputs() const { return inputs_; }
+  const std::vector<temporary>& temporaries() const { return temps_; }
+  const std::vector<slp_output>& outputs() const { return outputs_; }
+  const std::vector<slp_guard>& guards() const { return guards_; }
+  // Definition of a temporary symbol, or the symbol itself for an input.
+  bool is_temporary(const ex& s) const;
+
+ private:
+  std::vector<slp_input> inputs_;
+  std::vector<temporary> temps_;
+  std::vector<slp_output> outputs_;
+  std::vector<slp_guard> guards_;
+  std::map<ex, ex, GiNaC::ex_is_less> memo_;         // definition -> temporary
+  std::map<ex, std::size_t, GiNaC::ex_is_less> temp_index_;  // temporary -> index
+  std::map<ex, ex, GiNaC::ex_is_less> derivative_;   // symbol -> d/dt
+};
+
+// Small vector algebra on GiNaC values; nothing is named here, the caller
+// names the result of each step.
+vec3 operator+(const vec3& a, const vec3& b);
+vec3 operator-(const vec3& a, const vec3& b);
+vec3 operator*(const ex& s, const vec3& a);
+vec3 cross(const vec3& a, const vec3& b);
+ex dot(const vec3& a, const vec3& b);
+vec3 mul(const mat3& m, const vec3& v);     // m v
+vec3 mul_t(const mat3& m, const vec3& v);   // m^T v
+mat3 mul(const mat3& a, const mat3& b);
+vec3 column(const mat3& m, int c);
+mat3 identity3();
+
+// A double as a GiNaC number: exact integers stay exact so that structural
+// zeros and ones fold.
+ex number(double v);
+
+}  // namespace pkmdyn::gen

@@ -1,0 +1,59 @@
+// The derived models, evaluated by the generator's own interpreter, against the
+// independent reference torques of the paper's trajectories.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "pkmdyn/generator/mechanism.hpp"
+#include "pkmdyn/generator/models.hpp"
+#include "pkmdyn/trajectory.hpp"
+#include "support/reference_csv.hpp"
+
+using namespace pkmdyn;
+
+namespace {
+
+std::vector<std::vector<double>> platform_inputs(const platform_state& s, bool wrench) {
+  std::vector<std::vector<double>> in = {std::vector<double>(s.R.begin(), s.R.end()),
+                                         std::vector<double>(s.p.begin(), s.p.end()),
+                                         std::vector<double>(s.v.begin(), s.v.end()),
+                                         std::vector<double>(s.omega.begin(), s.omega.end()),
+                                         std::vector<double>(s.vdot.begin(), s.vdot.end()),
+                                         std::vector<double>(s.omegadot.begin(), s.omegadot.end())};
+  if (wrench) in.push_back(std::vector<double>(6, 0.0));
+  return in;
+}
+
+}  // namespace
+
+TEST_CASE("pipelines reproduce the reference torques of trajectories A and B") {
+  const auto mech = gen::load_mechanism("configs/mepam.yaml");
+  const auto ref = gen::compute_reference_values(mech);
+  for (const char* name : {"pipeline_ki_full", "pipeline_noc_full"}) {
+    const auto f = gen::build_function(mech, name, gen::emission_mode::fixed, ref);
+    for (char which : {'A', 'B'}) {
+      const auto table = test::read_csv(std::string("tests/data/paper") + which + ".csv");
+      const auto traj = paper_trajectory(which);
+      const int lam0 = table.column("lambda_1a");
+      const int q0 = table.column("beta_1a");
+      std::vector<std::vector<double>> got(6), want(6), gotq(9), wantq(9);
+      for (const auto& row : table.rows) {
+        std::vector<std::vector<double>> out;
+        REQUIRE(f.ir.evaluate(platform_inputs(evaluate(traj, row[0]), true), out) == 0);
+        for (int k = 0; k < 6; ++k) {
+          got[k].push_back(out[1][k]);
+          want[k].push_back(row[lam0 + k]);
+        }
+        for (int k = 0; k < 9; ++k) {
+          gotq[k].push_back(out[0][k]);
+          wantq[k].push_back(row[q0 + k]);
+        }
+      }
+      for (int k = 0; k < 9; ++k) CHECK(test::relative_column_error(gotq[k], wantq[k]) < 1e-12);
+      for (int k = 0; k < 6; ++k) {
+        INFO(name << " trajectory " << which << " lambda " << k);
+        CHECK(test::relative_column_error(got[k], want[k]) < 1e-9);
+      }
+    }
+  }
+}
