@@ -27,7 +27,15 @@ target_include_directories(pkmdyn_common INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
-add_subdirectory(generated)
+# generated/ holds only what `pkmdyn generate` writes for configs/mepam.yaml;
+# its library is defined here so the directory stays byte-identical to that output.
+file(GLOB generated_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.cpp)
+if(generated_sources)
+  add_library(generated_mepam STATIC ${generated_sources})
+  target_include_directories(generated_mepam PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pkmdyn/generated>)
+endif()
 add_subdirectory(runtime)
 if(PKMDYN_BUILD_GENERATOR)
   find_package(PkgConfig REQUIRED)

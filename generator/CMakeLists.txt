@@ -9,10 +9,14 @@ add_library(generator STATIC
   newton_euler.cpp
   khalil_ibrahim.cpp
   noc.cpp
+  energy.cpp
+  base_params.cpp
   ir.cpp
   emit_cpp.cpp
   models.cpp
+  generate.cpp
+  regressor.cpp
 )
 target_include_directories(generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(generator PUBLIC pkmdyn::common PkgConfig::GINAC yaml-cpp fmt::fmt
+target_link_libraries(generator PUBLIC pkmdyn::common PkgConfig::GINAC yaml-cpp fmt::fmt Eigen3::Eigen
                                 PRIVATE pkmdyn_warnings)

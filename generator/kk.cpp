@@ -37,8 +37,6 @@ void sym_mechanism::set_standard_parameters(const std::vector<ex>& chi) {
 }
 
 namespace {
-const char* param_names[10] = {"XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"};
-
 // The non-zero lengths of the geometry, each with its name and value.
 template <class F>
 void for_each_length(const mechanism_description& m, F&& f) {
@@ -57,15 +55,6 @@ void for_each_length(const mechanism_description& m, F&& f) {
   }
 }
 }  // namespace
-
-std::vector<std::string> standard_parameter_names(const mechanism_description& m) {
-  std::vector<std::string> r;
-  for (std::size_t i = 0; i < m.legs.size(); ++i)
-    for (std::size_t j = 0; j < m.legs[i].bodies.size(); ++j)
-      for (const char* n : param_names) r.push_back(std::string(n) + std::to_string(j + 1) + "_" + std::to_string(i + 1));
-  for (const char* n : param_names) r.push_back(std::string(n) + "P");
-  return r;
-}
 
 std::vector<std::string> geometry_names(const mechanism_description& m) {
   std::vector<std::string> r;

@@ -1,1 +1,13 @@
-# CLI
+# The pkmdyn command line: one executable, one file per subcommand.
+add_executable(pkmdyn
+  pkmdyn/main.cpp
+  pkmdyn/cli_common.cpp
+  pkmdyn/cmd_generate.cpp
+  pkmdyn/cmd_report.cpp
+  pkmdyn/cmd_torques.cpp
+  pkmdyn/cmd_baseparams.cpp
+)
+target_link_libraries(pkmdyn PRIVATE generator runtime CLI11::CLI11 fmt::fmt pkmdyn_warnings)
+target_compile_definitions(pkmdyn PRIVATE
+  PKMDYN_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/configs/mepam.yaml"
+  PKMDYN_INSTALLED_CONFIG="${CMAKE_INSTALL_FULL_DATADIR}/pkmdyn/configs/mepam.yaml")

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,5 +89,45 @@ struct mechanism_description {
     return vertices.empty() ? 1.0 : sum / static_cast<double>(vertices.size());
   }
 };
+
+// The structure a `geometry`-mode emission is for: joint types, activity,
+// the angles and which lengths are structural zeros. FNV-1a 64 of a
+// canonical text, in hex.
+inline std::string structure_signature(const mechanism_description& m) {
+  std::string s;
+  auto ang = [&](const angle& a) {
+    s += a.exact ? std::to_string(a.pi_num) + "/" + std::to_string(a.pi_den) + "pi" : std::to_string(a.value);
+    s += ",";
+  };
+  for (const auto& leg : m.legs) {
+    s += "leg(";
+    for (const auto& j : leg.joints) {
+      s += j.type == joint_type::revolute ? "R" : "P";
+      s += j.active ? "a:" : "p:";
+      ang(j.gamma);
+      ang(j.alpha);
+      if (j.type == joint_type::prismatic) ang(j.theta);
+      s += j.b == 0.0 ? "b0" : "b";
+      s += j.d == 0.0 ? "d0" : "d";
+      s += (j.type == joint_type::revolute && j.r == 0.0) ? "r0;" : "r;";
+    }
+    s += "elbow" + std::to_string(leg.elbow) + ")";
+  }
+  for (const auto& v : m.vertices)
+    for (double c : v) s += c == 0.0 ? "0" : "x";
+  return s;
+}
+
+inline std::string structure_hash(const mechanism_description& m) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : structure_signature(m)) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  static const char* digits = "0123456789abcdef";
+  std::string out(16, '0');
+  for (int k = 15; k >= 0; --k, h >>= 4) out[static_cast<std::size_t>(k)] = digits[h & 15u];
+  return out;
+}
 
 }  // namespace pkmdyn

@@ -51,6 +51,7 @@ ex angle_value(const angle& a);
 sym_mechanism make_symbolic(const mechanism_description& m, emission_mode mode, program& p, bool with_chi = true);
 std::vector<std::string> geometry_names(const mechanism_description& m);
 std::vector<double> geometry_values(const mechanism_description& m);
+// Names in the standard order, "XX1_2" (link 1 of leg 2) .. "MP" (base_params.cpp).
 std::vector<std::string> standard_parameter_names(const mechanism_description& m);
 
 // KK transform of one joint for the joint variable q: rotation j-1_R_j and

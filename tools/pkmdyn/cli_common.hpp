@@ -1,0 +1,37 @@
+// What every subcommand shares: the default config, loading, atomic output.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "pkmdyn/description.hpp"
+#include "pkmdyn/generator/models.hpp"
+#include "pkmdyn/trajectory.hpp"
+
+namespace pkmdyn::cli {
+
+// The project's configs/mepam.yaml, or the installed copy.
+std::string default_config();
+mechanism_description load_config(const std::string& path);
+
+// --trajectory F or --paper A|B, with an optional --samples override.
+trajectory_description load_motion(const std::string& trajectory_file, const std::string& paper, int samples);
+
+// Writes text to path through a temporary file and a rename.
+void write_atomically(const std::string& path, const std::string& text);
+
+// The base-parameter placement of the grouping rules, for the *_base models.
+gen::base_placement base_placement_for(const mechanism_description& m);
+
+// Draws columns of a CSV against its first column with gnuplot into a PNG.
+void plot_csv(const std::string& csv_text, const std::vector<int>& columns, const std::vector<std::string>& titles,
+              const std::string& ylabel, const std::string& title, const std::string& png);
+
+void add_generate(CLI::App& app);
+void add_report(CLI::App& app);
+void add_torques(CLI::App& app);
+void add_baseparams(CLI::App& app);
+
+}  // namespace pkmdyn::cli

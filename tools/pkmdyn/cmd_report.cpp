@@ -1,0 +1,34 @@
+// pkmdyn report: the operation counts of every generated function.
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "pkmdyn/errors.hpp"
+#include "pkmdyn/generator/generate.hpp"
+
+namespace pkmdyn::cli {
+
+namespace {
+struct report_options {
+  std::string config, format = "md";
+};
+}  // namespace
+
+void add_report(CLI::App& app) {
+  auto opt = std::make_shared<report_options>();
+  auto* cmd = app.add_subcommand("report", "print the operation counts of every generated function");
+  cmd->add_option("--config", opt->config, "mechanism description (YAML)");
+  cmd->add_option("--format", opt->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
+  cmd->callback([opt] {
+    const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
+    std::optional<gen::base_placement> base;
+    try {
+      base = base_placement_for(m);
+    } catch (const std::exception&) {
+      base.reset();
+    }
+    const gen::generation g = gen::generate(m, base ? &*base : nullptr, nullptr);
+    std::cout << (opt->format == "json" ? g.files.at("opcounts.json") : g.files.at("report.md"));
+  });
+}
+
+}  // namespace pkmdyn::cli

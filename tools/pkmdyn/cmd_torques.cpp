@@ -1,0 +1,195 @@
+// pkmdyn torques: joint torques along a trajectory, for any valid config,
+// by evaluating the derived model directly (no rebuild).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cli_common.hpp"
+#include "pkmdyn/errors.hpp"
+#include "pkmdyn/generator/base_params.hpp"
+#include "pkmdyn/kinematics.hpp"
+
+namespace pkmdyn::cli {
+
+namespace {
+
+struct torques_options {
+  std::string config, trajectory, paper, method = "ki", params = "full", out, plot;
+  int samples = 0;
+};
+
+bool mepam_like(const mechanism_description& m) {
+  for (const auto& leg : m.legs) {
+    const auto& j = leg.joints;
+    if (!(j[0].type == joint_type::revolute && j[0].active && j[1].type == joint_type::revolute && j[1].active &&
+          j[2].type == joint_type::prismatic && !j[2].active))
+      return false;
+  }
+  return true;
+}
+
+std::vector<std::string> column_names(const mechanism_description& m) {
+  std::vector<std::string> c = {"t", "px", "py", "pz", "phi1", "phi2", "phi3"};
+  const bool named = mepam_like(m);
+  for (std::size_t i = 0; i < m.legs.size(); ++i) {
+    const std::string leg = std::to_string(i + 1);
+    for (std::size_t j = 0; j < 3; ++j)
+      c.push_back(named ? (j == 0 ? "beta_" + leg + "a" : j == 1 ? "beta_" + leg + "b" : "l_" + leg)
+                        : "q" + leg + "_" + std::to_string(j + 1));
+  }
+  for (const char* kind : {"lambda", "tau"})
+    for (std::size_t i = 0; i < m.legs.size(); ++i) {
+      const std::string leg = std::to_string(i + 1);
+      for (std::size_t j = 0; j < 3; ++j) {
+        if (!m.legs[i].joints[j].active) continue;
+        if (named)
+          c.push_back(std::string(kind) + "_" + leg + (j == 0 ? "a" : "b"));
+        else
+          c.push_back(std::string(kind) + leg + "_" + std::to_string(j + 1));
+      }
+    }
+  return c;
+}
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+const char* status_text(int s) {
+  switch (s) {
+    case gen::status_unreachable: return "a vertex is out of reach";
+    case gen::status_leg_singular: return "a leg is singular";
+    case gen::status_parallel_singular: return "parallel singularity";
+    case gen::status_out_of_range: return "a joint is out of its range";
+  }
+  return "unknown failure";
+}
+
+}  // namespace
+
+void add_torques(CLI::App& app) {
+  auto opt = std::make_shared<torques_options>();
+  auto* cmd = app.add_subcommand("torques", "joint and motor torques along a trajectory");
+  cmd->add_option("--config", opt->config, "mechanism description (YAML)");
+  cmd->add_option("--trajectory", opt->trajectory, "trajectory (YAML, interfaces.md section 2)");
+  cmd->add_option("--paper", opt->paper, "a trajectory of the paper: A or B");
+  cmd->add_option("--samples", opt->samples, "number of samples (overrides the trajectory's)");
+  cmd->add_option("--method", opt->method, "ki or noc")->check(CLI::IsMember({"ki", "noc"}))->capture_default_str();
+  cmd->add_option("--params", opt->params, "full or base")->check(CLI::IsMember({"full", "base"}))->capture_default_str();
+  cmd->add_option("--out", opt->out, "output CSV (default: stdout)");
+  cmd->add_option("--plot", opt->plot, "PNG plot of the motor torques");
+  cmd->callback([opt] {
+    const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
+    const trajectory_description tr = load_motion(opt->trajectory, opt->paper, opt->samples);
+    const gen::reference_values ref = gen::compute_reference_values(m);
+    std::vector<double> chi;
+    for (const auto& leg : m.legs)
+      for (const auto& b : leg.bodies) {
+        const auto c = b.chi();
+        chi.insert(chi.end(), c.begin(), c.end());
+      }
+    {
+      const auto c = m.platform.chi();
+      chi.insert(chi.end(), c.begin(), c.end());
+    }
+    gen::base_placement placement;
+    if (opt->params == "base") {
+      const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
+      for (const auto& p : set.parameters) {
+        placement.slot.push_back(p.standard_index);
+        placement.names.push_back(p.name);
+      }
+      chi = set.base_values(chi);
+    }
+    const std::string name = "idm_" + opt->method + "_" + opt->params;
+    const gen::model_function f = gen::build_function(m, name, gen::emission_mode::inertia, ref, &placement);
+
+    const auto columns = column_names(m);
+    std::string csv;
+    for (std::size_t k = 0; k < columns.size(); ++k) csv += (k ? "," : "") + columns[k];
+    csv += "\n";
+    std::vector<Eigen::Vector3d> seed;
+    for (int s = 0; s < tr.samples; ++s) {
+      const double t = tr.time(s);
+      const pose_coordinates pc = evaluate_coordinates(tr, t);
+      const platform_state ps = platform_state_from_coordinates(pc);
+      mechanism_state st;
+      try {
+        st = runtime::solve_kinematics(m, ps, seed);
+      } catch (const kinematics_error& e) {
+        throw kinematics_error(e.kind, e.leg, "t = " + number(t) + " s: " + e.what());
+      }
+      seed.clear();
+      std::vector<double> q, qd, qdd;
+      for (const auto& leg : st.legs) {
+        q.insert(q.end(), leg.q.begin(), leg.q.end());
+        qd.insert(qd.end(), leg.qd.begin(), leg.qd.end());
+        qdd.insert(qdd.end(), leg.qdd.begin(), leg.qdd.end());
+        seed.emplace_back(leg.q[0], leg.q[1], leg.q[2]);
+      }
+      auto vec = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
+      std::vector<std::vector<double>> in = {q,
+                                             qd,
+                                             qdd,
+                                             std::vector<double>(ps.R.begin(), ps.R.end()),
+                                             vec(ps.p),
+                                             vec(ps.v),
+                                             vec(ps.omega),
+                                             vec(ps.vdot),
+                                             vec(ps.omegadot),
+                                             std::vector<double>(st.wrench.begin(), st.wrench.end()),
+                                             chi};
+      std::vector<std::vector<double>> out;
+      const int status = f.ir.evaluate(in, out);
+      if (status != 0) throw kinematics_error(kinematic_failure::parallel_singular, -1,
+                                              "t = " + number(t) + " s: " + status_text(status));
+      const std::vector<double>& lambda = out[0];
+      std::vector<double> tau;
+      std::size_t offset = 0;
+      for (const auto& leg : m.legs) {
+        const std::size_t n = leg.active_count();
+        // tau = A^-T lambda: solve A^T tau = lambda (A is small; Eigen does it).
+        Eigen::MatrixXd A = Eigen::MatrixXd::Identity(static_cast<int>(n), static_cast<int>(n));
+        if (leg.motors.size() == n * n)
+          for (std::size_t r = 0; r < n; ++r)
+            for (std::size_t c = 0; c < n; ++c) A(static_cast<int>(r), static_cast<int>(c)) = leg.motors[r * n + c];
+        Eigen::VectorXd l(static_cast<int>(n));
+        for (std::size_t k = 0; k < n; ++k) l(static_cast<int>(k)) = lambda[offset + k];
+        const Eigen::VectorXd tl = A.transpose().fullPivLu().solve(l);
+        for (std::size_t k = 0; k < n; ++k) tau.push_back(tl(static_cast<int>(k)));
+        offset += n;
+      }
+      std::vector<double> row = {t};
+      row.insert(row.end(), pc.x.begin(), pc.x.end());
+      row.insert(row.end(), q.begin(), q.end());
+      row.insert(row.end(), lambda.begin(), lambda.end());
+      row.insert(row.end(), tau.begin(), tau.end());
+      for (std::size_t k = 0; k < row.size(); ++k) {
+        if (!std::isfinite(row[k]))
+          throw kinematics_error(kinematic_failure::parallel_singular, -1,
+                                 "t = " + number(t) + " s: " + columns[k] + " is not finite");
+        csv += (k ? "," : "") + number(row[k]);
+      }
+      csv += "\n";
+    }
+    if (!opt->plot.empty()) {
+      std::vector<int> cols;
+      std::vector<std::string> titles;
+      for (std::size_t k = 0; k < columns.size(); ++k)
+        if (columns[k].rfind("tau", 0) == 0) {
+          cols.push_back(static_cast<int>(k));
+          titles.push_back(columns[k]);
+        }
+      plot_csv(csv, cols, titles, "motor torque (N m)",
+               m.name + ": motor torques (" + opt->method + ", " + opt->params + " parameters)", opt->plot);
+    }
+    if (opt->out.empty())
+      std::cout << csv;
+    else
+      write_atomically(opt->out, csv);
+  });
+}
+
+}  // namespace pkmdyn::cli
