@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <sstream>
 
 #include "pkmdyn/errors.hpp"
@@ -11,6 +12,7 @@ namespace pkmdyn::gen {
 
 using GiNaC::ex;
 using GiNaC::matrix;
+using namespace inertial;
 
 namespace {
 
@@ -167,6 +169,110 @@ void group_serial(const chain_kinematics& k, const matrix& gravity, std::vector<
     for (int p : {MX, MY}) {
       if (alive(link[p])) leave(link[p], slot_state::grouped, "grouped (" + rule + ")");
     }
+  }
+}
+
+// Uniform numbers in [-1, 1), the same on every platform (the standard
+// distributions are implementation-defined).
+struct uniform_source {
+  std::mt19937 rng{20160506u};
+  double next() { return 2.0 * (static_cast<double>(rng()) / 4294967296.0) - 1.0; }
+};
+
+// Groups the parameters whose energy functions, after the rules, are still
+// linear combinations of others (modulo constants), found numerically over
+// random states of the chain. Columns in base order: a column dependent on
+// earlier ones is grouped into them, as the rules group tip into base.
+void numeric_completion(const chain_kinematics& k, const matrix& gravity, const GiNaC::exmap& geometry,
+                        const std::vector<std::string>& tags, std::vector<body_slots>& links,
+                        const std::string& where, std::vector<std::string>& notes) {
+  struct column {
+    std::size_t link;
+    int p;
+  };
+  std::vector<column> cols;
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    for (int p = 0; p < 10; ++p) {
+      if (alive(links[j][p])) cols.push_back({j, p});
+    }
+  }
+  const std::size_t n = cols.size();
+  if (n < 2) return;
+  const std::size_t n_states = 2 * n + 10;
+  uniform_source u;
+  // values[s][j]: the ten energy functions of link j at state s.
+  std::vector<std::vector<std::array<double, 10>>> values(n_states + 1);
+  for (auto& at : values) {
+    GiNaC::exmap state = geometry;
+    for (std::size_t j = 0; j < k.q.size(); ++j) {
+      state[k.q[j]] = (k.rows[j].type == joint_type::revolute ? 3.14159265358979323846 : 1.0) * u.next();
+      state[k.qd[j]] = u.next();
+    }
+    for (std::size_t j = 0; j < links.size(); ++j) at.push_back(energy_values(k, j, gravity, state));
+  }
+  // Column c: e_c(state_s) - e_c(state_0), scaled to unit norm.
+  std::vector<std::vector<double>> A(n, std::vector<double>(n_states));
+  std::vector<double> scale(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    const double e0 = values[0][cols[c].link][cols[c].p];
+    double norm = 0.0;
+    for (std::size_t s = 0; s < n_states; ++s) {
+      A[c][s] = values[s + 1][cols[c].link][cols[c].p] - e0;
+      norm += A[c][s] * A[c][s];
+    }
+    scale[c] = std::sqrt(norm);
+    if (scale[c] == 0.0) throw std::logic_error(where + ": an energy function the exact test found varying is constant");
+    for (double& x : A[c]) x /= scale[c];
+  }
+  // Modified Gram-Schmidt, twice, keeping R for the dependent columns.
+  std::vector<std::vector<double>> Q, R;  // R[t][i]: coefficient of q_i in kept column t
+  std::vector<std::size_t> kept;
+  std::vector<std::string> grouped_names;
+  const double tolerance = 1e-8;
+  for (std::size_t c = 0; c < n; ++c) {
+    std::vector<double> r = A[c], y(Q.size(), 0.0);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (std::size_t i = 0; i < Q.size(); ++i) {
+        double dot = 0.0;
+        for (std::size_t s = 0; s < n_states; ++s) dot += Q[i][s] * r[s];
+        for (std::size_t s = 0; s < n_states; ++s) r[s] -= dot * Q[i][s];
+        y[i] += dot;
+      }
+    }
+    double norm = 0.0;
+    for (double x : r) norm += x * x;
+    norm = std::sqrt(norm);
+    if (norm > tolerance) {
+      for (double& x : r) x /= norm;
+      Q.push_back(r);
+      y.push_back(norm);
+      R.push_back(y);
+      kept.push_back(c);
+      continue;
+    }
+    // Dependent: solve R beta = y (upper triangular), undo the scaling.
+    const std::size_t m = kept.size();
+    std::vector<double> beta(m, 0.0);
+    for (std::size_t t = m; t-- > 0;) {
+      double v = y[t];
+      for (std::size_t t2 = t + 1; t2 < m; ++t2) v -= R[t2][t] * beta[t2];
+      beta[t] = v / R[t][t];
+    }
+    slot& dependent = links[cols[c].link][cols[c].p];
+    for (std::size_t t = 0; t < m; ++t) {
+      double b = beta[t] * scale[c] / scale[kept[t]];
+      if (std::fabs(b) < 1e-12) continue;
+      if (std::fabs(b - std::round(b)) < 1e-10) b = std::round(b);  // keep 1, -1 ... exact
+      add_to(links[cols[kept[t]].link][cols[kept[t]].p], GiNaC::numeric(b) * dependent.expr, "numeric");
+    }
+    leave(dependent, slot_state::grouped, "grouped (numeric)");
+    grouped_names.push_back(inertial_names()[cols[c].p] + tags[cols[c].link]);
+  }
+  if (!grouped_names.empty()) {
+    std::string list;
+    for (const auto& g : grouped_names) list += (list.empty() ? "" : ", ") + g;
+    notes.push_back(where + ": the rules leave " + std::to_string(grouped_names.size()) +
+                    " energy function(s) dependent; grouped numerically: " + list);
   }
 }
 
@@ -397,7 +503,7 @@ std::vector<std::string> standard_parameter_names(const mechanism_description& m
   return names;
 }
 
-base_parameter_set base_parameters_serial(const serial_chain_input& chain) {
+base_parameter_set base_parameters_serial(const serial_chain_input& chain, const grouping_options& options) {
   const std::size_t n = chain.rows.size();
   std::vector<std::string> tags = chain.link_tags;
   if (tags.empty()) {
@@ -417,10 +523,15 @@ base_parameter_set base_parameters_serial(const serial_chain_input& chain) {
   const matrix g{{chain.gravity[0]}, {chain.gravity[1]}, {chain.gravity[2]}};
   std::vector<std::string> notes;
   group_serial(k, g, bodies, "chain", notes);
+  if (options.numeric_completion) {
+    GiNaC::exmap geo;
+    for (const auto& v : chain.geometry) geo[v.symbol] = GiNaC::numeric(v.value);
+    numeric_completion(k, GiNaC::ex_to<matrix>(g.subs(geo)), geo, tags, bodies, "chain", notes);
+  }
   return assemble(bodies, tags, symbols, values, chain.geometry, std::move(notes));
 }
 
-base_parameter_set base_parameters_by_rules(const mechanism_description& mech) {
+base_parameter_set base_parameters_by_rules(const mechanism_description& mech, const grouping_options& options) {
   const std::string where = mech.source.empty() ? mech.name : mech.source;
   if (mech.vertices.size() != mech.legs.size()) {
     throw input_error(where + ": platform: vertices: " + std::to_string(mech.vertices.size()) +
@@ -477,6 +588,13 @@ base_parameter_set base_parameters_by_rules(const mechanism_description& mech) {
     const chain_kinematics k = chain_kinematics_of(rows, li);
     std::vector<body_slots> links(bodies.begin() + first, bodies.begin() + first + rows.size());
     group_serial(k, gravity, links, "leg " + std::to_string(i + 1), notes);
+    if (options.numeric_completion) {
+      GiNaC::exmap geo_values;
+      for (const auto& v : geo.values) geo_values[v.symbol] = GiNaC::numeric(v.value);
+      const std::vector<std::string> leg_tags(tags.begin() + first, tags.begin() + first + rows.size());
+      numeric_completion(k, GiNaC::ex_to<matrix>(gravity.subs(geo_values)), geo_values, leg_tags, links,
+                         "leg " + std::to_string(i + 1), notes);
+    }
 
     // Closed loop (Appendix C): the last frame's origin is the vertex b_i, so
     // that link's mass acts as a point mass fixed to the platform at b_i.

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 namespace pkmdyn::gen {
 
 using GiNaC::ex;
 using GiNaC::matrix;
+using namespace inertial;
 
 const std::array<std::string, 10>& inertial_names() {
   static const std::array<std::string, 10> names{"XX", "XY", "XZ", "YY", "YZ",
@@ -228,6 +230,30 @@ std::array<ex, 10> energy_functions(const matrix& B_T, const matrix& v, const ma
 
 std::array<ex, 10> energy_functions(const chain_kinematics& k, std::size_t j, const matrix& gravity) {
   return energy_functions(k.transform.at(j), k.v.at(j), k.omega.at(j), gravity);
+}
+
+std::array<double, 10> energy_values(const chain_kinematics& k, std::size_t j, const matrix& gravity,
+                                     const GiNaC::exmap& values) {
+  auto numeric_matrix = [&](const matrix& m) {
+    matrix out(m.rows(), m.cols());
+    for (unsigned r = 0; r < m.rows(); ++r) {
+      for (unsigned c = 0; c < m.cols(); ++c) {
+        out(r, c) = m(r, c).subs(values, GiNaC::subs_options::no_pattern).evalf();
+      }
+    }
+    return out;
+  };
+  const auto e = energy_functions(numeric_matrix(k.transform.at(j)), numeric_matrix(k.v.at(j)),
+                                  numeric_matrix(k.omega.at(j)), numeric_matrix(gravity));
+  std::array<double, 10> out{};
+  for (int p = 0; p < 10; ++p) {
+    const ex v = e[p].evalf();
+    if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real()) {
+      throw std::invalid_argument("energy_values: a symbol has no value");
+    }
+    out[p] = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+  }
+  return out;
 }
 
 bool omega_parallel_to_z(const chain_kinematics& k, std::size_t j) {

@@ -121,6 +121,12 @@ joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& ve
   const ex d2 = leg.joints[1].d, d3 = leg.joints[2].d, r2 = leg.joints[1].r;
   const ex c_a3 = cos(leg.joints[2].alpha);  // +1 or -1
   const ex l = p.name(c_a3 * (x[2] - r2));
+  if (const auto& range = leg.joints[2].range) {
+    // Revolute ranges are left to the runtime, which knows how angles wrap.
+    const std::string why = "leg " + std::to_string(leg_index + 1) + ": joint 3 is outside its range";
+    p.guard(l, true, (*range)[0], status_out_of_range, why, false);
+    p.guard(l, false, (*range)[1], status_out_of_range, why, false);
+  }
   const ex rr = p.name(x[0] * x[0] + x[1] * x[1]);
   const ex cb = p.name((rr - d2 * d2 - d3 * d3) * pow(2 * d2 * d3, -1));
   p.guard(cb, false, 1.0, status_unreachable, "leg " + std::to_string(leg_index + 1) + " cannot reach the vertex");
@@ -251,18 +257,22 @@ platform_motion declare_platform_inputs(program& p, bool rates, std::array<ex, 6
   return m;
 }
 
-mechanism_motion declare_motion_inputs(program& p, std::size_t legs) {
+mechanism_motion declare_motion_inputs(program& p, std::size_t legs, bool rates) {
   mechanism_motion x;
   const std::size_t n = 3 * legs;
   auto q = p.input("q", n, "joint positions, leg by leg in KK order (rad for R, m for P)");
-  auto qd = p.input("qd", n, "joint rates, same order (rad/s, m/s)");
-  auto qdd = p.input("qdd", n, "joint accelerations, same order (rad/s^2, m/s^2)");
+  std::vector<ex> qd(n, 0), qdd(n, 0);
+  if (rates) {
+    qd = p.input("qd", n, "joint rates, same order (rad/s, m/s)");
+    qdd = p.input("qdd", n, "joint accelerations, same order (rad/s^2, m/s^2)");
+  }
   for (std::size_t i = 0; i < legs; ++i) {
     joint_values a, b, c;
     for (int k = 0; k < 3; ++k) {
       a[k] = q[3 * i + k];
       b[k] = qd[3 * i + k];
       c[k] = qdd[3 * i + k];
+      if (!rates) continue;
       p.set_derivative(a[k], b[k]);
       p.set_derivative(b[k], c[k]);
     }
@@ -270,7 +280,7 @@ mechanism_motion declare_motion_inputs(program& p, std::size_t legs) {
     x.qd.push_back(b);
     x.qdd.push_back(c);
   }
-  x.platform = declare_platform_inputs(p, true, &x.wrench);
+  x.platform = declare_platform_inputs(p, rates, rates ? &x.wrench : nullptr);
   return x;
 }
 

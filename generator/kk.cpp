@@ -85,6 +85,7 @@ sym_mechanism make_symbolic(const mechanism_description& m, emission_mode mode, 
       sj.b = number(jd.b);
       sj.d = number(jd.d);
       sj.r = jd.type == joint_type::revolute ? number(jd.r) : ex(0);
+      sj.range = jd.range;
       sl.joints.push_back(sj);
     }
     for (const auto& b : leg.bodies) {

@@ -141,18 +141,12 @@ std::vector<std::string> function_names(const mechanism_description& m, bool wit
 
 namespace {
 
-// Replaces the standard parameters by the base ones in their slots (others 0).
-void use_base_parameters(program& p, sym_mechanism& s, const base_placement& base, emission_mode mode,
-                         const mechanism_description& m) {
-  std::vector<ex> chi = s.standard_parameters();
-  std::vector<ex> placed(chi.size(), 0);
-  if (mode == emission_mode::fixed) {
-    // Numbers: the base values are the grouped sums, which the caller provides
-    // through the standard values of the slots; fixed mode uses the full set.
-    (void)m;
-    (void)p;
-    return;
-  }
+// Replaces the standard parameters by the base ones in their slots (others
+// zero): the full model evaluated there is the base model. In fixed mode the
+// numbers of the full set already give the same function.
+void use_base_parameters(program& p, sym_mechanism& s, const base_placement& base, emission_mode mode) {
+  if (mode == emission_mode::fixed) return;
+  std::vector<ex> placed(s.standard_parameters().size(), 0);
   std::string doc = "base inertial parameters, in the order of `pkmdyn baseparams`:";
   for (const auto& n : base.names) doc += " " + n;
   auto b = p.input("chi_base", base.slot.size(), doc);
@@ -192,8 +186,8 @@ model_function build_function(const mechanism_description& m, const std::string&
   } else if (name == "kinematics" || pipeline) {
     std::array<ex, 6> wrench;
     const platform_motion x = declare_platform_inputs(p, true, pipeline ? &wrench : nullptr);
-    sym_mechanism s = make_symbolic(m, mode, p, pipeline);
-    if (is_base) use_base_parameters(p, s, *base, mode, m);
+    sym_mechanism s = make_symbolic(m, mode, p, pipeline && !is_base);
+    if (is_base) use_base_parameters(p, s, *base, mode);
     const solved_kinematics k = solve_kinematics(p, s, x, wrench, ref);
     p.output("q", flatten(k.motion.q), "joint positions, leg by leg in KK order (rad for R, m for P)");
     if (!pipeline) {
@@ -208,9 +202,9 @@ model_function build_function(const mechanism_description& m, const std::string&
             " inverse dynamics from the platform motion.";
     }
   } else if (idm) {
-    const mechanism_motion x = declare_motion_inputs(p, m.legs.size());
-    sym_mechanism s = make_symbolic(m, mode, p);
-    if (is_base) use_base_parameters(p, s, *base, mode, m);
+    const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), name.rfind("inertia_", 0) != 0);
+    sym_mechanism s = make_symbolic(m, mode, p, !is_base);
+    if (is_base) use_base_parameters(p, s, *base, mode);
     if (name.rfind("inertia_", 0) == 0) {
       p.output("inertia", noc_inertia(p, s, x, ref), "generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major");
       doc = "Generalised inertia matrix I_M = S^T M S (NOC).";

@@ -19,3 +19,6 @@ foreach(source ${test_sources})
     PKMDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PKMDYN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# generated/ equals what `pkmdyn generate` writes for configs/mepam.yaml (tests/golden.cmake).
+add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)

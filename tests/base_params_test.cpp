@@ -14,6 +14,7 @@
 #include "pkmdyn/generator/base_params.hpp"
 
 using namespace pkmdyn::gen;
+using namespace pkmdyn::gen::inertial;
 using GiNaC::ex;
 using GiNaC::matrix;
 using GiNaC::numeric;
@@ -165,17 +166,21 @@ double column_scaled_condition(Eigen::MatrixXd A) {
 // Serial chain checks: for random states, sum_k e_k (chi - E K chi)_k is the same
 // constant (the grouping keeps the energy up to a constant), and the base
 // slots' energy functions are independent modulo constants (minimality).
-void check_serial_energy(const serial_chain_input& in, bool expect_minimal = true) {
-  const base_parameter_set set = base_parameters_serial(in);
+void check_serial_energy(const serial_chain_input& in, bool expect_minimal = true,
+                         const grouping_options& options = {}) {
+  const base_parameter_set set = base_parameters_serial(in, options);
   const chain_kinematics k = chain_kinematics_of(in.rows);
   const GiNaC::exmap geo = set.geometry_map();
   const matrix g{{in.gravity[0].subs(geo)}, {in.gravity[1].subs(geo)}, {in.gravity[2].subs(geo)}};
-  energy_evaluator ev;
-  for (std::size_t j = 0; j < in.rows.size(); ++j) {
-    auto e = energy_functions(k, j, g);
-    for (auto& f : e) f = f.subs(geo, GiNaC::subs_options::no_pattern);
-    ev.functions.push_back(e);
-  }
+  // sum_k w_k e_k(state), from numeric kinematics.
+  auto energy = [&](const std::vector<double>& w, const GiNaC::exmap& state) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < in.rows.size(); ++j) {
+      const auto e = energy_values(k, j, g, state);
+      for (int p = 0; p < 10; ++p) sum += w[10 * j + p] * e[p];
+    }
+    return sum;
+  };
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> chi(set.standard_symbols.size());
@@ -188,23 +193,23 @@ void check_serial_energy(const serial_chain_input& in, bool expect_minimal = tru
   const int n_states = static_cast<int>(n_base) + 8;
   std::vector<GiNaC::exmap> states;
   for (int s = 0; s <= n_states; ++s) {
-    GiNaC::exmap m;
+    GiNaC::exmap m = geo;
     for (std::size_t j = 0; j < k.q.size(); ++j) {
       m[k.q[j]] = 2.0 * u(rng);
       m[k.qd[j]] = u(rng);
     }
     states.push_back(m);
   }
-  const double c0 = ev.at(diff, states[0]);
-  for (int s = 1; s <= 4; ++s) CHECK(ev.at(diff, states[s]) == Approx(c0).margin(1e-10));
+  const double c0 = energy(diff, states[0]);
+  for (int s = 1; s <= 4; ++s) CHECK(energy(diff, states[s]) == Approx(c0).margin(1e-10));
 
   // e_b(state) - e_b(state_0) for the base slots, one row per state.
   Eigen::MatrixXd A(n_states, static_cast<int>(n_base));
   for (std::size_t b = 0; b < n_base; ++b) {
     std::vector<double> w(chi.size(), 0.0);
     w[set.parameters[b].standard_index] = 1.0;
-    const double e0 = ev.at(w, states[0]);
-    for (int s = 0; s < n_states; ++s) A(s, static_cast<int>(b)) = ev.at(w, states[s + 1]) - e0;
+    const double e0 = energy(w, states[0]);
+    for (int s = 0; s < n_states; ++s) A(s, static_cast<int>(b)) = energy(w, states[s + 1]) - e0;
   }
   const double condition = column_scaled_condition(A);
   INFO("base parameters: " << n_base << ", scaled condition " << condition);
@@ -601,9 +606,21 @@ TEST_CASE("general chains (gamma, b != 0, mixed joints): energy identity and min
     in.rows = rows;
     in.gravity = {gx, 0, gz};
     in.geometry = {{a, 0.11}, {b, 0.23}, {c, 0.07}, {d, 0.19}, {gx, 1.3}, {gz, -9.81}};
-    check_serial_energy(in, false);  // grouping identity must hold; minimality only reported
-    const base_parameter_set set = base_parameters_serial(in);
-    INFO("base parameters: " << set.parameters.size());
-    CHECK(set.parameters.size() < 30);
+    check_serial_energy(in);  // rules + numeric completion: equivalent and minimal
+    grouping_options rules_only;
+    rules_only.numeric_completion = false;
+    check_serial_energy(in, n == 1 ? false : true, rules_only);  // the rules alone: equivalent
+    const base_parameter_set with = base_parameters_serial(in), without = base_parameters_serial(in, rules_only);
+    INFO("base parameters: " << with.parameters.size() << " (rules only: " << without.parameters.size() << ")");
+    for (const auto& p : without.parameters) CHECK(p.rule.find("numeric") == std::string::npos);
+    if (n == 1) {
+      // Link 2 turns about the fixed axis z_1 while sliding along z_2 (not
+      // parallel): one combination of its first moments is left to the numeric step.
+      CHECK(without.parameters.size() == 14);
+      CHECK(with.parameters.size() == 13);
+      CHECK(with.notes.back().find("grouped numerically") != std::string::npos);
+    } else {
+      CHECK(with.parameters.size() == without.parameters.size());
+    }
   }
 }

@@ -8,6 +8,7 @@
 #include "pkmdyn/generator/energy.hpp"
 
 using namespace pkmdyn::gen;
+using namespace pkmdyn::gen::inertial;
 using GiNaC::ex;
 using GiNaC::matrix;
 using GiNaC::numeric;

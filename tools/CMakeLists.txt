@@ -6,6 +6,7 @@ add_executable(pkmdyn
   pkmdyn/cmd_report.cpp
   pkmdyn/cmd_torques.cpp
   pkmdyn/cmd_baseparams.cpp
+  pkmdyn/cmd_kinematics.cpp
 )
 target_link_libraries(pkmdyn PRIVATE generator runtime CLI11::CLI11 fmt::fmt pkmdyn_warnings)
 target_compile_definitions(pkmdyn PRIVATE

@@ -33,5 +33,6 @@ void add_generate(CLI::App& app);
 void add_report(CLI::App& app);
 void add_torques(CLI::App& app);
 void add_baseparams(CLI::App& app);
+void add_kinematics(CLI::App& app);
 
 }  // namespace pkmdyn::cli

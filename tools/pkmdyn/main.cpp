@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   pkmdyn::cli::add_report(app);
   pkmdyn::cli::add_torques(app);
   pkmdyn::cli::add_baseparams(app);
+  pkmdyn::cli::add_kinematics(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

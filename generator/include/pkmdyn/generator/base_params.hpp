@@ -10,8 +10,9 @@
 //  - prismatic joint j with omega_j x z_j identically zero (proved
 //    symbolically): MZ_j has no effect, MX_j, MY_j are grouped into link j-1
 //    and the nearest revolute link's ZZ.
-// Then, for a mechanism, the remaining M of each leg's last link (its origin is
-// the spherical-joint centre, a platform vertex) is grouped into the platform.
+// Then (optionally) a numeric completion per chain, see grouping_options, and
+// for a mechanism the remaining M of each leg's last link (its origin is the
+// spherical-joint centre, a platform vertex) is grouped into the platform.
 //
 // The revolute and prismatic groupings are done as the transfer of a
 // "pseudo body" (the grouped parameters, invariant under the joint motion)
@@ -37,7 +38,8 @@ struct base_parameter {
   GiNaC::ex symbolic_expression;   // same, geometry as symbols (base_parameter_set::geometry)
   std::string expression_text;     // symbolic_expression printed, e.g. "ZZ1_1 + d2_1^2*M2_1"
   double value = 0.0;              // for the given inertial values
-  std::string rule;                // "kept", or the rules that formed it: "revolute 2", ...
+  std::string rule;                // "kept", or the rules that formed it: "revolute 2",
+                                   // "prismatic 3", "parallel prismatic 3", "closed loop", "numeric"
 };
 
 // A geometry (or gravity) symbol and its numeric value.
@@ -78,13 +80,24 @@ struct serial_chain_input {
   std::vector<std::array<double, 10>> inertia;  // optional standard values per link
 };
 
-base_parameter_set base_parameters_serial(const serial_chain_input& chain);
+struct grouping_options {
+  // The rules are not complete for every geometry (e.g. a prismatic joint whose
+  // axis is not parallel to omega but whose link turns about a fixed axis).
+  // When set, what they leave dependent is grouped numerically (rule
+  // "numeric"): per serial chain, the energy functions of the remaining
+  // parameters are evaluated over random states and a column that is a linear
+  // combination of earlier ones (modulo constants) is grouped into them.
+  bool numeric_completion = true;
+};
+
+base_parameter_set base_parameters_serial(const serial_chain_input& chain, const grouping_options& options = {});
 
 // The mechanism's base set: each leg by the serial rules, then the closed-loop
 // grouping into the platform. Lengths become symbols (exact 0 when |x| <= 1e-15),
 // angles exact Pi multiples when `exact`, else symbols. Throws input_error when
 // the description is inconsistent (vertex count, bodies per leg).
-base_parameter_set base_parameters_by_rules(const mechanism_description& mech);
+base_parameter_set base_parameters_by_rules(const mechanism_description& mech,
+                                            const grouping_options& options = {});
 
 // Standard parameter names of a mechanism, in the standard order.
 std::vector<std::string> standard_parameter_names(const mechanism_description& mech);

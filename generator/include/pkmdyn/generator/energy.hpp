@@ -18,8 +18,11 @@
 
 namespace pkmdyn::gen {
 
-// Index of an inertial parameter within a body, order of Eq. 42.
-enum inertial_index : int { XX = 0, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M };
+// Index of an inertial parameter within a body, order of Eq. 42
+// (in a namespace of its own: M, XX ... are common names).
+namespace inertial {
+enum index : int { XX = 0, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M };
+}
 // "XX", "XY", ..., "M".
 const std::array<std::string, 10>& inertial_names();
 
@@ -56,6 +59,12 @@ std::array<GiNaC::ex, 10> energy_functions(const GiNaC::matrix& B_T, const GiNaC
 // Same for link j (0-based) of a chain.
 std::array<GiNaC::ex, 10> energy_functions(const chain_kinematics& k, std::size_t j,
                                            const GiNaC::matrix& gravity);
+
+// The ten energy functions of link j evaluated at numeric values of every
+// symbol (state, geometry): the kinematics are evaluated first, which is much
+// cheaper than substituting into the expanded energy functions.
+std::array<double, 10> energy_values(const chain_kinematics& k, std::size_t j, const GiNaC::matrix& gravity,
+                                     const GiNaC::exmap& values);
 
 // Canonical form of a polynomial in sin/cos of symbols (and other symbols):
 // sin(x)^2 is rewritten as 1 - cos(x)^2 until every sin has degree <= 1. Two

@@ -2,6 +2,7 @@
 // derivation works on: numbers folded in or symbols, depending on the mode.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct sym_joint {
   bool active = false;
   ex gamma, alpha, theta;  // exact angles; theta is the constant part (P joints)
   ex b, d, r;              // lengths; r is the constant part (R joints)
+  std::optional<std::array<double, 2>> range;  // of the joint variable
 };
 
 using chi_vector = std::array<ex, 10>;  // [XX XY XZ YY YZ ZZ MX MY MZ M]

@@ -1,0 +1,19 @@
+# pkmdyn_bench: per-sample cost of the generated models against the MuJoCo
+# reference (Google Benchmark). Built when find_package(benchmark) succeeds.
+if(NOT TARGET generated_mepam OR NOT TARGET reference)
+  message(STATUS "pkmdyn_bench: needs generated_mepam and the MuJoCo reference; not built")
+  return()
+endif()
+
+add_executable(pkmdyn_bench pkmdyn_bench.cpp)
+# generator: only for the YAML loader (configs/mepam.yaml), outside the timed loops.
+target_link_libraries(pkmdyn_bench PRIVATE generated_mepam reference runtime generator benchmark::benchmark
+                      pkmdyn_warnings)
+target_compile_definitions(pkmdyn_bench PRIVATE PKMDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Smoke test: the executable runs (not timed).
+if(PKMDYN_BUILD_TESTS)
+  add_test(NAME pkmdyn_bench_smoke
+           COMMAND pkmdyn_bench --benchmark_min_time=0.01 --benchmark_filter=BM_pipeline_ki_full
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
