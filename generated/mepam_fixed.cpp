@@ -21,6 +21,8 @@ template int idm_noc_full_dense<double>(const double* q, const double* qd, const
 template int idm_noc_full_dense<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
 template int inertia_noc_full<double>(const double* q, const double* R, const double* p, double* inertia);
 template int inertia_noc_full<float>(const float* q, const float* R, const float* p, float* inertia);
+template int regressor_full<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
+template int regressor_full<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
 template int pipeline_ki_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 template int pipeline_ki_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
 template int pipeline_noc_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
@@ -33,6 +35,8 @@ template int idm_noc_base_dense<double>(const double* q, const double* qd, const
 template int idm_noc_base_dense<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
 template int inertia_noc_base<double>(const double* q, const double* R, const double* p, double* inertia);
 template int inertia_noc_base<float>(const float* q, const float* R, const float* p, float* inertia);
+template int regressor_base<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
+template int regressor_base<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
 template int pipeline_ki_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 template int pipeline_ki_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
 template int pipeline_noc_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
@@ -62,6 +66,9 @@ int pkmdyn_mepam_idm_noc_full_dense(const double* q, const double* qd, const dou
 int pkmdyn_mepam_inertia_noc_full(const double* q, const double* R, const double* p, double* inertia) {
   return pkmdyn::mepam::fixed::inertia_noc_full<double>(q, R, p, inertia);
 }
+int pkmdyn_mepam_regressor_full(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D) {
+  return pkmdyn::mepam::fixed::regressor_full<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, D);
+}
 int pkmdyn_mepam_pipeline_ki_full(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau) {
   return pkmdyn::mepam::fixed::pipeline_ki_full<double>(R, p, v, omega, vdot, omegadot, wrench, q, lambda, tau);
 }
@@ -79,6 +86,9 @@ int pkmdyn_mepam_idm_noc_base_dense(const double* q, const double* qd, const dou
 }
 int pkmdyn_mepam_inertia_noc_base(const double* q, const double* R, const double* p, double* inertia) {
   return pkmdyn::mepam::fixed::inertia_noc_base<double>(q, R, p, inertia);
+}
+int pkmdyn_mepam_regressor_base(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D) {
+  return pkmdyn::mepam::fixed::regressor_base<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, D);
 }
 int pkmdyn_mepam_pipeline_ki_base(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau) {
   return pkmdyn::mepam::fixed::pipeline_ki_base<double>(R, p, v, omega, vdot, omegadot, wrench, q, lambda, tau);

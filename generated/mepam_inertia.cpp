@@ -21,6 +21,8 @@ template int idm_noc_full_dense<double>(const double* q, const double* qd, const
 template int idm_noc_full_dense<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* lambda);
 template int inertia_noc_full<double>(const double* q, const double* R, const double* p, const double* chi, double* inertia);
 template int inertia_noc_full<float>(const float* q, const float* R, const float* p, const float* chi, float* inertia);
+template int regressor_full<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
+template int regressor_full<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
 template int pipeline_ki_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 template int pipeline_ki_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
 template int pipeline_noc_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
@@ -33,6 +35,8 @@ template int idm_noc_base_dense<double>(const double* q, const double* qd, const
 template int idm_noc_base_dense<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* lambda);
 template int inertia_noc_base<double>(const double* q, const double* R, const double* p, const double* chi_base, double* inertia);
 template int inertia_noc_base<float>(const float* q, const float* R, const float* p, const float* chi_base, float* inertia);
+template int regressor_base<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
+template int regressor_base<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
 template int pipeline_ki_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 template int pipeline_ki_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
 template int pipeline_noc_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);

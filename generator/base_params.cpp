@@ -26,6 +26,7 @@ struct slot {
   slot_state state = slot_state::alive;
   std::vector<std::string> rules;  // rules that added into it
   std::string fate;                // why it left the set
+  bool grouped_into = false;       // named with R even where the added terms vanish
 };
 using body_slots = std::array<slot, 10>;
 
@@ -200,15 +201,21 @@ void numeric_completion(const chain_kinematics& k, const matrix& gravity, const 
   if (n < 2) return;
   const std::size_t n_states = 2 * n + 10;
   uniform_source u;
+  std::array<double, 3> g{};
+  for (unsigned c = 0; c < 3; ++c) {
+    const ex v = gravity(c, 0).subs(geometry, GiNaC::subs_options::no_pattern).evalf();
+    if (!GiNaC::is_a<GiNaC::numeric>(v)) throw std::logic_error(where + ": gravity is not numeric");
+    g[c] = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+  }
   // values[s][j]: the ten energy functions of link j at state s.
-  std::vector<std::vector<std::array<double, 10>>> values(n_states + 1);
-  for (auto& at : values) {
-    GiNaC::exmap state = geometry;
+  std::vector<std::vector<std::array<double, 10>>> values;
+  for (std::size_t s = 0; s <= n_states; ++s) {
+    std::vector<double> q(k.q.size()), qd(k.q.size());
     for (std::size_t j = 0; j < k.q.size(); ++j) {
-      state[k.q[j]] = (k.rows[j].type == joint_type::revolute ? 3.14159265358979323846 : 1.0) * u.next();
-      state[k.qd[j]] = u.next();
+      q[j] = (k.rows[j].type == joint_type::revolute ? 3.14159265358979323846 : 1.0) * u.next();
+      qd[j] = u.next();
     }
-    for (std::size_t j = 0; j < links.size(); ++j) at.push_back(energy_values(k, j, gravity, state));
+    values.push_back(energy_values(k.rows, geometry, g, q, qd));
   }
   // Column c: e_c(state_s) - e_c(state_0), scaled to unit norm.
   std::vector<std::vector<double>> A(n, std::vector<double>(n_states));
@@ -413,7 +420,7 @@ base_parameter_set assemble(const std::vector<body_slots>& bodies, const std::ve
       }
       out.standard_fate.push_back("base");
       base_parameter bp;
-      const bool changed = !(s.expr - symbols[index]).expand().is_zero();
+      const bool changed = s.grouped_into || !(s.expr - symbols[index]).expand().is_zero();
       bp.name = inertial_names()[p] + (changed ? "R" : "") + tags[b];
       bp.standard_index = index;
       bp.symbolic_expression = s.expr;
@@ -602,8 +609,16 @@ base_parameter_set base_parameters_by_rules(const mechanism_description& mech, c
     if (alive(m_last)) {
       const auto& v = mech.vertices[i];
       const matrix b{{geo.length("bx" + li, v[0])}, {geo.length("by" + li, v[1])}, {geo.length("bz" + li, v[2])}};
-      transfer(platform, GiNaC::ex_to<matrix>(GiNaC::unit_matrix(3)), b, matrix(3, 3), matrix(3, 1), m_last.expr, "closed loop");
+      transfer(platform, GiNaC::ex_to<matrix>(GiNaC::unit_matrix(3)), b, matrix(3, 3), matrix(3, 1), m_last.expr,
+               "closed loop");
       leave(m_last, slot_state::grouped, "grouped (closed loop)");
+      // The platform absorbs whole point masses: all ten of its parameters are
+      // grouped ones (XXRP .. MRP, as Appendix C names them), also where a
+      // vertex coordinate is 0 and a term vanishes.
+      for (slot& s : platform) {
+        s.grouped_into = true;
+        if (std::find(s.rules.begin(), s.rules.end(), "closed loop") == s.rules.end()) s.rules.push_back("closed loop");
+      }
     }
     std::copy(links.begin(), links.end(), bodies.begin() + first);
     first += rows.size();

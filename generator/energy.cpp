@@ -232,26 +232,86 @@ std::array<ex, 10> energy_functions(const chain_kinematics& k, std::size_t j, co
   return energy_functions(k.transform.at(j), k.v.at(j), k.omega.at(j), gravity);
 }
 
-std::array<double, 10> energy_values(const chain_kinematics& k, std::size_t j, const matrix& gravity,
-                                     const GiNaC::exmap& values) {
-  auto numeric_matrix = [&](const matrix& m) {
-    matrix out(m.rows(), m.cols());
-    for (unsigned r = 0; r < m.rows(); ++r) {
-      for (unsigned c = 0; c < m.cols(); ++c) {
-        out(r, c) = m(r, c).subs(values, GiNaC::subs_options::no_pattern).evalf();
-      }
+namespace {
+
+double value_of(const ex& e, const GiNaC::exmap& geometry) {
+  const ex v = e.subs(geometry, GiNaC::subs_options::no_pattern).evalf();
+  if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real()) {
+    throw std::invalid_argument("energy_values: a KK entry has a symbol without a value");
+  }
+  return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+}
+
+using m3 = std::array<std::array<double, 3>, 3>;
+using v3 = std::array<double, 3>;
+
+m3 mul(const m3& a, const m3& b) {
+  m3 c{};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      for (int k = 0; k < 3; ++k) c[i][j] += a[i][k] * b[k][j];
     }
-    return out;
-  };
-  const auto e = energy_functions(numeric_matrix(k.transform.at(j)), numeric_matrix(k.v.at(j)),
-                                  numeric_matrix(k.omega.at(j)), numeric_matrix(gravity));
-  std::array<double, 10> out{};
-  for (int p = 0; p < 10; ++p) {
-    const ex v = e[p].evalf();
-    if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real()) {
-      throw std::invalid_argument("energy_values: a symbol has no value");
-    }
-    out[p] = GiNaC::ex_to<GiNaC::numeric>(v).to_double();
+  }
+  return c;
+}
+v3 mul(const m3& a, const v3& x) {
+  return {a[0][0] * x[0] + a[0][1] * x[1] + a[0][2] * x[2], a[1][0] * x[0] + a[1][1] * x[1] + a[1][2] * x[2],
+          a[2][0] * x[0] + a[2][1] * x[1] + a[2][2] * x[2]};
+}
+v3 mul_t(const m3& a, const v3& x) {  // a^T x
+  return {a[0][0] * x[0] + a[1][0] * x[1] + a[2][0] * x[2], a[0][1] * x[0] + a[1][1] * x[1] + a[2][1] * x[2],
+          a[0][2] * x[0] + a[1][2] * x[1] + a[2][2] * x[2]};
+}
+v3 cross(const v3& a, const v3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+m3 rz(double t) { return m3{{{std::cos(t), -std::sin(t), 0}, {std::sin(t), std::cos(t), 0}, {0, 0, 1}}}; }
+m3 rx(double t) { return m3{{{1, 0, 0}, {0, std::cos(t), -std::sin(t)}, {0, std::sin(t), std::cos(t)}}}; }
+
+}  // namespace
+
+std::vector<std::array<double, 10>> energy_values(const std::vector<kk_row>& rows, const GiNaC::exmap& geometry,
+                                                  const std::array<double, 3>& gravity, const std::vector<double>& q,
+                                                  const std::vector<double>& qd) {
+  if (q.size() != rows.size() || qd.size() != rows.size()) {
+    throw std::invalid_argument("energy_values: one q and one qd per joint needed");
+  }
+  std::vector<std::array<double, 10>> out;
+  m3 B_R{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  v3 p{0, 0, 0}, w{0, 0, 0}, v{0, 0, 0};
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    const kk_row& row = rows[j];
+    const bool revolute = row.type == joint_type::revolute;
+    const double gamma = value_of(row.gamma, geometry), b = value_of(row.b, geometry);
+    const double alpha = value_of(row.alpha, geometry), d = value_of(row.d, geometry);
+    const double theta = revolute ? q[j] : value_of(row.theta, geometry);
+    const double r = revolute ? value_of(row.r, geometry) : q[j];
+    const m3 Rg = rz(gamma), Ra = rx(alpha);
+    const m3 R = mul(mul(Rg, Ra), rz(theta));
+    const v3 ra = mul(Ra, v3{d, 0, r});
+    const v3 P = mul(Rg, v3{ra[0], ra[1], ra[2] + b});
+    // Twist in frame j from the twist of frame j-1 (base at rest).
+    const v3 vp = cross(w, P);
+    v = mul_t(R, v3{v[0] + vp[0], v[1] + vp[1], v[2] + vp[2]});
+    w = mul_t(R, w);
+    (revolute ? w : v)[2] += qd[j];
+    const v3 dp = mul(B_R, P);
+    p = {p[0] + dp[0], p[1] + dp[1], p[2] + dp[2]};
+    B_R = mul(B_R, R);
+    auto g_dot = [&](int c) { return gravity[0] * B_R[0][c] + gravity[1] * B_R[1][c] + gravity[2] * B_R[2][c]; };
+    std::array<double, 10> e{};
+    e[XX] = w[0] * w[0] / 2;
+    e[XY] = w[0] * w[1];
+    e[XZ] = w[0] * w[2];
+    e[YY] = w[1] * w[1] / 2;
+    e[YZ] = w[1] * w[2];
+    e[ZZ] = w[2] * w[2] / 2;
+    e[MX] = w[2] * v[1] - w[1] * v[2] - g_dot(0);
+    e[MY] = w[0] * v[2] - w[2] * v[0] - g_dot(1);
+    e[MZ] = w[1] * v[0] - w[0] * v[1] - g_dot(2);
+    e[M] = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / 2 -
+           (gravity[0] * p[0] + gravity[1] * p[1] + gravity[2] * p[2]);
+    out.push_back(e);
   }
   return out;
 }

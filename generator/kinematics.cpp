@@ -257,7 +257,7 @@ platform_motion declare_platform_inputs(program& p, bool rates, std::array<ex, 6
   return m;
 }
 
-mechanism_motion declare_motion_inputs(program& p, std::size_t legs, bool rates) {
+mechanism_motion declare_motion_inputs(program& p, std::size_t legs, bool rates, bool wrench) {
   mechanism_motion x;
   const std::size_t n = 3 * legs;
   auto q = p.input("q", n, "joint positions, leg by leg in KK order (rad for R, m for P)");
@@ -280,7 +280,8 @@ mechanism_motion declare_motion_inputs(program& p, std::size_t legs, bool rates)
     x.qd.push_back(b);
     x.qdd.push_back(c);
   }
-  x.platform = declare_platform_inputs(p, rates, rates ? &x.wrench : nullptr);
+  x.wrench = {0, 0, 0, 0, 0, 0};
+  x.platform = declare_platform_inputs(p, rates, rates && wrench ? &x.wrench : nullptr);
   return x;
 }
 

@@ -131,6 +131,7 @@ std::vector<std::string> function_names(const mechanism_description& m, bool wit
     names.push_back("idm_noc_" + par);
     names.push_back("idm_noc_" + par + "_dense");
     names.push_back("inertia_noc_" + par);
+    names.push_back("regressor_" + par);
     if (closed) {
       names.push_back("pipeline_ki_" + par);
       names.push_back("pipeline_noc_" + par);
@@ -201,6 +202,33 @@ model_function build_function(const mechanism_description& m, const std::string&
       doc = "Fused pipeline: inverse geometry, kinematics and the " + std::string(f.method == "ki" ? "Khalil-Ibrahim" : "NOC projection") +
             " inverse dynamics from the platform motion.";
     }
+  } else if (name.rfind("regressor_", 0) == 0) {
+    // lambda is linear in the parameters: column k is the model at chi = e_k.
+    f.method = "ki";
+    const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), true, false);
+    sym_mechanism s = make_symbolic(m, mode == emission_mode::geometry ? mode : emission_mode::fixed, p, false);
+    std::vector<int> slots;
+    const std::size_t n_std = s.standard_parameters().size();
+    if (is_base) {
+      slots = base->slot;
+    } else {
+      for (std::size_t k = 0; k < n_std; ++k) slots.push_back(static_cast<int>(k));
+    }
+    std::vector<std::vector<ex>> columns;
+    for (int slot : slots) {
+      std::vector<ex> chi(n_std, 0);
+      chi[slot] = 1;
+      s.set_standard_parameters(chi);
+      columns.push_back(ki_lambda(p, s, x, ref));
+    }
+    std::vector<ex> D;
+    for (std::size_t r = 0; r < 6; ++r)
+      for (const auto& c : columns) D.push_back(c[r]);
+    p.output("D", D,
+             "regressor, 6 x " + std::to_string(slots.size()) + " row-major: lambda = D chi" +
+                 (is_base ? "_base (base parameters in the order of `pkmdyn baseparams`)" : " (standard order)"));
+    doc = std::string("Regressor form (Eq. 43) of the inverse dynamics in the ") + (is_base ? "base" : "standard") +
+          " inertial parameters.";
   } else if (idm) {
     const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), name.rfind("inertia_", 0) != 0);
     sym_mechanism s = make_symbolic(m, mode, p, !is_base);

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "pkmdyn/generator/base_params.hpp"
+#include "pkmdyn/generator/mechanism.hpp"
 
 using namespace pkmdyn::gen;
 using namespace pkmdyn::gen::inertial;
@@ -169,15 +170,19 @@ double column_scaled_condition(Eigen::MatrixXd A) {
 void check_serial_energy(const serial_chain_input& in, bool expect_minimal = true,
                          const grouping_options& options = {}) {
   const base_parameter_set set = base_parameters_serial(in, options);
-  const chain_kinematics k = chain_kinematics_of(in.rows);
   const GiNaC::exmap geo = set.geometry_map();
   const matrix g{{in.gravity[0].subs(geo)}, {in.gravity[1].subs(geo)}, {in.gravity[2].subs(geo)}};
-  // sum_k w_k e_k(state), from numeric kinematics.
-  auto energy = [&](const std::vector<double>& w, const GiNaC::exmap& state) {
+  std::array<double, 3> gv{};
+  for (int c = 0; c < 3; ++c) gv[c] = to_double(g(c, 0));
+  struct state {
+    std::vector<double> q, qd;
+  };
+  // sum_k w_k e_k(state), from the numeric recursion.
+  auto energy = [&](const std::vector<double>& w, const state& x) {
+    const auto e = energy_values(in.rows, geo, gv, x.q, x.qd);
     double sum = 0.0;
-    for (std::size_t j = 0; j < in.rows.size(); ++j) {
-      const auto e = energy_values(k, j, g, state);
-      for (int p = 0; p < 10; ++p) sum += w[10 * j + p] * e[p];
+    for (std::size_t j = 0; j < e.size(); ++j) {
+      for (int p = 0; p < 10; ++p) sum += w[10 * j + p] * e[j][p];
     }
     return sum;
   };
@@ -191,14 +196,14 @@ void check_serial_energy(const serial_chain_input& in, bool expect_minimal = tru
 
   const std::size_t n_base = set.parameters.size();
   const int n_states = static_cast<int>(n_base) + 8;
-  std::vector<GiNaC::exmap> states;
+  std::vector<state> states;
   for (int s = 0; s <= n_states; ++s) {
-    GiNaC::exmap m = geo;
-    for (std::size_t j = 0; j < k.q.size(); ++j) {
-      m[k.q[j]] = 2.0 * u(rng);
-      m[k.qd[j]] = u(rng);
+    state x;
+    for (std::size_t j = 0; j < in.rows.size(); ++j) {
+      x.q.push_back(2.0 * u(rng));
+      x.qd.push_back(u(rng));
     }
-    states.push_back(m);
+    states.push_back(x);
   }
   const double c0 = energy(diff, states[0]);
   for (int s = 1; s <= 4; ++s) CHECK(energy(diff, states[s]) == Approx(c0).margin(1e-10));
@@ -214,7 +219,6 @@ void check_serial_energy(const serial_chain_input& in, bool expect_minimal = tru
   const double condition = column_scaled_condition(A);
   INFO("base parameters: " << n_base << ", scaled condition " << condition);
   if (expect_minimal) CHECK(condition > 1e-8);
-  WARN("TMP n_base " << n_base << " cond " << condition); for (auto& p : set.parameters) WARN("TMP " << p.name << " = " << p.expression_text << "   [" << p.rule << "]"); for (auto& nn : set.notes) WARN("TMP note " << nn);
 }
 
 kk_row row(joint_type type, const ex& gamma, const ex& b, const ex& alpha, const ex& d, const ex& theta,
@@ -258,8 +262,8 @@ TEST_CASE("MEPaM base parameters: 28, names, expressions, values", "[base_params
   for (const char* leg : {"_1", "_2", "_3"}) {
     for (const char* p : {"ZZR1", "MXR1", "MY1", "ZZR2", "MXR2", "MYR2"}) expected.push_back(std::string(p) + leg);
   }
-  // XZ, YZ, MZ of the platform keep their names: all vertices have b_z = 0.
-  for (const char* p : {"XXRP", "XYRP", "XZP", "YYRP", "YZP", "ZZRP", "MXRP", "MYRP", "MZP", "MRP"}) {
+  // All ten platform parameters are grouped ones, also XZ, YZ, MZ where b_z = 0.
+  for (const char* p : {"XXRP", "XYRP", "XZRP", "YYRP", "YZRP", "ZZRP", "MXRP", "MYRP", "MZRP", "MRP"}) {
     expected.push_back(p);
   }
   std::vector<std::string> names;
@@ -318,26 +322,28 @@ TEST_CASE("MEPaM base parameters: 28, names, expressions, values", "[base_params
   }
   CHECK(equal(find(set, "XXRP").symbolic_expression, xx));
   CHECK(equal(find(set, "XYRP").symbolic_expression, xy));
-  CHECK(equal(find(set, "XZP").symbolic_expression, xz));
+  CHECK(equal(find(set, "XZRP").symbolic_expression, xz));
   CHECK(equal(find(set, "YYRP").symbolic_expression, yy));
-  CHECK(equal(find(set, "YZP").symbolic_expression, yz));
+  CHECK(equal(find(set, "YZRP").symbolic_expression, yz));
   CHECK(equal(find(set, "ZZRP").symbolic_expression, zz));
   CHECK(equal(find(set, "MXRP").symbolic_expression, mx));
   CHECK(equal(find(set, "MYRP").symbolic_expression, my));
-  CHECK(equal(find(set, "MZP").symbolic_expression, mz));
+  CHECK(equal(find(set, "MZRP").symbolic_expression, mz));
   CHECK(equal(find(set, "MRP").symbolic_expression, mm));
   CHECK(find(set, "MRP").expression_text == "MP + M3_1 + M3_2 + M3_3");
   CHECK(find(set, "MRP").rule == "closed loop");
+  CHECK(find(set, "XZRP").rule == "closed loop");
+  CHECK(find(set, "XZRP").expression_text == "XZP");
 
   // Values from Table 2.
   const double yv = 0.052 * std::cos(M_PI / 6);
   std::map<std::string, double> values{
       {"ZZR1_1", 199.0e-6 + 0.137 * 0.137 * 0.0544}, {"MXR1_1", 0.0021 + 0.137 * 0.0544}, {"MY1_1", 0.0},
       {"ZZR2_1", 243.6e-6 + 0.1970e-6}, {"MXR2_1", 0.0023}, {"MYR2_1", 3.906e-5},
-      {"XXRP", 34.16e-6 + 2 * yv * yv * 0.0394}, {"XZP", -0.0070e-6},
+      {"XXRP", 34.16e-6 + 2 * yv * yv * 0.0394}, {"XZRP", -0.0070e-6},
       {"YYRP", 34.10e-6 + (0.052 * 0.052 + 2 * 0.026 * 0.026) * 0.0394},
       {"ZZRP", 63.13e-6 + 3 * 0.052 * 0.052 * 0.0394}, {"MXRP", 3.723e-6}, {"MYRP", -6.101e-6},
-      {"MZP", 33.97e-6}, {"MRP", 0.0809 + 3 * 0.0394}};
+      {"MZRP", 33.97e-6}, {"MRP", 0.0809 + 3 * 0.0394}};
   for (const auto& [name, v] : values) {
     INFO(name);
     CHECK(find(set, name).value == Approx(v).epsilon(1e-12).margin(1e-15));
@@ -623,4 +629,21 @@ TEST_CASE("general chains (gamma, b != 0, mixed joints): energy identity and min
       CHECK(with.parameters.size() == without.parameters.size());
     }
   }
+}
+
+TEST_CASE("configs/mepam.yaml gives the same base set", "[base_params]") {
+  const base_parameter_set from_yaml = base_parameters_by_rules(load_mechanism("configs/mepam.yaml"));
+  const base_parameter_set in_code = base_parameters_by_rules(mepam());
+  REQUIRE(from_yaml.parameters.size() == 28);
+  for (std::size_t b = 0; b < 28; ++b) {
+    const auto &y = from_yaml.parameters[b], &c = in_code.parameters[b];
+    INFO(y.name << " = " << y.expression_text);
+    CHECK(y.name == c.name);
+    CHECK(y.standard_index == c.standard_index);
+    CHECK(y.expression_text == c.expression_text);
+    CHECK(y.rule == c.rule);
+    CHECK(y.value == Approx(c.value).epsilon(1e-12).margin(1e-15));
+    for (std::size_t k = 0; k < 100; ++k) CHECK(from_yaml.grouping[b][k] == Approx(in_code.grouping[b][k]).margin(1e-15));
+  }
+  CHECK(from_yaml.notes.empty());
 }

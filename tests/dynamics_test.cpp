@@ -237,7 +237,7 @@ random_set random_states(const mechanism_description& m, int count, unsigned see
 
 // --- configs -----------------------------------------------------------------------
 
-const mechanism_description& mepam() {
+const mechanism_description& mepam_config() {
   static const mechanism_description m = gen::load_mechanism("configs/mepam.yaml");
   return m;
 }
@@ -277,7 +277,7 @@ body_description perturb_body(const body_description& b, std::mt19937& rng, doub
 // joints 2 and 3, the vertex radius) and inertias perturbed by a few percent.
 const mechanism_description& perturbed() {
   static const mechanism_description m = [] {
-    mechanism_description p = mepam();
+    mechanism_description p = mepam_config();
     p.name = "mepam_perturbed";
     p.source = "dynamics_test: perturbed configs/mepam.yaml";
     std::mt19937 rng(20160506);
@@ -409,19 +409,6 @@ vec6 to_vec6(const Eigen::Matrix<double, 6, 1>& v) {
   return r;
 }
 
-std::vector<vec6> betadots(const std::vector<mechanism_state>& states) {
-  std::vector<vec6> r;
-  for (const auto& s : states) {
-    vec6 b;
-    for (int i = 0; i < 3; ++i) {
-      b[2 * i] = s.legs[i].qd[0];
-      b[2 * i + 1] = s.legs[i].qd[1];
-    }
-    r.push_back(b);
-  }
-  return r;
-}
-
 // Total kinetic + potential energy from the bodies' own poses and twists
 // (runtime KK frames, the body twists composed from the joint rates), with the
 // inertial parameters about each frame origin.
@@ -477,7 +464,7 @@ double derivative(F&& f, double t, double h) {
 // ===================================================================================
 
 TEST_CASE("MEPaM: KI = NOC = NOC dense = MuJoCo along trajectories A and B (compiled)", "[dynamics][mujoco]") {
-  const auto& m = mepam();
+  const auto& m = mepam_config();
   reference::mujoco_reference mj(m);
   for (char which : {'A', 'B'}) {
     const auto states = trajectory_states(m, which);
@@ -511,7 +498,7 @@ TEST_CASE("MEPaM: KI = NOC = NOC dense = MuJoCo along trajectories A and B (comp
 }
 
 TEST_CASE("MEPaM: KI = NOC = NOC dense = MuJoCo on 1000 random states (compiled)", "[dynamics][mujoco][random]") {
-  const auto& m = mepam();
+  const auto& m = mepam_config();
   reference::mujoco_reference mj(m);
   const random_set rs = random_states(m, 1000, 1234u, false);
   std::printf("[dynamics] mepam: 1000 random states (%d draws rejected)\n", rs.rejected);
@@ -540,8 +527,8 @@ TEST_CASE("MEPaM: KI = NOC = NOC dense = MuJoCo on 1000 random states (compiled)
 }
 
 TEST_CASE("MEPaM: the interpreted models equal the compiled ones", "[dynamics][ir]") {
-  derived& d = derived_for(mepam());
-  const random_set rs = random_states(mepam(), 50, 77u, true);
+  derived& d = derived_for(mepam_config());
+  const random_set rs = random_states(mepam_config(), 50, 77u, true);
   for (const std::string name : {"idm_ki_full", "idm_noc_full", "idm_noc_full_dense"}) {
     profile_error fixed_err, inertia_err;
     for (const auto& s : rs.states) {
@@ -561,7 +548,7 @@ TEST_CASE("MEPaM: the interpreted models equal the compiled ones", "[dynamics][i
 // ===================================================================================
 
 TEST_CASE("MEPaM: an external wrench: KI = NOC = MuJoCo, and its share is -J_M^T w", "[dynamics][mujoco][wrench]") {
-  const auto& m = mepam();
+  const auto& m = mepam_config();
   reference::mujoco_reference mj(m);
   std::vector<mechanism_state> states = random_states(m, 300, 99u, true).states;
   {
@@ -624,7 +611,7 @@ TEST_CASE("MEPaM: an external wrench: KI = NOC = MuJoCo, and its share is -J_M^T
 
 TEST_CASE("perturbed config: the legs differ and the home pose assembles", "[dynamics][perturbed]") {
   const auto& p = perturbed();
-  const auto& m = mepam();
+  const auto& m = mepam_config();
   for (std::size_t i = 0; i < 3; ++i) {
     CHECK(p.legs[i].joints[1].d != m.legs[i].joints[1].d);
     CHECK(p.legs[i].bodies[1].m != m.legs[i].bodies[1].m);
@@ -761,7 +748,7 @@ void check_base_equals_full(const mechanism_description& m, const std::string& l
 
 }  // namespace
 
-TEST_CASE("MEPaM: base models equal full models", "[dynamics][base]") { check_base_equals_full(mepam(), "mepam", true); }
+TEST_CASE("MEPaM: base models equal full models", "[dynamics][base]") { check_base_equals_full(mepam_config(), "mepam", true); }
 
 TEST_CASE("perturbed config: base models equal full models", "[dynamics][base][perturbed]") {
   check_base_equals_full(perturbed(), "perturbed", false);
@@ -772,7 +759,7 @@ TEST_CASE("perturbed config: base models equal full models", "[dynamics][base][p
 // ===================================================================================
 
 TEST_CASE("MEPaM: compiled pipelines and idm+runtime kinematics give paperA/B.csv", "[dynamics][paper]") {
-  const auto& m = mepam();
+  const auto& m = mepam_config();
   for (char which : {'A', 'B'}) {
     const auto table = test::read_csv(std::string("tests/data/paper") + which + ".csv");
     const auto tr = paper_trajectory(which);
@@ -858,7 +845,7 @@ TEST_CASE("MEPaM: the float pipelines follow the double ones", "[dynamics][float
 // ===================================================================================
 
 TEST_CASE("MEPaM: power balance sum lambda . betadot = dE/dt along trajectory A", "[dynamics][power]") {
-  const auto& m = mepam();
+  const auto& m = mepam_config();
   reference::mujoco_reference mj(m);
   const auto tr = paper_trajectory('A');
   const double h = 2e-3;
@@ -977,7 +964,7 @@ void check_regressor(const mechanism_description& m, const std::string& label) {
 }  // namespace
 
 TEST_CASE("MEPaM: regressor D chi = lambda, D_b chi_b = lambda, D_KI = D_NOC", "[dynamics][regressor]") {
-  check_regressor(mepam(), "mepam");
+  check_regressor(mepam_config(), "mepam");
 }
 
 TEST_CASE("perturbed config: regressor D chi = lambda, D_b chi_b = lambda, D_KI = D_NOC",
@@ -1048,7 +1035,7 @@ void check_inertia(const mechanism_description& m, const std::string& label) {
 
 TEST_CASE("MEPaM: I_M is symmetric positive definite and I_M qddot_A is the inertial part of lambda",
           "[dynamics][inertia]") {
-  check_inertia(mepam(), "mepam");
+  check_inertia(mepam_config(), "mepam");
 }
 
 TEST_CASE("perturbed config: I_M is symmetric positive definite and I_M qddot_A is the inertial part of lambda",

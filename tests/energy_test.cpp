@@ -172,3 +172,48 @@ TEST_CASE("energy functions equal the energy of point-mass bodies", "[energy]") 
     }
   }
 }
+
+// The numeric recursion (energy_values) and the symbolic energy functions are
+// two derivations of the same quantities.
+TEST_CASE("energy_values agrees with the symbolic energy functions", "[energy]") {
+  GiNaC::symbol a("a"), b("b"), gz("gz");
+  kk_row j1, j2, j3, j4;
+  j1.gamma = Pi / 3;
+  j1.b = a;
+  j1.alpha = Pi / 2;
+  j1.r = b;
+  j2.type = joint_type::prismatic;
+  j2.gamma = Pi / 7;
+  j2.alpha = -Pi / 3;
+  j2.d = a;
+  j2.theta = Pi / 5;
+  j3.alpha = Pi / 4;
+  j3.d = b;
+  j3.r = a;
+  j4.alpha = Pi / 2;
+  j4.b = b;
+  const std::vector<kk_row> rows{j1, j2, j3, j4};
+  const chain_kinematics k = chain_kinematics_of(rows);
+  const GiNaC::exmap geometry{{a, numeric(0.13)}, {b, numeric(-0.21)}, {gz, numeric(-9.81)}};
+  const matrix g{{0.4}, {0}, {gz}};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 3; ++trial) {
+    std::vector<double> q, qd;
+    GiNaC::exmap at = geometry;
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+      q.push_back(u(rng));
+      qd.push_back(u(rng));
+      at[k.q[j]] = q.back();
+      at[k.qd[j]] = qd.back();
+    }
+    const auto values = energy_values(rows, geometry, {0.4, 0, -9.81}, q, qd);
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+      const auto e = energy_functions(k, j, g);
+      for (int p = 0; p < 10; ++p) {
+        INFO("link " << j + 1 << " " << inertial_names()[p]);
+        CHECK(values[j][p] == Approx(num(e[p], at)).epsilon(1e-12).margin(1e-12));
+      }
+    }
+  }
+}

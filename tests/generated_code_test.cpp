@@ -29,11 +29,15 @@
 
 // The counting instantiations only count: compile them without optimisation
 // (the double and float ones are the library's, see the extern templates below).
+// The generated code names every input even where a function does not read it.
 #pragma GCC push_options
 #pragma GCC optimize("O0")
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
 #include "mepam_fixed.hpp"
 #include "mepam_geometry.hpp"
 #include "mepam_inertia.hpp"
+#pragma GCC diagnostic pop
 #pragma GCC pop_options
 
 // Every function of generated/, in emission order. The first test checks the
@@ -411,12 +415,6 @@ gen::op_counts from_tally(const test::operation_tally& t) {
   for (const auto& [fn, n] : t.calls)
     if (n) c.calls[fn] = n;
   return c;
-}
-
-bool has_output(const gen::ir_function& f, const std::string& name) {
-  for (const auto& o : f.outputs)
-    if (o.name == name) return true;
-  return false;
 }
 
 bool reads_pose_only(const gen::ir_function& f) {

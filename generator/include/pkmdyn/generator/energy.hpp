@@ -60,11 +60,13 @@ std::array<GiNaC::ex, 10> energy_functions(const GiNaC::matrix& B_T, const GiNaC
 std::array<GiNaC::ex, 10> energy_functions(const chain_kinematics& k, std::size_t j,
                                            const GiNaC::matrix& gravity);
 
-// The ten energy functions of link j evaluated at numeric values of every
-// symbol (state, geometry): the kinematics are evaluated first, which is much
-// cheaper than substituting into the expanded energy functions.
-std::array<double, 10> energy_values(const chain_kinematics& k, std::size_t j, const GiNaC::matrix& gravity,
-                                     const GiNaC::exmap& values);
+// The energy functions of every link at a numeric state, by a plain double
+// forward recursion (no GiNaC on the way: fast, and independent of the
+// symbolic derivation). `geometry` gives a value to every symbol of the rows;
+// q, qd one entry per joint; gravity in the base frame.
+std::vector<std::array<double, 10>> energy_values(const std::vector<kk_row>& rows, const GiNaC::exmap& geometry,
+                                                  const std::array<double, 3>& gravity, const std::vector<double>& q,
+                                                  const std::vector<double>& qd);
 
 // Canonical form of a polynomial in sin/cos of symbols (and other symbols):
 // sin(x)^2 is rewritten as 1 - cos(x)^2 until every sin has degree <= 1. Two

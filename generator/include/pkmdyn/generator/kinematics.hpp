@@ -96,7 +96,7 @@ struct mechanism_motion {
 // Declares the idm inputs q, qd, qdd (3 per leg), R, p, v, omega, vdot,
 // omegadot and wrench, with their time derivatives for program::dt.
 // Without `rates`, only the positions q, R and p (for I_M).
-mechanism_motion declare_motion_inputs(program& p, std::size_t legs, bool rates = true);
+mechanism_motion declare_motion_inputs(program& p, std::size_t legs, bool rates = true, bool wrench = true);
 // Declares the pipeline inputs: platform pose, then (with `rates`) twist and
 // acceleration, then (with a `wrench` to fill) the external wrench.
 platform_motion declare_platform_inputs(program& p, bool rates, std::array<ex, 6>* wrench);
