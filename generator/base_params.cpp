@@ -277,7 +277,7 @@ void numeric_completion(const chain_kinematics& k, const matrix& gravity, const 
   }
   if (!grouped_names.empty()) {
     std::string list;
-    for (const auto& g : grouped_names) list += (list.empty() ? "" : ", ") + g;
+    for (const auto& name : grouped_names) list += (list.empty() ? "" : ", ") + name;
     notes.push_back(where + ": the rules leave " + std::to_string(grouped_names.size()) +
                     " energy function(s) dependent; grouped numerically: " + list);
   }

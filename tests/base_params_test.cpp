@@ -647,3 +647,64 @@ TEST_CASE("configs/mepam.yaml gives the same base set", "[base_params]") {
   }
   CHECK(from_yaml.notes.empty());
 }
+
+// With gamma = b = 0 the frame transfer is exactly the spec's formulas
+// (section 6), here with symbolic alpha, theta, d, r.
+TEST_CASE("the frame transfer reproduces the spec's revolute and prismatic formulas", "[base_params]") {
+  GiNaC::symbol a1("a1"), a2("a2"), a3("a3"), th("th"), d("d"), r("r"), gz("g_z");
+  const auto R = joint_type::revolute;
+  grouping_options rules_only;
+  rules_only.numeric_completion = false;
+  auto same = [](const ex& x, const ex& y) { return is_identically_zero(x - y); };
+  const ex c = GiNaC::cos(a3), s = GiNaC::sin(a3);
+
+  SECTION("revolute joint 3 into link 2") {
+    serial_chain_input in;
+    in.rows = {row(R, 0, 0, 0, 0, 0, 0), row(R, 0, 0, a2, 0, 0, 0), row(R, 0, 0, a3, d, 0, r)};
+    in.gravity = {0, 0, gz};
+    in.geometry = {{a2, 0.4}, {a3, 0.7}, {d, 0.2}, {r, 0.1}, {gz, -9.81}};
+    const base_parameter_set set = base_parameters_serial(in, rules_only);
+    auto S = [&](const std::string& n) { return standard(set, n); };
+    auto E = [&](const std::string& n) { return find(set, n).symbolic_expression; };
+    const ex YY = S("YY3"), MZ = S("MZ3"), Mm = S("M3");
+    CHECK(same(E("XXR3"), S("XX3") - YY));
+    CHECK(same(E("XYR2"), S("XY2") + d * s * MZ + d * r * s * Mm));
+    CHECK(same(E("XZR2"), S("XZ2") - d * c * MZ - d * r * c * Mm));
+    CHECK(same(E("YZR2"), S("YZ2") + c * s * (YY + 2 * r * MZ + r * r * Mm)));
+    CHECK(same(E("ZZR2"), S("ZZ2") + s * s * YY + 2 * r * s * s * MZ + (d * d + r * r * s * s) * Mm));
+    CHECK(same(E("MXR2"), S("MX2") + d * Mm));
+    CHECK(same(E("MYR2"), S("MY2") - s * MZ - r * s * Mm));
+    // XXR2 = XXR2' - YYR2' with the primed values after joint 3's rule.
+    const ex XXR2 = S("XX2") + YY + 2 * r * MZ + r * r * Mm;
+    const ex YYR2 = S("YY2") + c * c * YY + 2 * r * c * c * MZ + (d * d + r * r * c * c) * Mm;
+    CHECK(same(E("XXR2"), XXR2 - YYR2));
+    check_serial_energy(in, true, rules_only);
+  }
+
+  SECTION("prismatic joint 3 into link 2") {
+    serial_chain_input in;
+    in.rows = {row(R, 0, 0, 0, 0, 0, 0), row(R, 0, 0, a2, 0, 0, 0),
+               row(joint_type::prismatic, 0, 0, a3, d, th, 0)};
+    in.gravity = {0, 0, gz};
+    in.geometry = {{a2, 0.4}, {a3, 0.7}, {th, 0.3}, {d, 0.2}, {gz, -9.81}};
+    const base_parameter_set set = base_parameters_serial(in, rules_only);
+    auto S = [&](const std::string& n) { return standard(set, n); };
+    auto E = [&](const std::string& n) { return find(set, n).symbolic_expression; };
+    const ex ct = GiNaC::cos(th), st = GiNaC::sin(th);
+    const ex XX = S("XX3"), XY = S("XY3"), XZ = S("XZ3"), YY = S("YY3"), YZ = S("YZ3"), ZZ = S("ZZ3");
+    const ex xx = S("XX2") + ct * ct * XX - 2 * ct * st * XY + st * st * YY;
+    const ex yy = S("YY2") + st * st * c * c * XX + 2 * ct * st * c * c * XY - 2 * st * c * s * XZ + ct * ct * c * c * YY -
+                  2 * ct * c * s * YZ + s * s * ZZ;
+    CHECK(same(E("XYR2"), S("XY2") + ct * st * c * XX + (ct * ct - st * st) * c * XY - ct * s * XZ - ct * st * c * YY +
+                              st * s * YZ));
+    CHECK(same(E("XZR2"), S("XZ2") + ct * st * s * XX + (ct * ct - st * st) * s * XY + ct * c * XZ - ct * st * s * YY -
+                              st * c * YZ));
+    CHECK(same(E("YZR2"), S("YZ2") + st * st * c * s * XX + 2 * ct * st * c * s * XY + st * (c * c - s * s) * XZ +
+                              ct * ct * c * s * YY + ct * (c * c - s * s) * YZ - c * s * ZZ));
+    CHECK(same(E("ZZR2"), S("ZZ2") + st * st * s * s * XX + 2 * ct * st * s * s * XY + 2 * st * c * s * XZ +
+                              ct * ct * s * s * YY + 2 * ct * c * s * YZ + c * c * ZZ));
+    CHECK(same(E("XXR2"), xx - yy));  // then joint 2's revolute rule
+    for (const char* n : {"MX3", "MY3", "MZ3", "M3"}) CHECK(find(set, n).rule == "kept");
+    check_serial_energy(in, true, rules_only);
+  }
+}

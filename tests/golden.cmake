@@ -3,6 +3,8 @@
 #   cmake -DPKMDYN=<pkmdyn binary> -DSRC=<project root> -DOUT=<scratch dir> -P golden.cmake
 # Regenerates into OUT (emptied first) and fails on any file that differs, or
 # that is present on one side only.
+cmake_minimum_required(VERSION 3.18)
+
 foreach(var PKMDYN SRC OUT)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "golden.cmake: -D${var}=... is required")
