@@ -22,3 +22,8 @@ endforeach()
 
 # generated/ equals what `pkmdyn generate` writes for configs/mepam.yaml (tests/golden.cmake).
 add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
+
+# The operation counts may only fall (docs/opcounts-baseline.json).
+add_test(NAME opcounts_baseline
+         COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DBASELINE=${PROJECT_SOURCE_DIR}/docs/opcounts-baseline.json
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/opcounts_baseline.cmake)
