@@ -66,15 +66,21 @@ mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f) {
   return J;
 }
 
-leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg) {
+leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg,
+                                const ex* inv_det) {
   const vec3 c1 = column(J, 0), c2 = column(J, 1), c3 = column(J, 2);
   const vec3 a1 = p.name(cross(c2, c3)), a2 = p.name(cross(c3, c1)), a3 = p.name(cross(c1, c2));
   leg_inverse inv;
-  inv.det = p.name(dot(c1, a1));
-  if (threshold)
-    p.guard(inv.det, true, *threshold, status_leg_singular, "leg " + std::to_string(leg + 1) + " singular: det J_3i is zero");
-  const ex inv_det = p.name(pow(inv.det, -1));
-  inv.rows = {p.name(inv_det * a1), p.name(inv_det * a2), p.name(inv_det * a3)};
+  if (inv_det) {
+    inv.inv_det = *inv_det;
+  } else {
+    inv.det = p.name(dot(c1, a1));
+    if (threshold)
+      p.guard(inv.det, true, *threshold, status_leg_singular,
+              "leg " + std::to_string(leg + 1) + " singular: det J_3i is zero");
+    inv.inv_det = p.name(pow(inv.det, -1));
+  }
+  inv.rows = {p.name(inv.inv_det * a1), p.name(inv.inv_det * a2), p.name(inv.inv_det * a3)};
   return inv;
 }
 
@@ -311,6 +317,12 @@ solved_kinematics solve_kinematics(program& p, const sym_mechanism& m, const pla
     const vec3 bias_B = p.name(mul(f.B_R[2], bias[2].vd));
     const vec3 rhs = p.name(a_vertex - bias_B);
     for (int k = 0; k < 3; ++k) qdd[k] = p.name(dot(inv.rows[k], rhs));
+    // Time derivatives along the motion are the solved rates, not those of
+    // the inverse geometry's formulas.
+    for (int k = 0; k < 3; ++k) {
+      if (is_a<symbol>(q[k])) p.set_derivative(q[k], qd[k]);
+      if (is_a<symbol>(qd[k])) p.set_derivative(qd[k], qdd[k]);
+    }
     s.motion.q.push_back(q);
     s.motion.qd.push_back(qd);
     s.motion.qdd.push_back(qdd);

@@ -151,32 +151,62 @@ std::vector<ex> noc_lambda(program& p, const sym_mechanism& m, const mechanism_m
   vec3 F = wp.f, N = wp.n;
   for (std::size_t i = 0; i < m.legs.size(); ++i) {
     const auto& leg = m.legs[i];
-    vec3 g = {0, 0, 0};  // sum_b J_b^T w_b, in the leg's joint space
+    const leg_frames& fr = jac.frames[i];
+    // The leg's maps are written in its first moving frame ("frame 1"): the
+    // structure of the chain (parallel axes, planar rotations) folds there.
+    std::array<mat3, 3> R1;  // 1_R_b
+    std::array<vec3, 3> r1;  // origin of b in frame 1
+    R1[0] = identity3();
+    r1[0] = {0, 0, 0};
+    for (int b = 1; b < 3; ++b) {
+      R1[b] = p.name(mul(R1[b - 1], fr.local[b].R));
+      r1[b] = p.name(r1[b - 1] + p.name(mul(R1[b - 1], fr.local[b].p)));
+    }
+    // Angular velocity of frame 1 and gravity, in frame 1.
+    const vec3 w1 = leg.joints[0].type == joint_type::revolute ? vec3{0, 0, x.qd[i][0]} : vec3{0, 0, 0};
+    const vec3 g1 = p.name(mul_t(fr.B_R[0], m.gravity));
+    std::array<vec6, 3> lin_cols;  // body 3's columns: the leg Jacobian in frame 1
+    vec3 g = {0, 0, 0};             // sum_b J_b^T w_b, in the leg's joint space
     for (int b = 0; b < 3; ++b) {
-      const auto cols = body_jacobian_B(p, leg, jac.frames[i], b);
-      // t_b = J_b qd and tdot_b = J_b qdd + Jdot_b qd, in B, then in the body frame.
+      std::array<vec6, 3> cols;
+      for (int k = 0; k < 3; ++k) {
+        if (k > b) {
+          cols[k] = {0, 0, 0, 0, 0, 0};
+          continue;
+        }
+        const vec3 z = column(R1[k], 2);
+        cols[k] = leg.joints[k].type == joint_type::revolute ? join(p.name(cross(z, p.name(r1[b] - r1[k]))), z)
+                                                             : join(z, {0, 0, 0});
+      }
+      if (b == 2) lin_cols = cols;
+      // t_b = J_b qd; tdot_b = J_b qdd + Jdot_b qd, the derivative taken in B:
+      // in frame 1 it gains omega_1 x t.
       vec6 t = {0, 0, 0, 0, 0, 0}, a = {0, 0, 0, 0, 0, 0};
-      for (int k = 0; k < 3; ++k)
+      for (int k = 0; k <= b; ++k)
         for (int r = 0; r < 6; ++r) {
           t[r] += cols[k][r] * x.qd[i][k];
           a[r] += cols[k][r] * x.qdd[i][k] + p.dt(cols[k][r]) * x.qd[i][k];
         }
       t = name6(p, t);
-      a = name6(p, a);
-      const mat3& B_R = jac.frames[i].B_R[b];
+      const vec3 al = p.name(lin(a) + cross(w1, lin(t))), aw = p.name(ang(a) + cross(w1, ang(t)));
       body_motion bm;
-      bm.v = p.name(mul_t(B_R, lin(t)));
-      bm.w = p.name(mul_t(B_R, ang(t)));
-      bm.vd = p.name(mul_t(B_R, p.name(lin(a) - m.gravity)));
-      bm.wd = p.name(mul_t(B_R, ang(a)));
+      bm.v = p.name(mul_t(R1[b], lin(t)));
+      bm.w = p.name(mul_t(R1[b], ang(t)));
+      bm.vd = p.name(mul_t(R1[b], p.name(al - g1)));
+      bm.wd = p.name(mul_t(R1[b], aw));
       const wrench w = body_wrench(p, leg.chi[b], bm);
-      const vec6 w_B = join(p.name(mul(B_R, w.f)), p.name(mul(B_R, w.n)));
-      for (int k = 0; k <= b; ++k) g[k] += dot6(cols[k], w_B);
+      const vec6 w1b = join(p.name(mul(R1[b], w.f)), p.name(mul(R1[b], w.n)));
+      for (int k = 0; k <= b; ++k) g[k] += dot6(cols[k], w1b);
     }
     g = p.name(g);
-    vec3 f_leg = {0, 0, 0};
-    for (int k = 0; k < 3; ++k) f_leg = f_leg + g[k] * jac.inverse[i].rows[k];
-    f_leg = p.name(f_leg);
+    // J_3i^-T g in frame 1, then in B.
+    mat3 J1;
+    for (int k = 0; k < 3; ++k)
+      for (int r = 0; r < 3; ++r) J1[3 * r + k] = lin_cols[k][r];
+    const leg_inverse inv1 = invert_leg_jacobian(p, J1, std::nullopt, static_cast<int>(i), &jac.inverse[i].inv_det);
+    vec3 f1 = {0, 0, 0};
+    for (int k = 0; k < 3; ++k) f1 = f1 + g[k] * inv1.rows[k];
+    const vec3 f_leg = p.name(mul(fr.B_R[0], p.name(f1)));
     F = p.name(F + f_leg);
     N = p.name(N + cross(jac.rho[i], f_leg));
   }

@@ -44,9 +44,11 @@ mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f);
 // against the leg-singular threshold when `threshold` is given.
 struct leg_inverse {
   std::array<vec3, 3> rows;  // rows of J_3i^-1, in B
-  ex det;
+  ex det, inv_det;
 };
-leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg);
+// `inv_det` reuses 1/det J of the same Jacobian in another frame.
+leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg,
+                                const ex* inv_det = nullptr);
 
 // rho_i = B_R_P b_i.
 vec3 vertex_offset(program& p, const platform_motion& m, const sym_leg& leg);
