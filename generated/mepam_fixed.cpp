@@ -13,6 +13,8 @@ template int igm<double>(const double* R, const double* p, double* q);
 template int igm<float>(const float* R, const float* p, float* q);
 template int kinematics<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd);
 template int kinematics<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* q, float* qd, float* qdd);
+template int jm_lu<double>(const double* q, const double* R, const double* p, double* jm_lu);
+template int jm_lu<float>(const float* q, const float* R, const float* p, float* jm_lu);
 template int idm_ki_full<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 template int idm_ki_full<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
 template int idm_noc_full<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
@@ -23,6 +25,8 @@ template int inertia_noc_full<double>(const double* q, const double* R, const do
 template int inertia_noc_full<float>(const float* q, const float* R, const float* p, float* inertia);
 template int regressor_full<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 template int regressor_full<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
+template int idm_ki_full_lu<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* jm_lu, double* lambda);
+template int idm_ki_full_lu<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* jm_lu, float* lambda);
 template int pipeline_ki_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 template int pipeline_ki_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
 template int pipeline_noc_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
@@ -37,6 +41,8 @@ template int inertia_noc_base<double>(const double* q, const double* R, const do
 template int inertia_noc_base<float>(const float* q, const float* R, const float* p, float* inertia);
 template int regressor_base<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 template int regressor_base<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
+template int idm_ki_base_lu<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* jm_lu, double* lambda);
+template int idm_ki_base_lu<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* jm_lu, float* lambda);
 template int pipeline_ki_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 template int pipeline_ki_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
 template int pipeline_noc_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
@@ -54,6 +60,9 @@ int pkmdyn_mepam_igm(const double* R, const double* p, double* q) {
 int pkmdyn_mepam_kinematics(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd) {
   return pkmdyn::mepam::fixed::kinematics<double>(R, p, v, omega, vdot, omegadot, q, qd, qdd);
 }
+int pkmdyn_mepam_jm_lu(const double* q, const double* R, const double* p, double* jm_lu) {
+  return pkmdyn::mepam::fixed::jm_lu<double>(q, R, p, jm_lu);
+}
 int pkmdyn_mepam_idm_ki_full(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda) {
   return pkmdyn::mepam::fixed::idm_ki_full<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, wrench, lambda);
 }
@@ -68,6 +77,9 @@ int pkmdyn_mepam_inertia_noc_full(const double* q, const double* R, const double
 }
 int pkmdyn_mepam_regressor_full(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D) {
   return pkmdyn::mepam::fixed::regressor_full<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, D);
+}
+int pkmdyn_mepam_idm_ki_full_lu(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* jm_lu, double* lambda) {
+  return pkmdyn::mepam::fixed::idm_ki_full_lu<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, wrench, jm_lu, lambda);
 }
 int pkmdyn_mepam_pipeline_ki_full(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau) {
   return pkmdyn::mepam::fixed::pipeline_ki_full<double>(R, p, v, omega, vdot, omegadot, wrench, q, lambda, tau);
@@ -89,6 +101,9 @@ int pkmdyn_mepam_inertia_noc_base(const double* q, const double* R, const double
 }
 int pkmdyn_mepam_regressor_base(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D) {
   return pkmdyn::mepam::fixed::regressor_base<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, D);
+}
+int pkmdyn_mepam_idm_ki_base_lu(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* jm_lu, double* lambda) {
+  return pkmdyn::mepam::fixed::idm_ki_base_lu<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, wrench, jm_lu, lambda);
 }
 int pkmdyn_mepam_pipeline_ki_base(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau) {
   return pkmdyn::mepam::fixed::pipeline_ki_base<double>(R, p, v, omega, vdot, omegadot, wrench, q, lambda, tau);

@@ -13,6 +13,8 @@ template int igm<double>(const double* R, const double* p, double* q);
 template int igm<float>(const float* R, const float* p, float* q);
 template int kinematics<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd);
 template int kinematics<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* q, float* qd, float* qdd);
+template int jm_lu<double>(const double* q, const double* R, const double* p, double* jm_lu);
+template int jm_lu<float>(const float* q, const float* R, const float* p, float* jm_lu);
 template int idm_ki_full<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* lambda);
 template int idm_ki_full<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* lambda);
 template int idm_noc_full<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* lambda);
@@ -23,6 +25,8 @@ template int inertia_noc_full<double>(const double* q, const double* R, const do
 template int inertia_noc_full<float>(const float* q, const float* R, const float* p, const float* chi, float* inertia);
 template int regressor_full<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 template int regressor_full<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
+template int idm_ki_full_lu<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, const double* jm_lu, double* lambda);
+template int idm_ki_full_lu<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, const float* jm_lu, float* lambda);
 template int pipeline_ki_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 template int pipeline_ki_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
 template int pipeline_noc_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
@@ -37,6 +41,8 @@ template int inertia_noc_base<double>(const double* q, const double* R, const do
 template int inertia_noc_base<float>(const float* q, const float* R, const float* p, const float* chi_base, float* inertia);
 template int regressor_base<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 template int regressor_base<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
+template int idm_ki_base_lu<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, const double* jm_lu, double* lambda);
+template int idm_ki_base_lu<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, const float* jm_lu, float* lambda);
 template int pipeline_ki_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 template int pipeline_ki_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
 template int pipeline_noc_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);

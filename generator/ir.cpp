@@ -75,7 +75,8 @@ class lowering {
     for (const auto& g : p_.guards()) {
       ir_ref r = convert(g.value);
       if (!g.absolute && r.negated) r = {emit(op_kind::neg, r.node), false};
-      f_.guards.push_back({r.node, g.at_least, g.threshold, g.status, g.reason, g.absolute});
+      const int protects = g.protects.is_zero() ? -1 : convert(g.protects).node;
+      f_.guards.push_back({r.node, g.at_least, g.threshold, g.status, g.reason, g.absolute, protects});
     }
     for (const auto& o : p_.outputs()) {
       ir_array arr{o.name, o.doc, {}, o.values.size()};
@@ -299,9 +300,14 @@ class lowering {
         stack.push_back(f_.nodes[k].b);
       }
     };
-    for (const auto& g : f_.guards) mark(g.node);
     for (const auto& o : f_.outputs)
       for (const auto& r : o.values) mark(r.node);
+    // Checks of values nothing needs go; the rest keep what they test alive.
+    std::vector<ir_guard> guards;
+    for (const auto& g : f_.guards)
+      if (g.protects < 0 || live[g.protects]) guards.push_back(g);
+    f_.guards = guards;
+    for (const auto& g : f_.guards) mark(g.node);
     std::vector<int> remap(f_.nodes.size(), -1);
     std::vector<ir_node> kept;
     for (std::size_t k = 0; k < f_.nodes.size(); ++k) {
@@ -313,7 +319,10 @@ class lowering {
       kept.push_back(n);
     }
     f_.nodes = std::move(kept);
-    for (auto& g : f_.guards) g.node = remap[g.node];
+    for (auto& g : f_.guards) {
+      g.node = remap[g.node];
+      g.protects = g.protects >= 0 ? remap[g.protects] : -1;
+    }
     for (auto& o : f_.outputs)
       for (auto& r : o.values) r.node = remap[r.node];
   }

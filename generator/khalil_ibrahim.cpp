@@ -22,7 +22,26 @@ std::array<ex, 6> apply_jm_transpose(program& p, const std::vector<ex>& jm_inver
   return lu_solve(p, lu, y);
 }
 
-std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_motion& x, const reference_values& ref) {
+lu_factors declare_lu_input(program& p, const reference_values& ref) {
+  const auto in = p.input("jm_lu", 42,
+                          "LU factors of (J_M^-1)^T with the generation-time pivot order (36, row-major; strictly "
+                          "lower part L, upper part U), then the 6 inverse pivots, as jm_lu returns them");
+  lu_factors f;
+  f.order = ref.pivots;
+  f.lu.assign(in.begin(), in.begin() + 36);
+  for (int k = 0; k < 6; ++k) f.inv_pivot[k] = in[36 + k];
+  for (const auto& e : in) p.set_constant(e);
+  return f;
+}
+
+std::vector<ex> lu_output(const lu_factors& f) {
+  std::vector<ex> r(f.lu.begin(), f.lu.end());
+  r.insert(r.end(), f.inv_pivot.begin(), f.inv_pivot.end());
+  return r;
+}
+
+std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_motion& x, const reference_values& ref,
+                          const lu_factors* given) {
   const leg_jacobians jac = jacobians_from_joints(p, m, x, ref);
   const vec3 minus_g = {-m.gravity[0], -m.gravity[1], -m.gravity[2]};
   const wrench wp = platform_wrench(p, m.platform_chi, x.platform, m.gravity, x.wrench);
@@ -45,7 +64,8 @@ std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_mo
     F = p.name(F + f_leg);
     N = p.name(N + cross(jac.rho[i], f_leg));
   }
-  const auto x6 = apply_jm_transpose(p, jac.jm_inverse, {F[0], F[1], F[2], N[0], N[1], N[2]}, ref);
+  const std::array<ex, 6> y = {F[0], F[1], F[2], N[0], N[1], N[2]};
+  const auto x6 = given ? lu_solve(p, *given, y) : apply_jm_transpose(p, jac.jm_inverse, y, ref);
   std::vector<ex> lambda;
   for (std::size_t k = 0; k < 6; ++k) lambda.push_back(p.name(h_active.at(k) + x6[k]));
   return lambda;

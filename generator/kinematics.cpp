@@ -75,10 +75,10 @@ leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double>
     inv.inv_det = *inv_det;
   } else {
     inv.det = p.name(dot(c1, a1));
+    inv.inv_det = p.name(pow(inv.det, -1));
     if (threshold)
       p.guard(inv.det, true, *threshold, status_leg_singular,
-              "leg " + std::to_string(leg + 1) + " singular: det J_3i is zero");
-    inv.inv_det = p.name(pow(inv.det, -1));
+              "leg " + std::to_string(leg + 1) + " singular: det J_3i is zero", true, inv.inv_det);
   }
   inv.rows = {p.name(inv.inv_det * a1), p.name(inv.inv_det * a2), p.name(inv.inv_det * a3)};
   return inv;
@@ -150,10 +150,10 @@ lu_factors lu_factor(program& p, const std::vector<ex>& A, const pivot_order& or
     for (int j = 0; j < 6; ++j) f.lu[6 * i + j] = A[6 * order.row[i] + order.col[j]];
   for (int k = 0; k < 6; ++k) {
     const ex piv = f.lu[6 * k + k];
+    f.inv_pivot[k] = p.name(pow(piv, -1));
     if (guard)
       p.guard(piv, true, order.threshold[k], status_parallel_singular,
-              "parallel singularity: pivot " + std::to_string(k + 1) + " of J_M^-1 vanishes");
-    f.inv_pivot[k] = p.name(pow(piv, -1));
+              "parallel singularity: pivot " + std::to_string(k + 1) + " of J_M^-1 vanishes", true, f.inv_pivot[k]);
     for (int i = k + 1; i < 6; ++i) {
       const ex l = p.name(f.lu[6 * i + k] * f.inv_pivot[k]);
       f.lu[6 * i + k] = l;

@@ -124,6 +124,7 @@ std::vector<std::string> function_names(const mechanism_description& m, bool wit
   const bool closed = all_closed_form(make_symbolic(m, emission_mode::fixed, p));
   std::vector<std::string> names;
   if (closed) names = {"igm", "kinematics"};
+  names.push_back("jm_lu");
   std::vector<std::string> params = {"full"};
   if (with_base) params.push_back("base");
   for (const auto& par : params) {
@@ -132,6 +133,7 @@ std::vector<std::string> function_names(const mechanism_description& m, bool wit
     names.push_back("idm_noc_" + par + "_dense");
     names.push_back("inertia_noc_" + par);
     names.push_back("regressor_" + par);
+    names.push_back("idm_ki_" + par + "_lu");
     if (closed) {
       names.push_back("pipeline_ki_" + par);
       names.push_back("pipeline_noc_" + par);
@@ -167,7 +169,7 @@ model_function build_function(const mechanism_description& m, const std::string&
   f.mode = mode;
   const bool is_base = name.find("_base") != std::string::npos;
   if (is_base && !base) throw std::logic_error(name + ": needs the base-parameter placement");
-  f.params = name.rfind("igm", 0) == 0 || name == "kinematics" ? "" : (is_base ? "base" : "full");
+  f.params = name == "igm" || name == "kinematics" || name == "jm_lu" ? "" : (is_base ? "base" : "full");
   f.method = name.find("_ki") != std::string::npos ? "ki" : (name.find("noc") != std::string::npos ? "noc" : "");
   program p;
   std::string doc;
@@ -202,6 +204,14 @@ model_function build_function(const mechanism_description& m, const std::string&
       doc = "Fused pipeline: inverse geometry, kinematics and the " + std::string(f.method == "ki" ? "Khalil-Ibrahim" : "NOC projection") +
             " inverse dynamics from the platform motion.";
     }
+  } else if (name == "jm_lu") {
+    const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), false);
+    sym_mechanism s = make_symbolic(m, mode, p, false);
+    const leg_jacobians jac = jacobians_from_joints(p, s, x, ref);
+    p.output("jm_lu", lu_output(lu_factor(p, transpose6(jac.jm_inverse), ref.pivots, true)),
+             "LU factors of (J_M^-1)^T (36, pivot order fixed at generation), then the 6 inverse pivots");
+    doc = "Factorisation of (J_M^-1)^T from the joint positions and the platform pose: the solve the idm_ki_*_lu "
+          "functions take as an input.";
   } else if (name.rfind("regressor_", 0) == 0) {
     // lambda is linear in the parameters: column k is the model at chi = e_k.
     f.method = "ki";
@@ -238,7 +248,12 @@ model_function build_function(const mechanism_description& m, const std::string&
       doc = "Generalised inertia matrix I_M = S^T M S (NOC).";
     } else {
       std::vector<ex> lambda;
-      if (f.method == "ki") {
+      if (f.method == "ki" && name.size() > 3 && name.compare(name.size() - 3, 3, "_lu") == 0) {
+        const lu_factors given = declare_lu_input(p, ref);
+        lambda = ki_lambda(p, s, x, ref, &given);
+        doc = "Inverse dynamics by Khalil-Ibrahim (Eq. 40) with the factorisation of (J_M^-1)^T given (jm_lu): the "
+              "scope without the Jacobian solve.";
+      } else if (f.method == "ki") {
         lambda = ki_lambda(p, s, x, ref);
         doc = "Inverse dynamics by Khalil-Ibrahim (Eq. 40): free legs by recursive Newton-Euler, the platform wrench, J_M^T.";
       } else if (name.find("_dense") != std::string::npos) {

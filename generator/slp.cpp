@@ -48,13 +48,13 @@ void program::output(const std::string& name, std::vector<ex> values, const std:
 }
 
 void program::guard(const ex& value, bool at_least, double threshold, int status, const std::string& reason,
-                    bool absolute) {
+                    bool absolute, const ex& protects) {
   // A derivation repeated on shared temporaries (regressor columns) asks for the same check again.
   for (const auto& g : guards_)
     if (g.at_least == at_least && g.threshold == threshold && g.status == status && g.absolute == absolute &&
         (g.value - value).is_zero())
       return;
-  guards_.push_back({value, at_least, threshold, status, reason, absolute});
+  guards_.push_back({value, at_least, threshold, status, reason, absolute, protects});
 }
 
 bool program::is_temporary(const ex& s) const { return temp_index_.count(s) != 0; }

@@ -57,3 +57,36 @@ TEST_CASE("pipelines reproduce the reference torques of trajectories A and B") {
     }
   }
 }
+
+TEST_CASE("the KI model with the factorisation of J_M^-1 given equals the full KI model") {
+  const auto mech = gen::load_mechanism("configs/mepam.yaml");
+  const auto ref = gen::compute_reference_values(mech);
+  const auto jm = gen::build_function(mech, "jm_lu", gen::emission_mode::inertia, ref);
+  const auto kin = gen::build_function(mech, "kinematics", gen::emission_mode::fixed, ref);
+  const auto whole = gen::build_function(mech, "idm_ki_full", gen::emission_mode::inertia, ref);
+  const auto given = gen::build_function(mech, "idm_ki_full_lu", gen::emission_mode::inertia, ref);
+  std::vector<double> chi;
+  for (const auto& leg : mech.legs)
+    for (const auto& b : leg.bodies) {
+      const auto c = b.chi();
+      chi.insert(chi.end(), c.begin(), c.end());
+    }
+  const auto cp = mech.platform.chi();
+  chi.insert(chi.end(), cp.begin(), cp.end());
+  const auto traj = paper_trajectory('B');
+  for (double t = 0; t < 10; t += 0.37) {
+    const auto s = evaluate(traj, t);
+    auto v = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
+    const std::vector<double> R(s.R.begin(), s.R.end());
+    std::vector<std::vector<double>> k, lu, a, b;
+    REQUIRE(kin.ir.evaluate({R, v(s.p), v(s.v), v(s.omega), v(s.vdot), v(s.omegadot)}, k) == 0);
+    REQUIRE(jm.ir.evaluate({k[0], R, v(s.p)}, lu) == 0);
+    const std::vector<double> wrench = {0.3, -0.2, 1.0, 0.01, 0.02, -0.03};
+    std::vector<std::vector<double>> in = {k[0], k[1], k[2], R, v(s.p), v(s.v), v(s.omega), v(s.vdot),
+                                           v(s.omegadot), wrench, chi};
+    REQUIRE(whole.ir.evaluate(in, a) == 0);
+    in.push_back(lu[0]);
+    REQUIRE(given.ir.evaluate(in, b) == 0);
+    for (int r = 0; r < 6; ++r) CHECK(b[0][r] == Approx(a[0][r]).epsilon(1e-12));
+  }
+}

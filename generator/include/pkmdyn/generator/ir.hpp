@@ -43,6 +43,7 @@ struct ir_guard {
   int status = 0;
   std::string reason;
   bool absolute = true;
+  int protects = -1;  // node the check guards; the check is dropped with it
 };
 
 struct op_counts {

@@ -9,7 +9,10 @@ namespace pkmdyn::gen {
 // lambda = h_a + J_M^T (w_P + sum_i J_ti^T J_3i^-T(:, passive) h_i,p).
 // Reads q, qd, qdd of every joint, R, omega, vdot, omegadot and the wrench
 // (not p or v: the legs' own frames carry the positions).
-std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_motion& x, const reference_values& ref);
+// With `given`, the factorisation of (J_M^-1)^T is an input (the `*_lu`
+// scope that sets the solve apart from the dynamics).
+std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_motion& x, const reference_values& ref,
+                          const lu_factors* given = nullptr);
 
 // The rows of J_3i^-1, J_M^-1 and rho from the joint positions of a motion.
 struct leg_jacobians {
@@ -24,5 +27,10 @@ leg_jacobians jacobians_from_joints(program& p, const sym_mechanism& m, const me
 // x = J_M^T y by the LU solve with (J_M^-1)^T.
 std::array<ex, 6> apply_jm_transpose(program& p, const std::vector<ex>& jm_inverse, const std::array<ex, 6>& y,
                                      const reference_values& ref);
+
+// The factorisation as an input array "jm_lu" (36 LU entries, then the 6
+// inverse pivots), as `jm_lu` computes it.
+lu_factors declare_lu_input(program& p, const reference_values& ref);
+std::vector<ex> lu_output(const lu_factors& f);
 
 }  // namespace pkmdyn::gen

@@ -41,6 +41,9 @@ struct slp_guard {
   int status = 0;
   std::string reason;
   bool absolute = true;
+  // The value the check keeps from going wrong (e.g. 1/det): when nothing
+  // needs it, the check goes with it. Zero: always checked.
+  ex protects = 0;
 };
 
 // Status codes of every generated function (interfaces.md section 4).
@@ -68,7 +71,7 @@ class program {
 
   void output(const std::string& name, std::vector<ex> values, const std::string& doc);
   void guard(const ex& value, bool at_least, double threshold, int status, const std::string& reason,
-             bool absolute = true);
+             bool absolute = true, const ex& protects = 0);
 
   // Time derivative of e along the motion: d/dt of every symbol it holds.
   // Inputs get their derivative from set_derivative; undeclared ones throw.
