@@ -131,8 +131,8 @@ std::string print_function(const ir_function& f) {
   for (const auto& o : f.outputs) s += "//   " + o.name + "[" + std::to_string(o.size) + "]: " + o.doc + "\n";
   s += "// Operations: " + counts_comment(f.counts()) + ".\n";
   s += "template <class T>\n" + print_signature(f, "T", f.name) + " {\n";
-  s += "  using std::abs;\n  using std::acos;\n  using std::atan2;\n  using std::cos;\n  using std::sin;\n"
-       "  using std::sqrt;\n";
+  s += "  using std::abs;\n  using std::acos;\n  using std::asin;\n  using std::atan2;\n  using std::cos;\n"
+       "  using std::sin;\n  using std::sqrt;\n  using std::tan;\n";
   s += print_body(f);
   s += "  return 0;\n}\n";
   return s;

@@ -95,34 +95,79 @@ class lowering {
     bool unused;
   };
 
-  // Canonical structural key: independent of GiNaC's internal term order.
-  std::string key(const ex& e) {
+  // Canonical structural key with the sign taken out: independent of GiNaC's
+  // internal term order, and the same for a - b and b - a (GiNaC writes a sum
+  // inside a product either way, by hash order), which differ in `sign` only.
+  struct canonical {
+    std::string key;
+    int sign = 1;
+  };
+
+  canonical canon(const ex& e) {
     if (is_a<symbol>(e)) {
       auto it = atoms_.find(e);
       if (it == atoms_.end()) throw std::logic_error("lower: unknown symbol " + ex_to<symbol>(e).get_name());
-      return it->second.key;
+      return {it->second.key, 1};
     }
     if (is_a<numeric>(e)) {
+      const numeric& n = ex_to<numeric>(e);
+      if (!n.is_real()) throw std::logic_error("lower: complex constant");
+      const double v = n.to_double();
       char buf[40];
-      std::snprintf(buf, sizeof buf, "%.17g", ex_to<numeric>(e).to_double());
-      return buf;
+      std::snprintf(buf, sizeof buf, "%.17g", std::fabs(v));
+      return {buf, v < 0 ? -1 : 1};
     }
-    std::vector<std::string> parts;
-    for (std::size_t i = 0; i < e.nops(); ++i) parts.push_back(key(e.op(i)));
-    std::string head;
-    if (is_a<add>(e) || is_a<GiNaC::mul>(e)) {
+    if (is_a<add>(e)) {
+      std::vector<canonical> terms;
+      for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(canon(e.op(i)));
+      std::sort(terms.begin(), terms.end(), [](const canonical& x, const canonical& y) { return x.key < y.key; });
+      // The key-first term sets the sign of the sum.
+      const int flip = terms.empty() ? 1 : terms[0].sign;
+      std::string k = "+(";
+      for (const auto& t : terms) k += (t.sign * flip < 0 ? "-" : "+") + t.key + ",";
+      return {k + ")", flip};
+    }
+    if (is_a<GiNaC::mul>(e)) {
+      std::vector<std::string> parts;
+      int sign = 1;
+      for (std::size_t i = 0; i < e.nops(); ++i) {
+        const canonical c = canon(e.op(i));
+        sign *= c.sign;
+        if (c.key != "1") parts.push_back(c.key);
+      }
       std::sort(parts.begin(), parts.end());
-      head = is_a<add>(e) ? "+" : "*";
-    } else if (is_a<power>(e)) {
-      head = "^";
-    } else if (is_a<function>(e)) {
-      head = ex_to<function>(e).get_name();
-    } else {
-      throw std::logic_error("lower: unsupported expression node");
+      std::string k = "*(";
+      for (const auto& part : parts) k += part + ",";
+      return {k + ")", sign};
     }
-    std::string s = head + "(";
-    for (const auto& part : parts) s += part + ",";
-    return s + ")";
+    if (is_a<power>(e)) {
+      const canonical b = canon(e.op(0));
+      const ex expo = e.op(1);
+      if (is_a<numeric>(expo) && ex_to<numeric>(expo).is_integer()) {
+        const bool odd = ex_to<numeric>(expo).is_odd();
+        return {"^(" + b.key + "," + canon(expo).key + (ex_to<numeric>(expo).is_negative() ? "-" : "") + ")",
+                odd ? b.sign : 1};
+      }
+      return {"^(" + std::string(b.sign < 0 ? "-" : "") + b.key + "," + key(expo) + ")", 1};
+    }
+    if (is_a<function>(e)) {
+      std::string k = ex_to<function>(e).get_name() + "(";
+      for (std::size_t i = 0; i < e.nops(); ++i) k += key(e.op(i)) + ",";
+      return {k + ")", 1};
+    }
+    throw std::logic_error("lower: unsupported expression node");
+  }
+
+  // The key with its sign, where the sign cannot be taken out.
+  std::string key(const ex& e) {
+    const canonical c = canon(e);
+    return (c.sign < 0 ? "-" : "") + c.key;
+  }
+
+  static double real_value(const ex& e) {
+    const ex v = e.evalf();
+    if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real()) throw std::logic_error("lower: non-real constant");
+    return ex_to<numeric>(v).to_double();
   }
 
   static bool has_symbols(const ex& e) {
@@ -191,11 +236,33 @@ class lowering {
 
   std::vector<ex> sorted_operands(const ex& e) {
     std::vector<std::pair<std::string, ex>> ops;
-    for (std::size_t i = 0; i < e.nops(); ++i) ops.emplace_back(key(e.op(i)), e.op(i));
+    for (std::size_t i = 0; i < e.nops(); ++i) ops.emplace_back(canon(e.op(i)).key, e.op(i));
     std::stable_sort(ops.begin(), ops.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     std::vector<ex> r;
     for (auto& o : ops) r.push_back(o.second);
     return r;
+  }
+
+  // A sum as written, or, as a factor of a product (where GiNaC writes
+  // c (a - b) or -c (b - a) by hash order), with its canonical sign (see canon)
+  // and negated back.
+  ir_ref convert_sum(const ex& e, bool canonical_sign) {
+    const bool flip = canonical_sign && canon(e).sign < 0;
+      std::vector<ir_ref> terms;
+      double c = 0.0;
+      for (const ex& t : sorted_operands(e)) {
+        if (!has_symbols(t)) {
+          c += real_value(t);
+          continue;
+        }
+        ir_ref r = convert(t);
+        r.negated ^= flip;
+        terms.push_back(r);
+      }
+      if (c != 0.0) terms.push_back(constant(flip ? -c : c));
+      ir_ref r = sum(terms);
+      r.negated ^= flip;
+      return r;
   }
 
   ir_ref convert(const ex& e) {
@@ -210,32 +277,21 @@ class lowering {
       if (!is_a<numeric>(v) || !ex_to<numeric>(v).is_real()) throw std::logic_error("lower: non-real constant");
       return constant(ex_to<numeric>(v).to_double());
     }
-    if (is_a<add>(e)) {
-      std::vector<ir_ref> terms;
-      double c = 0.0;
-      for (const ex& t : sorted_operands(e)) {
-        if (!has_symbols(t)) {
-          c += ex_to<numeric>(t.evalf()).to_double();
-          continue;
-        }
-        terms.push_back(convert(t));
-      }
-      if (c != 0.0) terms.push_back(constant(c));
-      return sum(terms);
-    }
+    if (is_a<add>(e)) return convert_sum(e, false);
+
     if (is_a<GiNaC::mul>(e)) {
       double c = 1.0;
       std::vector<ir_ref> num, den;
       for (const ex& f : sorted_operands(e)) {
         if (!has_symbols(f)) {
-          c *= ex_to<numeric>(f.evalf()).to_double();
+          c *= real_value(f);
           continue;
         }
         if (is_a<power>(f) && is_a<numeric>(f.op(1)) && ex_to<numeric>(f.op(1)).is_negative()) {
           den.push_back(convert(pow(f.op(0), -f.op(1))));
           continue;
         }
-        num.push_back(convert(f));
+        num.push_back(is_a<add>(f) ? convert_sum(f, true) : convert(f));
       }
       bool neg = c < 0;
       c = std::fabs(c);

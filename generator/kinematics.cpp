@@ -1,6 +1,7 @@
 #include "pkmdyn/generator/kinematics.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace pkmdyn::gen {
@@ -217,6 +218,35 @@ pivot_order choose_pivots(const std::vector<double>& A0, double parallel_conditi
   o.row = rows;
   o.col = cols;
   return o;
+}
+
+pivot_order with_order(const std::vector<double>& A0, const pivot_order& order) {
+  std::vector<double> A(36);
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) A[6 * i + j] = A0[6 * order.row[i] + order.col[j]];
+  pivot_order o = order;
+  for (int k = 0; k < 6; ++k) {
+    const double piv = A[6 * k + k];
+    o.threshold[k] = std::fabs(piv);
+    if (piv == 0.0) {
+      for (int r = k; r < 6; ++r) o.threshold[r] = 0.0;
+      break;
+    }
+    for (int i = k + 1; i < 6; ++i) {
+      const double l = A[6 * i + k] / piv;
+      for (int j = k; j < 6; ++j) A[6 * i + j] -= l * A[6 * k + j];
+    }
+  }
+  return o;
+}
+
+double relative_min_pivot(const std::vector<double>& A, const pivot_order& order) {
+  double scale = 0.0;
+  for (double a : A) scale = std::max(scale, std::fabs(a));
+  const pivot_order o = with_order(A, order);
+  double m = std::numeric_limits<double>::infinity();
+  for (double t : o.threshold) m = std::min(m, t);
+  return scale > 0 ? m / scale : 0.0;
 }
 
 }  // namespace pkmdyn::gen

@@ -81,6 +81,10 @@ std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex,
 std::vector<ex> transpose6(const std::vector<ex>& A);
 // Chooses the pivot order by complete pivoting on a numeric 6x6 matrix.
 pivot_order choose_pivots(const std::vector<double>& A, double parallel_condition);
+// LU of a numeric A in a given order: the pivots' magnitudes in `threshold`.
+pivot_order with_order(const std::vector<double>& A, const pivot_order& order);
+// min_k |u_kk| / max |A_ij| of that LU: how close the order comes to breaking down.
+double relative_min_pivot(const std::vector<double>& A, const pivot_order& order);
 
 }  // namespace pkmdyn::gen
 
