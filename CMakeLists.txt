@@ -35,6 +35,10 @@ if(generated_sources)
   target_include_directories(generated_mepam PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/generated>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pkmdyn/generated>)
+  set_target_properties(generated_mepam PROPERTIES OUTPUT_NAME pkmdyn_generated_mepam)
+  install(TARGETS generated_mepam EXPORT pkmdynTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY generated/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pkmdyn/generated
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "*.cpp")
 endif()
 add_subdirectory(runtime)
 if(PKMDYN_BUILD_GENERATOR)
@@ -57,3 +61,26 @@ if(PKMDYN_BUILD_BENCH AND PKMDYN_BUILD_GENERATOR)
     add_subdirectory(bench)
   endif()
 endif()
+
+# Installation: the Eigen-only runtime, the generated code and its library, the
+# CLI (tools/), the MEPaM config, a CMake package (pkmdyn::runtime,
+# pkmdyn::generated_mepam) and pkmdyn.pc. tests/packaging/ builds against it.
+set_target_properties(pkmdyn_common PROPERTIES EXPORT_NAME common)
+set_target_properties(pkmdyn_warnings PROPERTIES EXPORT_NAME warnings)  # LINK_ONLY of the static runtime
+install(TARGETS pkmdyn_common pkmdyn_warnings EXPORT pkmdynTargets)
+install(DIRECTORY common/include/pkmdyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES configs/mepam.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/pkmdyn/configs)
+include(CMakePackageConfigHelpers)
+set(PKMDYN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/pkmdyn)
+install(EXPORT pkmdynTargets NAMESPACE pkmdyn:: DESTINATION ${PKMDYN_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/pkmdynConfig.cmake.in ${PROJECT_BINARY_DIR}/pkmdynConfig.cmake
+                              INSTALL_DESTINATION ${PKMDYN_INSTALL_CMAKEDIR}
+                              PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/pkmdynConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/pkmdynConfig.cmake ${PROJECT_BINARY_DIR}/pkmdynConfigVersion.cmake
+        DESTINATION ${PKMDYN_INSTALL_CMAKEDIR})
+# pkmdyn.pc finds its prefix from its own location, so `cmake --install --prefix` relocates it.
+file(RELATIVE_PATH PKMDYN_PC_TO_PREFIX ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" PKMDYN_PC_TO_PREFIX "${PKMDYN_PC_TO_PREFIX}")
+configure_file(cmake/pkmdyn.pc.in ${PROJECT_BINARY_DIR}/pkmdyn.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/pkmdyn.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -7,6 +7,11 @@ target_include_directories(runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(runtime PUBLIC pkmdyn::common Eigen3::Eigen PRIVATE pkmdyn_warnings)
+set_target_properties(runtime PROPERTIES OUTPUT_NAME pkmdyn_runtime)
+install(TARGETS runtime EXPORT pkmdynTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# reference_mujoco.hpp stays behind: the MuJoCo reference is a test oracle, not installed.
+install(DIRECTORY include/pkmdyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "reference_mujoco.hpp" EXCLUDE)
 
 # Independent numeric reference (MuJoCo): shares no derivation with the generator.
 # Debian's mujoco CMake package names include paths of optional -dev packages

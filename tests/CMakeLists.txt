@@ -19,6 +19,10 @@ foreach(source ${test_sources})
     PKMDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PKMDYN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+if(TARGET pkmdyn_identify AND TARGET identify_test)
+  target_link_libraries(identify_test PRIVATE pkmdyn_identify)  # tools/pkmdyn/identify.{hpp,cpp}
+  target_include_directories(identify_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/pkmdyn)
+endif()
 
 # generated/ equals what `pkmdyn generate` writes for configs/mepam.yaml (tests/golden.cmake).
 add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
@@ -27,3 +31,21 @@ add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:p
 add_test(NAME opcounts_baseline
          COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DBASELINE=${PROJECT_SOURCE_DIR}/docs/opcounts-baseline.json
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/opcounts_baseline.cmake)
+
+# pkmdyn export-mjcf writes the MuJoCo model (tests/export_mjcf_test.cpp checks its content).
+add_test(NAME export_mjcf_cli COMMAND pkmdyn export-mjcf --out ${PROJECT_BINARY_DIR}/mepam.xml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+if(TARGET export_mjcf_test)
+  add_dependencies(export_mjcf_test pkmdyn)  # it runs the binary
+endif()
+
+# Packaging: the installed tree serves a find_package / pkg-config consumer
+# (tests/packaging/consumer), and the generated code compiles freestanding.
+add_test(NAME packaging_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+                 -DPREFIX=${PROJECT_BINARY_DIR}/install-test -DCXX=${CMAKE_CXX_COMPILER} -DCONFIG=$<CONFIG>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/install_and_build.cmake)
+add_test(NAME generated_freestanding
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DNM=${CMAKE_NM} -DSRC=${PROJECT_SOURCE_DIR}
+                 -DOUT=${PROJECT_BINARY_DIR}/freestanding -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/freestanding/check.cmake)
+set_tests_properties(packaging_consumer generated_freestanding PROPERTIES LABELS packaging TIMEOUT 900)

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "pkmdyn/generator/base_params.hpp"
+#include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
 
 using namespace pkmdyn::gen;
@@ -707,4 +708,23 @@ TEST_CASE("the frame transfer reproduces the spec's revolute and prismatic formu
     for (const char* n : {"MX3", "MY3", "MZ3", "M3"}) CHECK(find(set, n).rule == "kept");
     check_serial_energy(in, true, rules_only);
   }
+}
+
+TEST_CASE("mechanism input: inexact angles become symbols, bad descriptions are refused", "[base_params]") {
+  auto mech = mepam();
+  mech.legs[0].joints[1].alpha.value = 0.3;  // not a multiple of pi/2
+  mech.legs[0].joints[1].alpha.exact = false;
+  const base_parameter_set set = base_parameters_by_rules(mech);
+  bool found = false;
+  for (const auto& g : set.geometry) found = found || (g.symbol.get_name() == "alpha2_1" && g.value == 0.3);
+  CHECK(found);
+  int leg1 = 0;
+  for (const auto& p : set.parameters) leg1 += p.name.size() > 2 && p.name.substr(p.name.size() - 2) == "_1";
+  CHECK(leg1 == 13);  // as the alpha_2 = pi/3 chain, less M3 (grouped into the platform)
+  CHECK(set.parameters.size() == 13 + 12 + 10);
+  CHECK(find(set, "MYR1_1").expression_text == "MY1_1 - sin(alpha2_1)*MZ2_1");
+
+  auto bad = mepam();
+  bad.vertices.pop_back();
+  CHECK_THROWS_AS(base_parameters_by_rules(bad), pkmdyn::input_error);
 }

@@ -641,7 +641,11 @@ TEST_CASE("perturbed config: KI = NOC = NOC dense = MuJoCo on A, B and random st
   sets.push_back({"random states with a wrench", random_states(m, 200, 555u, true).states});
   for (const auto& set : sets) {
     profile_error noc, dense, mujoco_ki, mujoco_noc;
+    double max_cond = 0.0, min_sin = 1.0;
     for (const auto& s : set.states) {
+      const runtime::kinematic_margins mg = runtime::margins(m, s.platform);
+      max_cond = std::max(max_cond, mg.jm_condition);
+      min_sin = std::min(min_sin, mg.min_abs_sin_beta_b);
       const vec6 ki = ir_lambda(d, "idm_ki_full", gen::emission_mode::inertia, s);
       const vec6 n = ir_lambda(d, "idm_noc_full", gen::emission_mode::inertia, s);
       const vec6 nd = ir_lambda(d, "idm_noc_full_dense", gen::emission_mode::inertia, s);
@@ -651,6 +655,8 @@ TEST_CASE("perturbed config: KI = NOC = NOC dense = MuJoCo on A, B and random st
       mujoco_ki.add(ki, ref);
       mujoco_noc.add(n, ref);
     }
+    std::printf("[dynamics] perturbed %s: max cond(J_M^-1) %.1f, min |sin beta_b| %.3f\n", set.name.c_str(), max_cond,
+                min_sin);
     report("perturbed " + set.name + ": idm_noc_full vs idm_ki_full", noc.worst());
     report("perturbed " + set.name + ": idm_noc_full_dense vs idm_ki_full", dense.worst());
     report("perturbed " + set.name + ": idm_ki_full vs MuJoCo", mujoco_ki.worst());
@@ -699,6 +705,7 @@ namespace {
 void check_base_equals_full(const mechanism_description& m, const std::string& label, bool compiled) {
   derived& d = derived_for(m);
   INFO(label << ": " << d.base.parameters.size() << " base parameters");
+  std::printf("[dynamics] %s: %zu base parameters\n", label.c_str(), d.base.parameters.size());
   CHECK(d.base.parameters.size() == (label == "mepam" ? 28u : d.base.parameters.size()));
   struct set_t {
     std::string name;
@@ -877,8 +884,8 @@ TEST_CASE("MEPaM: power balance sum lambda . betadot = dE/dt along trajectory A"
   report("mepam A: power balance lambda.betadot - dE/dt (own energy), relative", num_own / den);
   report("mepam A: tau.thetadot - lambda.betadot, relative", num_motor / den);
   CHECK(energy_diff / energy_max < 1e-12);
-  CHECK(num / den < 1e-9);
-  CHECK(num_own / den < 1e-9);
+  CHECK(num / den < 1e-10);
+  CHECK(num_own / den < 1e-10);
   CHECK(num_motor / den < 1e-12);
 }
 
@@ -888,7 +895,7 @@ TEST_CASE("perturbed config: power balance along trajectory A", "[dynamics][powe
   reference::mujoco_reference mj(m);
   const auto tr = paper_trajectory('A');
   const double h = 2e-3;
-  double num = 0.0, den = 0.0;
+  double num = 0.0, num_mj = 0.0, den = 0.0;
   for (int k = 0; k < tr.samples; k += 4) {
     const double t = tr.time(k);
     const mechanism_state s = state_at(m, tr, t);
@@ -896,11 +903,15 @@ TEST_CASE("perturbed config: power balance along trajectory A", "[dynamics][powe
     double power = 0.0;
     for (int i = 0; i < 3; ++i) power += lambda[2 * i] * s.legs[i].qd[0] + lambda[2 * i + 1] * s.legs[i].qd[1];
     const double de = derivative([&](double x) { return own_energy(m, state_at(m, tr, x)); }, t, h);
+    const double de_mj = derivative([&](double x) { return mj.energy(state_at(m, tr, x)); }, t, h);
     num = std::max(num, std::abs(power - de));
+    num_mj = std::max(num_mj, std::abs(power - de_mj));
     den = std::max(den, std::abs(power));
   }
   report("perturbed A: power balance lambda.betadot - dE/dt (own energy), relative", num / den);
-  CHECK(num / den < 1e-9);
+  report("perturbed A: power balance lambda.betadot - dE/dt (MuJoCo energy), relative", num_mj / den);
+  CHECK(num / den < 1e-10);
+  CHECK(num_mj / den < 1e-10);
 }
 
 // ===================================================================================
@@ -1041,4 +1052,91 @@ TEST_CASE("MEPaM: I_M is symmetric positive definite and I_M qddot_A is the iner
 TEST_CASE("perturbed config: I_M is symmetric positive definite and I_M qddot_A is the inertial part of lambda",
           "[dynamics][inertia][perturbed]") {
   check_inertia(perturbed(), "perturbed");
+}
+
+// ===================================================================================
+// No false parallel singularity where J_M^-1 is well conditioned
+// ===================================================================================
+//
+// The generated code solves with (J_M^-1)^T by a straight-line LU whose pivot
+// order is fixed at generation time (gen::compute_reference_values: complete
+// pivoting at the home pose). In that order the fourth pivot of MEPaM's
+// (J_M^-1)^T changes sign inside the paper's workspace: it vanishes on a surface
+// where J_M^-1 is perfectly conditioned (cond 8.3, |sin beta_b| > 0.58). On it
+// every generated function returns status_parallel_singular (-3); close to it
+// the results lose accuracy as the pivot shrinks (idm_noc_full_dense against
+// MuJoCo: ~1e-12 at |pivot| 1e-3, ~1e-9 at 1e-5, 1.6e-6 at 4.3e-6 and 7.7e-6 at
+// 1.4e-6, just above the guard threshold 1.04e-6; KI and the NOC projection
+// stay near 1e-12). MuJoCo is unaffected there. These
+// poses were found by bisection between random states with opposite signs of
+// that pivot (2 of 20000 random states in the box lie on the other side).
+
+namespace {
+
+struct pinned_pose {
+  const char* what;
+  std::array<double, 6> x;
+};
+
+}  // namespace
+
+TEST_CASE("MEPaM: no false parallel singularity and full accuracy where J_M^-1 is well conditioned",
+          "[dynamics][singularity]") {
+  const auto& m = mepam_config();
+  reference::mujoco_reference mj(m);
+  const std::vector<pinned_pose> poses = {
+      {"on the fixed-order pivot's zero surface",
+       {0.048118377079942529, -0.017934359624776963, 0.32598808084567849, 0.69026391144222943, 0.34818503720640087,
+        -0.59936783203604849}},
+      {"|fixed-order pivot| 1.4e-6 (above the guard)",
+       {0.048118292806713731, -0.017934374717542827, 0.32598805025136135, 0.69026319958665616, 0.34818441128733285,
+        -0.59936737791592509}},
+      {"|fixed-order pivot| 4.3e-6",
+       {0.048118124260256155, -0.017934404903074557, 0.32598798906272708, 0.69026177587550941, 0.34818315944919681,
+        -0.59936646967567819}}};
+  for (const auto& pose : poses) {
+    pose_coordinates c;
+    c.x = pose.x;
+    c.xd = {0.05, -0.03, 0.04, 0.3, -0.2, 0.5};
+    c.xdd = {0.1, 0.1, -0.2, 1, -0.5, 0.7};
+    const platform_state ps = platform_state_from_coordinates(c);
+    const runtime::kinematic_margins mg = runtime::margins(m, ps);
+    INFO("pose " << pose.what << ": cond(J_M^-1) " << mg.jm_condition << ", min |sin beta_b| "
+                 << mg.min_abs_sin_beta_b);
+    // The premise: the pose is inside the paper's box and far from any singularity.
+    const std::array<double, 6> amp = {0.05, 0.04, 0.07, pi / 4, pi / 6, pi / 5};
+    for (int k = 0; k < 6; ++k) REQUIRE(std::abs(pose.x[k] - (*m.home)[k]) <= amp[k]);
+    REQUIRE(mg.jm_condition < 10.0);
+    REQUIRE(mg.min_abs_sin_beta_b > 0.5);
+    const mechanism_state s = runtime::solve_kinematics(m, ps);
+    const vec6 ref = to_vec6(mj.inverse_dynamics(s));
+    for (const auto& [name, f] : compiled_idm()) {
+      const flat_state x = flatten(s);
+      vec6 l{};
+      const int status = f(x.q.data(), x.qd.data(), x.qdd.data(), x.R.data(), x.p.data(), x.v.data(), x.omega.data(),
+                           x.vdot.data(), x.omegadot.data(), x.wrench.data(), l.data());
+      INFO(name);
+      CHECK(status == 0);
+      if (status == 0) {
+        profile_error e;
+        e.add(l, ref);
+        report(std::string("pinned pose, ") + pose.what + ": " + name + " vs MuJoCo", e.worst());
+        CHECK(e.worst() < 1e-8);
+      }
+    }
+    for (const auto& [name, f] : compiled_pipelines()) {
+      pipeline_result r;
+      const vec6 wrench{};
+      const int status = f(ps.R.data(), ps.p.data(), ps.v.data(), ps.omega.data(), ps.vdot.data(), ps.omegadot.data(),
+                           wrench.data(), r.q.data(), r.lambda.data(), r.tau.data());
+      INFO(name);
+      CHECK(status == 0);
+      if (status == 0) {
+        profile_error e;
+        e.add(r.lambda, ref);
+        report(std::string("pinned pose, ") + pose.what + ": " + name + " vs MuJoCo", e.worst());
+        CHECK(e.worst() < 1e-8);
+      }
+    }
+  }
 }

@@ -433,6 +433,23 @@ TEST_CASE("every call the printer can emit is brought in from std") {
   }
 }
 
+// The first line where two texts differ, for a readable failure.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::size_t line = 1, start = 0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+    if (a[k] != b[k]) {
+      const std::size_t ea = a.find('\n', start), eb = b.find('\n', start);
+      return "line " + std::to_string(line) + ":\n  first:  " + a.substr(start, ea - start) + "\n  second: " +
+             b.substr(start, eb - start);
+    }
+    if (a[k] == '\n') {
+      ++line;
+      start = k + 1;
+    }
+  }
+  return a.size() == b.size() ? "identical" : "one is a prefix of the other";
+}
+
 TEST_CASE("lowering and printing are deterministic within a process") {
   const auto mech = gen::load_mechanism("configs/mepam.yaml");
   const auto ref = gen::compute_reference_values(mech);
@@ -441,8 +458,10 @@ TEST_CASE("lowering and printing are deterministic within a process") {
       INFO(gen::mode_name(mode) << " " << name);
       const auto a = gen::build_function(mech, name, mode, ref);
       const auto b = gen::build_function(mech, name, mode, ref);
-      CHECK(gen::print_function(a.ir) == gen::print_function(b.ir));
-      CHECK(a.ir.counts() == b.ir.counts());
+      const std::string ta = gen::print_function(a.ir), tb = gen::print_function(b.ir);
+      INFO("counts " << str(a.ir.counts()) << " then " << str(b.ir.counts()));
+      INFO("first difference at " << first_difference(ta, tb));
+      CHECK(ta == tb);
     }
   }
   // A tiny program built twice, other symbols created in between (GiNaC's
@@ -459,4 +478,29 @@ TEST_CASE("lowering and printing are deterministic within a process") {
   std::vector<GiNaC::symbol> noise;
   for (int k = 0; k < 50; ++k) noise.emplace_back("noise");
   CHECK(build() == first);
+}
+
+TEST_CASE("the sign GiNaC gives a sum inside a product does not change the lowered code") {
+  // The cosine of the elbow angle of a 2R leg in geometry mode,
+  // cb = (rr - d2^2 - d3^2) / (2 d2 d3): GiNaC may hold it as
+  // -1/2 (d2^2 + d3^2 - rr) / (d2 d3) instead, depending on the symbols' hash
+  // order, which varies with the symbols created before (and, through the
+  // hash seed, from process to process). The lowered code must not follow.
+  auto build = [](int noise_count) {
+    std::vector<GiNaC::symbol> noise(static_cast<std::size_t>(noise_count));
+    gen::program p;
+    const auto x = p.input("x", 3, "");  // rr, d2, d3
+    const ex cb = p.name((x[0] - x[1] * x[1] - x[2] * x[2]) * GiNaC::pow(2 * x[1] * x[2], -1));
+    p.guard(cb, false, 1.0, gen::status_unreachable, "unreachable");
+    p.output("y", {GiNaC::acos(cb), x[1] + x[2] * cb}, "");
+    return gen::lower(p, "f", "");
+  };
+  const gen::ir_function reference = build(0);
+  const std::string text = gen::print_body(reference);
+  for (int k = 1; k <= 12; ++k) {
+    const gen::ir_function f = build(7 * k);
+    INFO("with " << 7 * k << " symbols created before: counts " << str(f.counts()) << ", first "
+                 << str(reference.counts()) << "\nfirst difference at " << first_difference(text, gen::print_body(f)));
+    CHECK(gen::print_body(f) == text);
+  }
 }

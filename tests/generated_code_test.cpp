@@ -42,20 +42,25 @@
 
 // Every function of generated/, in emission order. The first test checks the
 // list against gen::function_names, so a new function cannot go untested.
-#define PKMDYN_MEPAM_FUNCTIONS(X, mode)                                                                   \
-  X(mode, igm)                                                                                            \
-  X(mode, kinematics)                                                                                     \
-  X(mode, idm_ki_full)                                                                                    \
-  X(mode, idm_noc_full)                                                                                   \
-  X(mode, idm_noc_full_dense)                                                                             \
-  X(mode, inertia_noc_full)                                                                               \
-  X(mode, pipeline_ki_full)                                                                               \
-  X(mode, pipeline_noc_full)                                                                              \
-  X(mode, idm_ki_base)                                                                                    \
-  X(mode, idm_noc_base)                                                                                   \
-  X(mode, idm_noc_base_dense)                                                                             \
-  X(mode, inertia_noc_base)                                                                               \
-  X(mode, pipeline_ki_base)                                                                               \
+#define PKMDYN_MEPAM_FUNCTIONS(X, mode) \
+  X(mode, igm)                          \
+  X(mode, kinematics)                   \
+  X(mode, jm_lu)                        \
+  X(mode, idm_ki_full)                  \
+  X(mode, idm_noc_full)                 \
+  X(mode, idm_noc_full_dense)           \
+  X(mode, inertia_noc_full)             \
+  X(mode, regressor_full)               \
+  X(mode, idm_ki_full_lu)               \
+  X(mode, pipeline_ki_full)             \
+  X(mode, pipeline_noc_full)            \
+  X(mode, idm_ki_base)                  \
+  X(mode, idm_noc_base)                 \
+  X(mode, idm_noc_base_dense)           \
+  X(mode, inertia_noc_base)             \
+  X(mode, regressor_base)               \
+  X(mode, idm_ki_base_lu)               \
+  X(mode, pipeline_ki_base)             \
   X(mode, pipeline_noc_base)
 
 // The double and float instantiations are the ones compiled into generated_mepam.
@@ -231,7 +236,8 @@ void append(std::vector<double>& v, const std::array<double, N>& a) {
 }
 
 // The input arrays of `f`, by name, in its order.
-std::vector<std::vector<double>> inputs_for(const gen::ir_function& f, const mechanism_state& s, const fixture& fx) {
+std::vector<std::vector<double>> inputs_for(const gen::ir_function& f, const mechanism_state& s, fixture& fx,
+                                            gen::emission_mode mode) {
   std::vector<std::vector<double>> in;
   for (const auto& a : f.inputs) {
     std::vector<double> v;
@@ -257,6 +263,12 @@ std::vector<std::vector<double>> inputs_for(const gen::ir_function& f, const mec
       v = fx.chi_base;
     } else if (a.name == "geometry") {
       v = fx.geometry;
+    } else if (a.name == "jm_lu" && f.name != "jm_lu") {
+      // The factors of J_M^-1 the *_lu functions take: jm_lu's, by the interpreter.
+      const auto& lu = fx.function(mode, "jm_lu").ir;
+      std::vector<std::vector<double>> out;
+      if (lu.evaluate(inputs_for(lu, s, fx, mode), out) != 0) throw std::logic_error("jm_lu failed");
+      v = out.at(0);
     } else {
       throw std::logic_error(f.name + ": no test values for input " + a.name);
     }
@@ -452,7 +464,7 @@ TEST_CASE("compiled generated code equals the generator's interpreter in every m
       std::vector<double> worst(f.outputs.size(), 0.0);
       int bad_status = 0;
       for (const auto& s : states) {
-        const auto in = inputs_for(f, s, fx);
+        const auto in = inputs_for(f, s, fx, mode);
         std::vector<std::vector<double>> want, got;
         const int ws = f.evaluate(in, want);
         const int gs = run_compiled(c.as_double, f, in, got);
@@ -465,7 +477,8 @@ TEST_CASE("compiled generated code equals the generator's interpreter in every m
       CHECK(bad_status == 0);
       for (std::size_t o = 0; o < f.outputs.size(); ++o) {
         INFO("output " << f.outputs[o].name);
-        CHECK(worst[o] <= 1e-12);
+        const double in_1e12 = worst[o] / 1e-12;  // in units of the tolerance, readable in the report
+        CHECK(in_1e12 <= 1.0);
       }
     }
   }
@@ -485,13 +498,14 @@ TEST_CASE("fixed, inertia and geometry modes agree") {
       std::vector<double> worst(f.outputs.size(), 0.0);
       for (const auto& s : states) {
         std::vector<std::vector<double>> want, got;
-        REQUIRE(run_compiled(fixed[k].as_double, f0, inputs_for(f0, s, fx), want) == 0);
-        REQUIRE(run_compiled(c.as_double, f, inputs_for(f, s, fx), got) == 0);
+        REQUIRE(run_compiled(fixed[k].as_double, f0, inputs_for(f0, s, fx, gen::emission_mode::fixed), want) == 0);
+        REQUIRE(run_compiled(c.as_double, f, inputs_for(f, s, fx, mode), got) == 0);
         for (std::size_t o = 0; o < f.outputs.size(); ++o) worst[o] = std::max(worst[o], relative_error(got[o], want[o]));
       }
       for (std::size_t o = 0; o < f.outputs.size(); ++o) {
         INFO("output " << f.outputs[o].name);
-        CHECK(worst[o] <= 1e-12);
+        const double in_1e12 = worst[o] / 1e-12;  // in units of the tolerance, readable in the report
+        CHECK(in_1e12 <= 1.0);
       }
     }
   }
@@ -510,7 +524,7 @@ TEST_CASE("the float instantiation stays within 1e-4 of double on trajectory A")
       // Columns over the trajectory, as interfaces.md section 3 compares torques.
       std::vector<std::vector<double>> got(f.outputs[lambda].size), want(f.outputs[lambda].size);
       for (const auto& s : states) {
-        const auto in = inputs_for(f, s, fx);
+        const auto in = inputs_for(f, s, fx, mode);
         std::vector<std::vector<double>> d, fl;
         REQUIRE(run_compiled(c.as_double, f, in, d) == 0);
         REQUIRE(run_compiled(c.as_float, f, in, fl) == 0);
@@ -521,7 +535,8 @@ TEST_CASE("the float instantiation stays within 1e-4 of double on trajectory A")
       }
       for (std::size_t j = 0; j < got.size(); ++j) {
         INFO("lambda[" << j << "]");
-        CHECK(relative_error(got[j], want[j]) <= 1e-4);
+        const double in_1e4 = relative_error(got[j], want[j]) / 1e-4;
+        CHECK(in_1e4 <= 1.0);
       }
     }
   }
@@ -535,7 +550,7 @@ TEST_CASE("the extern \"C\" entry points equal the double template") {
     const auto& f = fx.function(gen::emission_mode::fixed, c.name).ir;
     INFO("function " << c.name);
     for (const auto& s : states) {
-      const auto in = inputs_for(f, s, fx);
+      const auto in = inputs_for(f, s, fx, gen::emission_mode::fixed);
       std::vector<std::vector<double>> t, ce;
       const int ts = run_compiled(c.as_double, f, in, t);
       const int cs = run_compiled(c.as_c, f, in, ce);
@@ -558,7 +573,7 @@ TEST_CASE("an unreachable pose returns status_unreachable and writes nothing") {
       if (!reads_pose_only(f)) continue;  // igm, kinematics, pipelines
       INFO("mode " << gen::mode_name(mode) << ", function " << c.name);
       ++tested;
-      const auto in = inputs_for(f, s, fx);
+      const auto in = inputs_for(f, s, fx, mode);
       std::vector<std::vector<double>> out;
       CHECK(f.evaluate(in, out) == gen::status_unreachable);
       CHECK(run_compiled(c.as_double, f, in, out) == gen::status_unreachable);
@@ -574,6 +589,38 @@ TEST_CASE("an unreachable pose returns status_unreachable and writes nothing") {
   CHECK(tested == 3 * 6);
 }
 
+TEST_CASE("the regressor times the inertial parameters is the inverse dynamics") {
+  auto& fx = the_fixture();
+  auto states = random_states(fx.mech, 10, 99u);
+  for (auto& s : states) s.wrench = {};  // the regressor has no wrench term
+  for (auto mode : all_modes) {
+    const auto& table = compiled_functions(mode);
+    auto find = [&](const std::string& name) -> const compiled& {
+      for (const auto& c : table)
+        if (c.name == name) return c;
+      throw std::logic_error("no compiled " + name);
+    };
+    for (const char* params : {"full", "base"}) {
+      const std::string reg = std::string("regressor_") + params, idm = std::string("idm_ki_") + params;
+      const auto& fr = fx.function(mode, reg).ir;
+      const auto& fi = fx.function(mode, idm).ir;
+      const std::vector<double>& chi = std::string(params) == "full" ? fx.chi : fx.chi_base;
+      INFO("mode " << gen::mode_name(mode) << ", " << reg << " against " << idm);
+      REQUIRE(fr.outputs.size() == 1);
+      REQUIRE(fr.outputs[0].size == 6 * chi.size());
+      for (const auto& s : states) {
+        std::vector<std::vector<double>> D, lambda;
+        REQUIRE(run_compiled(find(reg).as_double, fr, inputs_for(fr, s, fx, mode), D) == 0);
+        REQUIRE(run_compiled(find(idm).as_double, fi, inputs_for(fi, s, fx, mode), lambda) == 0);
+        std::vector<double> Dchi(6, 0.0);
+        for (std::size_t r = 0; r < 6; ++r)
+          for (std::size_t k = 0; k < chi.size(); ++k) Dchi[r] += D[0][r * chi.size() + k] * chi[k];
+        CHECK(relative_error(Dchi, lambda[0]) <= 1e-10);
+      }
+    }
+  }
+}
+
 TEST_CASE("operation counts re-counted on a counting scalar equal the IR's, the comments and opcounts.json") {
   auto& fx = the_fixture();
   const mechanism_state s = random_states(fx.mech, 1, 7u).front();
@@ -583,7 +630,7 @@ TEST_CASE("operation counts re-counted on a counting scalar equal the IR's, the 
     for (const auto& c : compiled_functions(mode)) {
       const auto& f = fx.function(mode, c.name).ir;
       INFO("mode " << gen::mode_name(mode) << ", function " << c.name);
-      const auto in = inputs_for(f, s, fx);
+      const auto in = inputs_for(f, s, fx, mode);
       std::vector<std::vector<double>> counted, plain;
       test::tally().reset();
       REQUIRE(run_compiled(c.as_counting, f, in, counted) == 0);
@@ -592,8 +639,12 @@ TEST_CASE("operation counts re-counted on a counting scalar equal the IR's, the 
       REQUIRE(run_compiled(c.as_double, f, in, plain) == 0);
       CHECK(counted == plain);
 
+      // The IR is derived again in this process. It must be the IR that
+      // `pkmdyn generate` emitted; where it is not, the lowering depends on
+      // GiNaC's hash order (see emit_cpp_test, "the sign GiNaC gives a sum
+      // inside a product ...") or generated/ is stale (generated_golden).
       const gen::op_counts ir = f.counts();
-      INFO("recounted: " << to_string(recount) << "\nIR:        " << to_string(ir));
+      INFO("recounted: " << to_string(recount) << "\nIR:        " << to_string(ir) << " (derived in this process)");
       CHECK(recount == ir);
       REQUIRE(comments.count(c.name) == 1);
       INFO("comment:   " << to_string(comments.at(c.name)));

@@ -1,4 +1,8 @@
 # The pkmdyn command line: one executable, one file per subcommand.
+# Identification math in a library the tests link too.
+add_library(pkmdyn_identify STATIC pkmdyn/identify.cpp)
+target_include_directories(pkmdyn_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pkmdyn)
+target_link_libraries(pkmdyn_identify PUBLIC generator runtime PRIVATE pkmdyn_warnings)
 add_executable(pkmdyn
   pkmdyn/main.cpp
   pkmdyn/cli_common.cpp
@@ -7,8 +11,15 @@ add_executable(pkmdyn
   pkmdyn/cmd_torques.cpp
   pkmdyn/cmd_baseparams.cpp
   pkmdyn/cmd_kinematics.cpp
+  pkmdyn/cmd_identify.cpp
+  pkmdyn/cmd_export_mjcf.cpp
 )
-target_link_libraries(pkmdyn PRIVATE generator runtime CLI11::CLI11 fmt::fmt pkmdyn_warnings)
+target_link_libraries(pkmdyn PRIVATE pkmdyn_identify generator runtime CLI11::CLI11 fmt::fmt pkmdyn_warnings)
 target_compile_definitions(pkmdyn PRIVATE
   PKMDYN_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/configs/mepam.yaml"
   PKMDYN_INSTALLED_CONFIG="${CMAKE_INSTALL_FULL_DATADIR}/pkmdyn/configs/mepam.yaml")
+if(TARGET reference)
+  target_link_libraries(pkmdyn PRIVATE reference)
+  target_compile_definitions(pkmdyn PRIVATE PKMDYN_HAVE_MUJOCO=1)
+endif()
+install(TARGETS pkmdyn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -34,5 +34,7 @@ void add_report(CLI::App& app);
 void add_torques(CLI::App& app);
 void add_baseparams(CLI::App& app);
 void add_kinematics(CLI::App& app);
+void add_identify(CLI::App& app);
+void add_export_mjcf(CLI::App& app);
 
 }  // namespace pkmdyn::cli

@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
   pkmdyn::cli::add_torques(app);
   pkmdyn::cli::add_baseparams(app);
   pkmdyn::cli::add_kinematics(app);
+  pkmdyn::cli::add_identify(app);
+  pkmdyn::cli::add_export_mjcf(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,292 @@
+// `pkmdyn export-mjcf`: the exported MJCF is the tests' MuJoCo reference model,
+// assembled at the home pose. The binary's output is loaded back with MuJoCo
+// from a file, as a user would, and checked: the body masses are the config's,
+// qpos0 is the assembled home pose, and the loops close (equality rows of
+// efc_pos near zero after mj_forward, each leg tip on its vertex), while they
+// are not vacuous (a perturbed leg violates its loop) and survive simulation.
+// Bad input (no home pose, missing output directory) writes nothing.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+#include <unistd.h>
+
+#include "pkmdyn/description.hpp"
+#include "pkmdyn/generator/mechanism.hpp"
+#include "pkmdyn/reference_mujoco.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string config_path = std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml";
+const std::string pkmdyn_binary = std::string(PKMDYN_BINARY_DIR) + "/bin/pkmdyn";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+// A fresh scratch directory, removed at the end of the test case.
+struct scratch_dir {
+  fs::path path;
+  scratch_dir() {
+    path = fs::temp_directory_path() / ("pkmdyn_export_mjcf_test." + std::to_string(::getpid()) + "." +
+                                        std::to_string(counter()++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~scratch_dir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+};
+
+// Runs the binary through the shell; stdout and stderr to files. Returns the exit code.
+int run_pkmdyn(const std::string& args, const fs::path& out, const fs::path& err) {
+  const std::string cmd = "'" + pkmdyn_binary + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+struct loaded_model {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  explicit loaded_model(const fs::path& xml) {
+    char error[1024] = "";
+    m = mj_loadXML(xml.c_str(), nullptr, error, sizeof error);
+    INFO("MuJoCo: " << error);
+    REQUIRE(m != nullptr);
+    d = mj_makeData(m);
+    REQUIRE(d != nullptr);
+  }
+  ~loaded_model() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+  loaded_model(const loaded_model&) = delete;
+  loaded_model& operator=(const loaded_model&) = delete;
+
+  int id(int type, const std::string& name) const {
+    const int i = mj_name2id(m, type, name.c_str());
+    INFO(name);
+    REQUIRE(i >= 0);
+    return i;
+  }
+  // Equality rows of efc_pos: count and largest magnitude.
+  double max_equality_violation(int* rows = nullptr) const {
+    double worst = 0.0;
+    int n = 0;
+    for (int r = 0; r < d->nefc; ++r) {
+      if (d->efc_type[r] != mjCNSTR_EQUALITY) continue;
+      ++n;
+      worst = std::max(worst, std::abs(d->efc_pos[r]));
+    }
+    if (rows) *rows = n;
+    return worst;
+  }
+  double tip_gap(std::size_t leg) const {
+    const std::string n = std::to_string(leg + 1);
+    const int tip = id(mjOBJ_SITE, "leg" + n + "_tip");
+    const int vertex = id(mjOBJ_SITE, "vertex" + n);
+    double s = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double e = d->site_xpos[3 * tip + k] - d->site_xpos[3 * vertex + k];
+      s += e * e;
+    }
+    return std::sqrt(s);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("export-mjcf writes the assembled reference model, and it closes in MuJoCo", "[export_mjcf]") {
+  const pkmdyn::mechanism_description mech = pkmdyn::gen::load_mechanism(config_path);
+  REQUIRE(mech.home);
+  const auto pose = pkmdyn::reference::assemble(mech, *mech.home);
+  REQUIRE(pose);
+
+  scratch_dir dir;
+  const fs::path xml = dir.path / "mepam.xml";
+  REQUIRE(run_pkmdyn("export-mjcf --config '" + config_path + "' --out '" + xml.string() + "'",
+                     dir.path / "stdout", dir.path / "stderr") == 0);
+  REQUIRE(fs::exists(xml));
+  CHECK(slurp(dir.path / "stdout").empty());
+  CHECK(slurp(dir.path / "stderr").empty());
+
+  // The same model the tests use as their reference.
+  const std::string text = slurp(xml);
+  CHECK(text == pkmdyn::reference::build_mjcf(mech, pose));
+  CHECK(text == pkmdyn::reference::mujoco_reference(mech).mjcf());
+  CHECK(text.find("<connect name=\"loop1\" body1=\"platform\" body2=\"leg1_link3\" anchor=\"") != std::string::npos);
+
+  // Without --out (and without --config: the project's configs/mepam.yaml), the same text on stdout.
+  REQUIRE(run_pkmdyn("export-mjcf", dir.path / "stdout2", dir.path / "stderr2") == 0);
+  CHECK(slurp(dir.path / "stdout2") == text);
+
+  loaded_model lm(xml);
+  const mjModel* m = lm.m;
+  mjData* d = lm.d;
+  REQUIRE(m->neq == static_cast<int>(mech.legs.size()));
+  REQUIRE(m->nq == static_cast<int>(3 * mech.legs.size() + 7));
+
+  SECTION("body masses are the config's") {
+    double total = 0.0;
+    for (std::size_t i = 0; i < mech.legs.size(); ++i)
+      for (std::size_t j = 0; j < 3; ++j) {
+        const int b = lm.id(mjOBJ_BODY, "leg" + std::to_string(i + 1) + "_link" + std::to_string(j + 1));
+        INFO("leg " << i + 1 << " body " << j + 1);
+        CHECK(m->body_mass[b] == mech.legs[i].bodies[j].m);
+        // centre of mass = ms / m, in the body (KK) frame
+        for (int k = 0; k < 3; ++k)
+          CHECK(m->body_ipos[3 * b + k] == Approx(mech.legs[i].bodies[j].ms[k] / mech.legs[i].bodies[j].m).margin(1e-15));
+        total += mech.legs[i].bodies[j].m;
+      }
+    const int platform = lm.id(mjOBJ_BODY, "platform");
+    CHECK(m->body_mass[platform] == mech.platform.m);
+    total += mech.platform.m;
+    CHECK(mj_getTotalmass(m) == Approx(total).epsilon(1e-15));
+  }
+
+  SECTION("qpos0 is the assembled home pose") {
+    for (std::size_t i = 0; i < mech.legs.size(); ++i)
+      for (std::size_t j = 0; j < 3; ++j) {
+        const int jnt = lm.id(mjOBJ_JOINT, "leg" + std::to_string(i + 1) + "_joint" + std::to_string(j + 1));
+        CHECK(m->qpos0[m->jnt_qposadr[jnt]] == Approx(pose->q[i][j]).margin(1e-15));
+      }
+    const int free = lm.id(mjOBJ_JOINT, "platform_free");
+    const mjtNum* qp = m->qpos0 + m->jnt_qposadr[free];
+    for (int k = 0; k < 3; ++k) CHECK(qp[k] == Approx((*mech.home)[k]).margin(1e-15));
+    CHECK(qp[3] == Approx(1.0).margin(1e-15));  // home orientation R = I: unit quaternion
+    CHECK(std::abs(qp[4]) + std::abs(qp[5]) + std::abs(qp[6]) < 1e-15);
+    // The leg-side anchors MuJoCo derived from qpos0 are the leg tips (link 3 origins).
+    for (int e = 0; e < m->neq; ++e) {
+      CHECK(m->eq_type[e] == mjEQ_CONNECT);
+      const mjtNum* a2 = m->eq_data + mjNEQDATA * e + 3;
+      CHECK(std::sqrt(a2[0] * a2[0] + a2[1] * a2[1] + a2[2] * a2[2]) < 1e-9);
+    }
+  }
+
+  SECTION("the loop constraints close at qpos0") {
+    mj_resetData(m, d);
+    mj_forward(m, d);
+    int rows = 0;
+    const double violation = lm.max_equality_violation(&rows);
+    CHECK(rows == 3 * static_cast<int>(mech.legs.size()));
+    CHECK(violation < 1e-9);
+    for (std::size_t i = 0; i < mech.legs.size(); ++i) CHECK(lm.tip_gap(i) < 1e-9);
+    // The vertices are where the description puts them: p + R b_i at home (R = I).
+    for (std::size_t i = 0; i < mech.legs.size(); ++i) {
+      const int v = lm.id(mjOBJ_SITE, "vertex" + std::to_string(i + 1));
+      for (int k = 0; k < 3; ++k)
+        CHECK(d->site_xpos[3 * v + k] == Approx((*mech.home)[k] + mech.vertices[i][k]).margin(1e-12));
+    }
+  }
+
+  SECTION("the constraints are not vacuous: a perturbed leg opens its loop") {
+    mj_resetData(m, d);
+    const int jnt = lm.id(mjOBJ_JOINT, "leg2_joint1");
+    d->qpos[m->jnt_qposadr[jnt]] += 0.01;
+    mj_forward(m, d);
+    CHECK(lm.max_equality_violation() > 1e-4);
+    CHECK(lm.tip_gap(1) > 1e-4);
+    CHECK(lm.tip_gap(0) < 1e-9);
+  }
+
+  SECTION("it simulates: the mechanism, unactuated, collapses under gravity with its loops held") {
+    // MuJoCo's constraints are soft (default solref: time constant 0.02 s), so a
+    // fast collapse opens the loops by millimetres; a stiffer time constant, as a
+    // user would set for accuracy, keeps them within a fraction of a millimetre.
+    for (const double timeconst : {0.0, 0.002}) {
+      mjModel* mm = mj_copyModel(nullptr, m);
+      REQUIRE(mm != nullptr);
+      if (timeconst > 0)
+        for (int e = 0; e < mm->neq; ++e) mm->eq_solref[mjNREF * e] = timeconst;
+      mjData* dd = mj_makeData(mm);
+      const int free = mj_name2id(mm, mjOBJ_JOINT, "platform_free");
+      const double z0 = dd->qpos[mm->jnt_qposadr[free] + 2];
+      double worst = 0.0;
+      bool finite = true;
+      for (int s = 0; s < 200; ++s) {  // 0.2 s
+        mj_step(mm, dd);
+        for (int r = 0; r < dd->nefc; ++r)
+          if (dd->efc_type[r] == mjCNSTR_EQUALITY) worst = std::max(worst, std::abs(dd->efc_pos[r]));
+        for (int k = 0; k < mm->nq; ++k) finite = finite && std::isfinite(dd->qpos[k]);
+      }
+      const double drop = z0 - dd->qpos[mm->jnt_qposadr[free] + 2];
+      mj_deleteData(dd);
+      mj_deleteModel(mm);
+      INFO("solref time constant " << (timeconst > 0 ? timeconst : 0.02) << " s: max loop violation over 0.2 s "
+                                   << worst << " m, platform drop " << drop << " m");
+      CHECK(finite);
+      CHECK(drop > 0.05);
+      CHECK(worst < (timeconst > 0 ? 5e-4 : 0.02));
+    }
+  }
+}
+
+TEST_CASE("export-mjcf refuses bad input and writes nothing", "[export_mjcf]") {
+  scratch_dir dir;
+  const fs::path xml = dir.path / "out.xml";
+
+  SECTION("a config without a home pose") {
+    std::string yaml = slurp(config_path);
+    const auto at = yaml.find("\nhome:");
+    REQUIRE(at != std::string::npos);
+    yaml.erase(at + 1, yaml.find('\n', at + 1) - at);
+    const fs::path cfg = dir.path / "nohome.yaml";
+    std::ofstream(cfg) << yaml;
+    const int rc = run_pkmdyn("export-mjcf --config '" + cfg.string() + "' --out '" + xml.string() + "'",
+                              dir.path / "stdout", dir.path / "stderr");
+    CHECK(rc == 2);
+    const std::string err = slurp(dir.path / "stderr");
+    INFO(err);
+    CHECK(err.find("nohome.yaml") != std::string::npos);
+    CHECK(err.find("home: missing") != std::string::npos);
+  }
+
+  SECTION("an unreachable home pose") {
+    std::string yaml = slurp(config_path);
+    const std::string from = "home: [0, 0, 0.26, 0, 0, 0]";
+    const auto at = yaml.find(from);
+    REQUIRE(at != std::string::npos);
+    yaml.replace(at, from.size(), "home: [0, 0, 2.0, 0, 0, 0]");
+    const fs::path cfg = dir.path / "far.yaml";
+    std::ofstream(cfg) << yaml;
+    const int rc = run_pkmdyn("export-mjcf --config '" + cfg.string() + "' --out '" + xml.string() + "'",
+                              dir.path / "stdout", dir.path / "stderr");
+    const std::string err = slurp(dir.path / "stderr");
+    INFO(err);
+    CHECK(rc != 0);
+    CHECK(err.find("home") != std::string::npos);
+  }
+
+  SECTION("an output directory that does not exist") {
+    const fs::path missing = dir.path / "no" / "such" / "out.xml";
+    const int rc = run_pkmdyn("export-mjcf --out '" + missing.string() + "'", dir.path / "stdout", dir.path / "stderr");
+    CHECK(rc == 2);
+    CHECK(slurp(dir.path / "stderr").find("does not exist") != std::string::npos);
+    CHECK(!fs::exists(missing));
+  }
+
+  CHECK(!fs::exists(xml));
+  CHECK(slurp(dir.path / "stdout").empty());
+  // No temporary file left behind either.
+  for (const auto& e : fs::directory_iterator(dir.path))
+    CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+}
