@@ -18,24 +18,25 @@ leg_jacobians jacobians_from_joints(program& p, const sym_mechanism& m, const me
 
 std::array<ex, 6> apply_jm_transpose(program& p, const std::vector<ex>& jm_inverse, const std::array<ex, 6>& y,
                                      const reference_values& ref) {
-  const lu_factors lu = lu_factor(p, transpose6(jm_inverse), ref.pivots, true);
+  const lu_factors lu = lu_factor(p, jm_inverse, ref.pivots, true);
   return lu_solve(p, lu, y);
 }
 
-lu_factors declare_lu_input(program& p, const reference_values& ref) {
-  const auto in = p.input("jm_lu", 42,
-                          "LU factors of (J_M^-1)^T with the generation-time pivot order (36, row-major; strictly "
-                          "lower part L, upper part U), then the 6 inverse pivots, as jm_lu returns them");
+lu_factors declare_lu_input(program& p, const reference_values&) {
+  const auto in = p.input("jm_lu", 78,
+                          "J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, row-major, strictly lower "
+                          "part), then the 6 inverse pivots 1/d_k, as jm_lu returns them");
   lu_factors f;
-  f.order = ref.pivots;
-  f.lu.assign(in.begin(), in.begin() + 36);
-  for (int k = 0; k < 6; ++k) f.inv_pivot[k] = in[36 + k];
+  f.B.assign(in.begin(), in.begin() + 36);
+  f.L.assign(in.begin() + 36, in.begin() + 72);
+  for (int k = 0; k < 6; ++k) f.inv_pivot[k] = in[72 + k];
   for (const auto& e : in) p.set_constant(e);
   return f;
 }
 
 std::vector<ex> lu_output(const lu_factors& f) {
-  std::vector<ex> r(f.lu.begin(), f.lu.end());
+  std::vector<ex> r(f.B.begin(), f.B.end());
+  r.insert(r.end(), f.L.begin(), f.L.end());
   r.insert(r.end(), f.inv_pivot.begin(), f.inv_pivot.end());
   return r;
 }

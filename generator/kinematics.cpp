@@ -143,44 +143,80 @@ joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& ve
   return {beta_a, beta_b, l};
 }
 
-lu_factors lu_factor(program& p, const std::vector<ex>& A, const pivot_order& order, bool guard) {
+lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& order, bool guard) {
   lu_factors f;
-  f.order = order;
-  f.lu.resize(36);
+  f.B = B;
+  f.L.assign(36, 0);
+  std::vector<ex> M(36);
   for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) f.lu[6 * i + j] = A[6 * order.row[i] + order.col[j]];
-  for (int k = 0; k < 6; ++k) {
-    const ex piv = f.lu[6 * k + k];
-    f.inv_pivot[k] = p.name(pow(piv, -1));
+    for (int j = 0; j <= i; ++j) {
+      ex s = 0;
+      for (int k = 0; k < 6; ++k) s += B[6 * i + k] * B[6 * j + k];
+      M[6 * i + j] = p.name(s);
+    }
+  std::array<ex, 6> d;
+  for (int j = 0; j < 6; ++j) {
+    std::array<ex, 6> v;
+    ex s = M[6 * j + j];
+    for (int k = 0; k < j; ++k) {
+      v[k] = p.name(f.L[6 * j + k] * d[k]);
+      s -= f.L[6 * j + k] * v[k];
+    }
+    d[j] = p.name(s);
+    f.inv_pivot[j] = p.name(pow(d[j], -1));
     if (guard)
-      p.guard(piv, true, order.threshold[k], status_parallel_singular,
-              "parallel singularity: pivot " + std::to_string(k + 1) + " of J_M^-1 vanishes", true, f.inv_pivot[k]);
-    for (int i = k + 1; i < 6; ++i) {
-      const ex l = p.name(f.lu[6 * i + k] * f.inv_pivot[k]);
-      f.lu[6 * i + k] = l;
-      if (l.is_zero()) continue;
-      for (int j = k + 1; j < 6; ++j) f.lu[6 * i + j] = p.name(f.lu[6 * i + j] - l * f.lu[6 * k + j]);
+      p.guard(d[j], true, order.threshold[j], status_parallel_singular,
+              "parallel singularity: J_M^-1 loses rank (pivot " + std::to_string(j + 1) + " of its Gram matrix)", true,
+              f.inv_pivot[j]);
+    for (int i = j + 1; i < 6; ++i) {
+      ex t = M[6 * i + j];
+      for (int k = 0; k < j; ++k) t -= f.L[6 * i + k] * v[k];
+      f.L[6 * i + j] = p.name(p.name(t) * f.inv_pivot[j]);
     }
   }
   return f;
 }
 
-std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex, 6>& y) {
+namespace {
+// z with (B B^T) z = w, from the LDL^T factors.
+std::array<ex, 6> gram_solve(program& p, const lu_factors& f, const std::array<ex, 6>& w) {
   std::array<ex, 6> z;
   for (int i = 0; i < 6; ++i) {
-    ex s = y[f.order.row[i]];
-    for (int j = 0; j < i; ++j) s -= f.lu[6 * i + j] * z[j];
+    ex s = w[i];
+    for (int k = 0; k < i; ++k) s -= f.L[6 * i + k] * z[k];
     z[i] = p.name(s);
   }
   std::array<ex, 6> x;
   for (int i = 5; i >= 0; --i) {
-    ex s = z[i];
-    for (int j = i + 1; j < 6; ++j) s -= f.lu[6 * i + j] * x[j];
-    x[i] = p.name(p.name(s) * f.inv_pivot[i]);
+    ex s = z[i] * f.inv_pivot[i];
+    for (int k = i + 1; k < 6; ++k) s -= f.L[6 * k + i] * x[k];
+    x[i] = p.name(s);
   }
-  std::array<ex, 6> r;
-  for (int j = 0; j < 6; ++j) r[f.order.col[j]] = x[j];
-  return r;
+  return x;
+}
+}  // namespace
+
+std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex, 6>& y) {
+  // B^T x = y  <=>  (B B^T) x = B y.
+  std::array<ex, 6> w;
+  for (int i = 0; i < 6; ++i) {
+    ex s = 0;
+    for (int k = 0; k < 6; ++k) s += f.B[6 * i + k] * y[k];
+    w[i] = p.name(s);
+  }
+  return gram_solve(p, f, w);
+}
+
+std::array<ex, 6> lu_solve_direct(program& p, const lu_factors& f, const std::array<ex, 6>& y) {
+  // B x = y  <=>  x = B^T (B B^T)^-1 y.
+  const std::array<ex, 6> z = gram_solve(p, f, y);
+  std::array<ex, 6> x;
+  for (int i = 0; i < 6; ++i) {
+    ex s = 0;
+    for (int k = 0; k < 6; ++k) s += f.B[6 * k + i] * z[k];
+    x[i] = p.name(s);
+  }
+  return x;
 }
 
 std::vector<ex> transpose6(const std::vector<ex>& A) {
@@ -190,63 +226,25 @@ std::vector<ex> transpose6(const std::vector<ex>& A) {
   return T;
 }
 
-pivot_order choose_pivots(const std::vector<double>& A0, double parallel_condition) {
-  std::vector<double> A = A0;
-  pivot_order o;
-  std::array<int, 6> rows{0, 1, 2, 3, 4, 5}, cols{0, 1, 2, 3, 4, 5};
-  for (int k = 0; k < 6; ++k) {
-    int bi = k, bj = k;
-    double best = -1;
-    for (int i = k; i < 6; ++i)
-      for (int j = k; j < 6; ++j)
-        if (std::fabs(A[6 * i + j]) > best) {
-          best = std::fabs(A[6 * i + j]);
-          bi = i;
-          bj = j;
-        }
-    for (int j = 0; j < 6; ++j) std::swap(A[6 * k + j], A[6 * bi + j]);
-    std::swap(rows[k], rows[bi]);
-    for (int i = 0; i < 6; ++i) std::swap(A[6 * i + k], A[6 * i + bj]);
-    std::swap(cols[k], cols[bj]);
-    const double piv = A[6 * k + k];
-    o.threshold[k] = std::fabs(piv) / parallel_condition;
-    for (int i = k + 1; i < 6; ++i) {
-      const double l = A[6 * i + k] / piv;
-      for (int j = k; j < 6; ++j) A[6 * i + j] -= l * A[6 * k + j];
-    }
-  }
-  o.row = rows;
-  o.col = cols;
-  return o;
-}
-
-pivot_order with_order(const std::vector<double>& A0, const pivot_order& order) {
-  std::vector<double> A(36);
+pivot_order choose_pivots(const std::vector<double>& B, double parallel_condition) {
+  double M[6][6], L[6][6] = {}, d[6];
   for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) A[6 * i + j] = A0[6 * order.row[i] + order.col[j]];
-  pivot_order o = order;
-  for (int k = 0; k < 6; ++k) {
-    const double piv = A[6 * k + k];
-    o.threshold[k] = std::fabs(piv);
-    if (piv == 0.0) {
-      for (int r = k; r < 6; ++r) o.threshold[r] = 0.0;
-      break;
+    for (int j = 0; j < 6; ++j) {
+      M[i][j] = 0;
+      for (int k = 0; k < 6; ++k) M[i][j] += B[6 * i + k] * B[6 * j + k];
     }
-    for (int i = k + 1; i < 6; ++i) {
-      const double l = A[6 * i + k] / piv;
-      for (int j = k; j < 6; ++j) A[6 * i + j] -= l * A[6 * k + j];
+  pivot_order o;
+  for (int j = 0; j < 6; ++j) {
+    d[j] = M[j][j];
+    for (int k = 0; k < j; ++k) d[j] -= L[j][k] * L[j][k] * d[k];
+    for (int i = j + 1; i < 6; ++i) {
+      double t = M[i][j];
+      for (int k = 0; k < j; ++k) t -= L[i][k] * L[j][k] * d[k];
+      L[i][j] = t / d[j];
     }
+    o.threshold[j] = std::fabs(d[j]) / (parallel_condition * parallel_condition);
   }
   return o;
-}
-
-double relative_min_pivot(const std::vector<double>& A, const pivot_order& order) {
-  double scale = 0.0;
-  for (double a : A) scale = std::max(scale, std::fabs(a));
-  const pivot_order o = with_order(A, order);
-  double m = std::numeric_limits<double>::infinity();
-  for (double t : o.threshold) m = std::min(m, t);
-  return scale > 0 ? m / scale : 0.0;
 }
 
 }  // namespace pkmdyn::gen

@@ -1,8 +1,6 @@
 #include "pkmdyn/generator/models.hpp"
 
 #include <cmath>
-#include <limits>
-#include <random>
 #include <stdexcept>
 
 #include "pkmdyn/generator/khalil_ibrahim.hpp"
@@ -113,43 +111,7 @@ reference_values compute_reference_values(const mechanism_description& m) {
                                                std::to_string(status) + ")");
   for (std::size_t i = 0; i < m.legs.size(); ++i)
     ref.det_threshold[i] = std::fabs(out[0][i]) * m.limits.leg_condition;
-  // The solve is with (J_M^-1)^T. A pivot order fixed at generation must not
-  // meet a vanishing pivot where the matrix is well conditioned: among the
-  // complete-pivoting orders of sampled workspace poses, keep the one whose
-  // worst relative pivot over all the samples is largest.
-  auto transposed = [](const std::vector<double>& jm) {
-    std::vector<double> At(36);
-    for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) At[6 * j + i] = jm[6 * i + j];
-    return At;
-  };
-  const std::vector<double> home_At = transposed(out[1]);
-  std::vector<std::vector<double>> samples = {home_At};
-  std::mt19937 rng(20161);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double L = m.length_scale(), pi = 3.14159265358979323846;
-  for (int tries = 0; tries < 4000 && samples.size() < 400; ++tries) {
-    pose_coordinates pc;
-    for (int k = 0; k < 6; ++k) pc.x[k] = h[k] + (k < 3 ? L : pi / 5) * u(rng);
-    const platform_state ps = platform_state_from_coordinates(pc);
-    std::vector<std::vector<double>> o;
-    if (f.evaluate({std::vector<double>(ps.R.begin(), ps.R.end()), {pc.x[0], pc.x[1], pc.x[2]}}, o) != 0) continue;
-    samples.push_back(transposed(o[1]));
-  }
-  double best = -1;
-  for (const auto& cand : samples) {
-    const pivot_order order = choose_pivots(cand, m.limits.parallel_condition);
-    double worst = std::numeric_limits<double>::infinity();
-    for (const auto& A : samples) worst = std::min(worst, relative_min_pivot(A, order));
-    if (worst > best) {
-      best = worst;
-      ref.pivots = order;
-    }
-  }
-  // Thresholds from the pivots at home in the chosen order.
-  const pivot_order at_home = with_order(home_At, ref.pivots);
-  ref.pivots.threshold = at_home.threshold;
-  for (auto& t : ref.pivots.threshold) t /= m.limits.parallel_condition;
+  ref.pivots = choose_pivots(out[1], m.limits.parallel_condition);
   return ref;
 }
 
@@ -242,10 +204,11 @@ model_function build_function(const mechanism_description& m, const std::string&
     const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), false);
     sym_mechanism s = make_symbolic(m, mode, p, false);
     const leg_jacobians jac = jacobians_from_joints(p, s, x, ref);
-    p.output("jm_lu", lu_output(lu_factor(p, transpose6(jac.jm_inverse), ref.pivots, true)),
-             "LU factors of (J_M^-1)^T (36, pivot order fixed at generation), then the 6 inverse pivots");
-    doc = "Factorisation of (J_M^-1)^T from the joint positions and the platform pose: the solve the idm_ki_*_lu "
-          "functions take as an input.";
+    p.output("jm_lu", lu_output(lu_factor(p, jac.jm_inverse, ref.pivots, true)),
+             "J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 "
+             "inverse pivots 1/d_k");
+    doc = "J_M^-1 and the LDL^T factorisation of its Gram matrix from the joint positions and the platform pose: the "
+          "solve the idm_ki_*_lu functions take as an input.";
   } else if (name.rfind("regressor_", 0) == 0) {
     // lambda is linear in the parameters: column k is the model at chi = e_k.
     f.method = "ki";

@@ -47,16 +47,14 @@ std::vector<int> active_indices(const sym_mechanism& m) {
   return r;
 }
 
-// J_M = (J_M^-1)^-1 by the same LU (pivots of the transposed solve, swapped).
+// J_M = (J_M^-1)^-1, column by column through the Gram factors.
 mat6 manipulator_jacobian(program& p, const std::vector<ex>& jm_inverse, const reference_values& ref) {
-  pivot_order o = ref.pivots;
-  std::swap(o.row, o.col);
-  const lu_factors lu = lu_factor(p, jm_inverse, o, true);
+  const lu_factors f = lu_factor(p, jm_inverse, ref.pivots, true);
   mat6 J(36);
   for (int c = 0; c < 6; ++c) {
     std::array<ex, 6> e{0, 0, 0, 0, 0, 0};
     e[c] = 1;
-    const auto x = lu_solve(p, lu, e);
+    const auto x = lu_solve_direct(p, f, e);
     for (int r = 0; r < 6; ++r) J[6 * r + c] = x[r];
   }
   return J;

@@ -87,6 +87,9 @@ TEST_CASE("the KI model with the factorisation of J_M^-1 given equals the full K
     REQUIRE(whole.ir.evaluate(in, a) == 0);
     in.push_back(lu[0]);
     REQUIRE(given.ir.evaluate(in, b) == 0);
-    for (int r = 0; r < 6; ++r) CHECK(b[0][r] == Approx(a[0][r]).epsilon(1e-12));
+    // Relative to the largest torque (interfaces.md section 3).
+    double scale = 0.0;
+    for (int r = 0; r < 6; ++r) scale = std::max(scale, std::abs(a[0][r]));
+    for (int r = 0; r < 6; ++r) CHECK(std::abs(b[0][r] - a[0][r]) <= 1e-12 * scale);
   }
 }

@@ -65,26 +65,26 @@ std::vector<ex> inverse_manipulator_jacobian(program& p, const sym_mechanism& m,
 bool has_closed_form_igm(const sym_leg& leg);
 joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& vertex_B, int leg_index);
 
-// A 6x6 linear solve A x = y as straight-line LU with a pivot order fixed at
-// generation time (complete pivoting on a numeric A at the reference pose).
+// Solves with J_M^-1 (B, 6 x 6) through the LDL^T factors of the Gram matrix
+// B B^T, symmetric positive definite wherever B is regular: straight-line code
+// with no pivot that can vanish inside the workspace. `threshold[k]`: d_k below
+// it is a parallel singularity (its home value over parallel_condition^2).
 struct pivot_order {
-  std::array<int, 6> row{0, 1, 2, 3, 4, 5}, col{0, 1, 2, 3, 4, 5};
-  std::array<double, 6> threshold{};  // |pivot| below this: parallel singular
+  std::array<double, 6> threshold{};
 };
 struct lu_factors {
-  std::vector<ex> lu;  // 36, permuted, row-major; strictly lower part holds l_ik
-  std::array<ex, 6> inv_pivot;
-  pivot_order order;
+  std::vector<ex> B;   // J_M^-1, 36 row-major
+  std::vector<ex> L;   // 36 row-major, strictly lower part used
+  std::array<ex, 6> inv_pivot;  // 1 / d_k
 };
-lu_factors lu_factor(program& p, const std::vector<ex>& A, const pivot_order& order, bool guard);
+lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& order, bool guard);
+// x with B^T x = y, i.e. J_M^T y.
 std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex, 6>& y);
+// x with B x = y, i.e. J_M y.
+std::array<ex, 6> lu_solve_direct(program& p, const lu_factors& f, const std::array<ex, 6>& y);
 std::vector<ex> transpose6(const std::vector<ex>& A);
-// Chooses the pivot order by complete pivoting on a numeric 6x6 matrix.
-pivot_order choose_pivots(const std::vector<double>& A, double parallel_condition);
-// LU of a numeric A in a given order: the pivots' magnitudes in `threshold`.
-pivot_order with_order(const std::vector<double>& A, const pivot_order& order);
-// min_k |u_kk| / max |A_ij| of that LU: how close the order comes to breaking down.
-double relative_min_pivot(const std::vector<double>& A, const pivot_order& order);
+// Thresholds from the numeric J_M^-1 at the reference pose.
+pivot_order choose_pivots(const std::vector<double>& B, double parallel_condition);
 
 }  // namespace pkmdyn::gen
 
