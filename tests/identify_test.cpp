@@ -310,7 +310,9 @@ TEST_CASE("noise-free data give back the true base parameters", "[identify]") {
   const auto& truth = fx().chi_base;
   double worst = 0.0;
   for (std::size_t k = 0; k < truth.size(); ++k)
-    worst = std::max(worst, std::fabs(o.result.parameters[k].estimate - truth[k]) / std::fabs(truth[k]));
+    // MY1_i are 0: relative to the value, or to 1e-6 (kg m, kg m^2, kg).
+    worst = std::max(worst,
+                     std::fabs(o.result.parameters[k].estimate - truth[k]) / std::max(std::fabs(truth[k]), 1e-6));
   INFO("worst relative error " << worst);
   CHECK(worst < 1e-6);
   CHECK(o.result.relative_residual < 1e-12);

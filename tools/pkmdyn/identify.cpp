@@ -677,7 +677,9 @@ std::string format_report(const identification_result& r, const std::string& mec
     s += "Poorly excited (relative standard deviation above " + num(100 * o.poor_relative_std) + "%, " +
          std::to_string(poor.size()) + "):";
     for (const auto& n : poor) s += " " + n;
-    s += "\n";
+    s += "\n(The rule is relative: a parameter whose value is close to zero, such as a product of inertia or a "
+         "first moment the design keeps near zero, is listed even when its standard deviation is as small as its "
+         "neighbours'.)\n";
   }
   s += "\n";
   if (r.weak_directions.empty()) {
@@ -685,7 +687,7 @@ std::string format_report(const identification_result& r, const std::string& mec
   } else {
     s += "Directions the data barely excite (right singular vectors of the column-scaled weighted regressor with "
          "sigma_i < " + num(o.weak_ratio) + " sigma_max): moving the estimates along one of them barely changes "
-         "the torques. Each is written as a change of the parameters, its dominant term 1:\n\n";
+         "the torques. Each is written as a change of the parameters, its pivot term (first) 1:\n\n";
     for (std::size_t k = 0; k < r.weak_directions.size(); ++k) {
       const auto& wd = r.weak_directions[k];
       std::string terms;

@@ -139,7 +139,7 @@ struct solve_options {
   double weak_ratio = 1e-2;           // sigma_i / sigma_max below this: a weak direction
   double rank_tolerance = 1e-10;      // numeric rank: sigma_i > this * sigma_max
   double max_condition = 1e12;        // above this (or rank < n/2): refused
-  int terms_per_direction = 6;        // at most this many terms printed per direction
+  int terms_per_direction = 8;        // at most this many terms printed per direction
   double term_threshold = 0.05;       // terms whose scaled weight is below this x the largest are left out
 };
 
