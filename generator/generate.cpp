@@ -65,7 +65,6 @@ generation generate(const mechanism_description& m, const base_placement* base, 
   return g;
 }
 
-namespace {
 std::string json_string(const std::string& s) {
   std::string r = "\"";
   for (char c : s) {
@@ -74,7 +73,6 @@ std::string json_string(const std::string& s) {
   }
   return r + "\"";
 }
-}  // namespace
 
 std::string opcounts_json(const std::vector<model_function>& functions) {
   std::string s = "{\"functions\": [\n";

@@ -22,7 +22,7 @@ std::array<ex, 6> apply_jm_transpose(program& p, const std::vector<ex>& jm_inver
   return lu_solve(p, lu, y);
 }
 
-lu_factors declare_lu_input(program& p, const reference_values&) {
+lu_factors declare_lu_input(program& p, const reference_values& ref) {
   const auto in = p.input("jm_lu", 78,
                           "J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, row-major, strictly lower "
                           "part), then the 6 inverse pivots 1/d_k, as jm_lu returns them");
@@ -30,6 +30,7 @@ lu_factors declare_lu_input(program& p, const reference_values&) {
   f.B.assign(in.begin(), in.begin() + 36);
   f.L.assign(in.begin() + 36, in.begin() + 72);
   for (int k = 0; k < 6; ++k) f.inv_pivot[k] = in[72 + k];
+  f.s2 = pow(number(ref.pivots.length_scale), -2);
   for (const auto& e : in) p.set_constant(e);
   return f;
 }

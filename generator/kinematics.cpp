@@ -147,12 +147,16 @@ lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& or
   lu_factors f;
   f.B = B;
   f.L.assign(36, 0);
+  f.s2 = pow(number(order.length_scale), -2);
   std::vector<ex> M(36);
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j <= i; ++j) {
-      ex s = 0;
-      for (int k = 0; k < 6; ++k) s += B[6 * i + k] * B[6 * j + k];
-      M[6 * i + j] = p.name(s);
+      ex lin = 0, ang = 0;
+      for (int k = 0; k < 3; ++k) {
+        lin += B[6 * i + k] * B[6 * j + k];
+        ang += B[6 * i + k + 3] * B[6 * j + k + 3];
+      }
+      M[6 * i + j] = p.name(lin + f.s2 * p.name(ang));
     }
   std::array<ex, 6> d;
   for (int j = 0; j < 6; ++j) {
@@ -197,24 +201,27 @@ std::array<ex, 6> gram_solve(program& p, const lu_factors& f, const std::array<e
 }  // namespace
 
 std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex, 6>& y) {
-  // B^T x = y  <=>  (B B^T) x = B y.
+  // B^T x = y  <=>  (B S^2 B^T) x = B S^2 y.
   std::array<ex, 6> w;
   for (int i = 0; i < 6; ++i) {
-    ex s = 0;
-    for (int k = 0; k < 6; ++k) s += f.B[6 * i + k] * y[k];
-    w[i] = p.name(s);
+    ex lin = 0, ang = 0;
+    for (int k = 0; k < 3; ++k) {
+      lin += f.B[6 * i + k] * y[k];
+      ang += f.B[6 * i + k + 3] * y[k + 3];
+    }
+    w[i] = p.name(lin + f.s2 * p.name(ang));
   }
   return gram_solve(p, f, w);
 }
 
 std::array<ex, 6> lu_solve_direct(program& p, const lu_factors& f, const std::array<ex, 6>& y) {
-  // B x = y  <=>  x = B^T (B B^T)^-1 y.
+  // B x = y  <=>  x = S^2 B^T (B S^2 B^T)^-1 y.
   const std::array<ex, 6> z = gram_solve(p, f, y);
   std::array<ex, 6> x;
   for (int i = 0; i < 6; ++i) {
     ex s = 0;
     for (int k = 0; k < 6; ++k) s += f.B[6 * k + i] * z[k];
-    x[i] = p.name(s);
+    x[i] = p.name(i < 3 ? s : f.s2 * p.name(s));
   }
   return x;
 }
@@ -226,14 +233,16 @@ std::vector<ex> transpose6(const std::vector<ex>& A) {
   return T;
 }
 
-pivot_order choose_pivots(const std::vector<double>& B, double parallel_condition) {
+pivot_order choose_pivots(const std::vector<double>& B, double parallel_condition, double length_scale) {
   double M[6][6], L[6][6] = {}, d[6];
+  const double s2 = 1.0 / (length_scale * length_scale);
   for (int i = 0; i < 6; ++i)
     for (int j = 0; j < 6; ++j) {
       M[i][j] = 0;
-      for (int k = 0; k < 6; ++k) M[i][j] += B[6 * i + k] * B[6 * j + k];
+      for (int k = 0; k < 6; ++k) M[i][j] += B[6 * i + k] * B[6 * j + k] * (k < 3 ? 1.0 : s2);
     }
   pivot_order o;
+  o.length_scale = length_scale;
   for (int j = 0; j < 6; ++j) {
     d[j] = M[j][j];
     for (int k = 0; k < j; ++k) d[j] -= L[j][k] * L[j][k] * d[k];

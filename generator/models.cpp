@@ -83,6 +83,7 @@ std::vector<ex> motor_torques(const mechanism_description& m, const std::vector<
 
 reference_values compute_reference_values(const mechanism_description& m) {
   reference_values ref;
+  ref.pivots.length_scale = m.length_scale();
   ref.det_threshold.assign(m.legs.size(), 0.0);
   program p;
   const sym_mechanism s = make_symbolic(m, emission_mode::fixed, p);
@@ -111,7 +112,7 @@ reference_values compute_reference_values(const mechanism_description& m) {
                                                std::to_string(status) + ")");
   for (std::size_t i = 0; i < m.legs.size(); ++i)
     ref.det_threshold[i] = std::fabs(out[0][i]) * m.limits.leg_condition;
-  ref.pivots = choose_pivots(out[1], m.limits.parallel_condition);
+  ref.pivots = choose_pivots(out[1], m.limits.parallel_condition, m.length_scale());
   return ref;
 }
 

@@ -50,8 +50,9 @@ add_test(NAME generated_freestanding
                  -DOUT=${PROJECT_BINARY_DIR}/freestanding -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/freestanding/check.cmake)
 set_tests_properties(packaging_consumer generated_freestanding PROPERTIES LABELS packaging TIMEOUT 900)
 
-# Open defects these tests expose (see the closing note of this stop): in-process
-# derivations still vary with GiNaC's hash order (emit_cpp_test, generated_code_test
-# compare them with generated/), and one dense-NOC accuracy bound in dynamics_test.
-# They run with `ctest -L known_issue`; tools/test leaves them out until fixed.
-set_tests_properties(dynamics_test emit_cpp_test generated_code_test PROPERTIES LABELS known_issue)
+# Open defect these tests expose: a derivation repeated inside one process can
+# still lower differently (GiNaC writes some sums in products by hash order),
+# so the in-process IR may differ from generated/ by an operation or two; the
+# pkmdyn binary itself is deterministic (generated_golden). They run with
+# `ctest -L known_issue`; tools/test leaves them out until fixed.
+set_tests_properties(emit_cpp_test generated_code_test PROPERTIES LABELS known_issue)

@@ -302,17 +302,7 @@ const mechanism_description& perturbed() {
   return m;
 }
 
-std::vector<double> standard_chi(const mechanism_description& m) {
-  std::vector<double> chi;
-  for (const auto& leg : m.legs)
-    for (const auto& b : leg.bodies) {
-      const auto c = b.chi();
-      chi.insert(chi.end(), c.begin(), c.end());
-    }
-  const auto c = m.platform.chi();
-  chi.insert(chi.end(), c.begin(), c.end());
-  return chi;
-}
+std::vector<double> standard_chi(const mechanism_description& m) { return m.standard_parameters(); }
 
 // --- the generator's models, interpreted ---------------------------------------------
 

@@ -65,14 +65,7 @@ TEST_CASE("the KI model with the factorisation of J_M^-1 given equals the full K
   const auto kin = gen::build_function(mech, "kinematics", gen::emission_mode::fixed, ref);
   const auto whole = gen::build_function(mech, "idm_ki_full", gen::emission_mode::inertia, ref);
   const auto given = gen::build_function(mech, "idm_ki_full_lu", gen::emission_mode::inertia, ref);
-  std::vector<double> chi;
-  for (const auto& leg : mech.legs)
-    for (const auto& b : leg.bodies) {
-      const auto c = b.chi();
-      chi.insert(chi.end(), c.begin(), c.end());
-    }
-  const auto cp = mech.platform.chi();
-  chi.insert(chi.end(), cp.begin(), cp.end());
+  const std::vector<double> chi = mech.standard_parameters();
   const auto traj = paper_trajectory('B');
   for (double t = 0; t < 10; t += 0.37) {
     const auto s = evaluate(traj, t);

@@ -39,6 +39,12 @@ trajectory_description load_motion(const std::string& trajectory_file, const std
   return tr;
 }
 
+std::string number_text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
 void write_atomically(const std::string& path, const std::string& text) {
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");

@@ -19,6 +19,9 @@ mechanism_description load_config(const std::string& path);
 // --trajectory F or --paper A|B, with an optional --samples override.
 trajectory_description load_motion(const std::string& trajectory_file, const std::string& paper, int samples);
 
+// A number with 17 significant digits, as every CSV and report prints it.
+std::string number_text(double v);
+
 // Writes text to path through a temporary file and a rename.
 void write_atomically(const std::string& path, const std::string& text);
 

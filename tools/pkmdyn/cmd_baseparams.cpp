@@ -5,6 +5,7 @@
 
 #include "cli_common.hpp"
 #include "pkmdyn/generator/base_params.hpp"
+#include "pkmdyn/generator/generate.hpp"
 #include "pkmdyn/generator/regressor.hpp"
 
 namespace pkmdyn::cli {
@@ -14,20 +15,6 @@ struct baseparams_options {
   std::string config, format = "md";
 };
 
-std::string json_string(const std::string& s) {
-  std::string r = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') r += '\\';
-    r += c;
-  }
-  return r + "\"";
-}
-
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 }  // namespace
 
 void add_baseparams(CLI::App& app) {
@@ -43,16 +30,16 @@ void add_baseparams(CLI::App& app) {
       std::string s = "{\"parameters\": [\n";
       for (std::size_t k = 0; k < set.parameters.size(); ++k) {
         const auto& p = set.parameters[k];
-        s += "  {\"name\": " + json_string(p.name) + ", \"expression\": " + json_string(p.expression_text) +
-             ", \"value\": " + num(p.value) + ", \"rule\": " + json_string(p.rule) + "}" +
+        s += "  {\"name\": " + gen::json_string(p.name) + ", \"expression\": " + gen::json_string(p.expression_text) +
+             ", \"value\": " + number_text(p.value) + ", \"rule\": " + gen::json_string(p.rule) + "}" +
              (k + 1 < set.parameters.size() ? ",\n" : "\n");
       }
       s += "],\n\"rank\": {\"numeric_rank\": " + std::to_string(rank.numeric_rank) +
-           ", \"tolerance\": " + num(rank.tolerance) + ", \"states\": " + std::to_string(rank.states) +
+           ", \"tolerance\": " + number_text(rank.tolerance) + ", \"states\": " + std::to_string(rank.states) +
            ", \"base_count\": " + std::to_string(set.parameters.size()) +
-           ", \"reconstruction_error\": " + num(rank.reconstruction_error) + ", \"singular_values\": [";
+           ", \"reconstruction_error\": " + number_text(rank.reconstruction_error) + ", \"singular_values\": [";
       for (std::size_t k = 0; k < rank.singular_values.size(); ++k)
-        s += (k ? ", " : "") + num(rank.singular_values[k]);
+        s += (k ? ", " : "") + number_text(rank.singular_values[k]);
       s += "]}}\n";
       std::cout << s;
       return;
@@ -61,8 +48,13 @@ void add_baseparams(CLI::App& app) {
               << "| # | name | expression | value | rule |\n|---:|---|---|---:|---|\n";
     for (std::size_t k = 0; k < set.parameters.size(); ++k) {
       const auto& p = set.parameters[k];
-      std::cout << "| " << k + 1 << " | " << p.name << " | `" << p.expression_text << "` | " << num(p.value) << " | "
+      std::cout << "| " << k + 1 << " | " << p.name << " | `" << p.expression_text << "` | " << number_text(p.value) << " | "
                 << p.rule << " |\n";
+    }
+    if (!set.geometry.empty()) {
+      std::cout << "\nGeometry symbols (dj_i: d of joint j of leg i; bx_i..bz_i: vertex i in P):";
+      for (const auto& g : set.geometry) std::cout << " " << g.symbol.get_name() << " = " << number_text(g.value);
+      std::cout << "\n";
     }
     std::cout << "\n" << set.parameters.size() << " base parameters of " << set.standard_names.size()
               << " standard ones.\n\n## Numeric rank test (Gautier 1991)\n\n"
@@ -73,7 +65,7 @@ void add_baseparams(CLI::App& app) {
               << rank.reconstruction_error << " (relative).\n\nSingular values around the gap:\n\n";
     const int n = static_cast<int>(rank.singular_values.size());
     for (int k = std::max(0, rank.numeric_rank - 3); k < std::min(n, rank.numeric_rank + 3); ++k)
-      std::cout << "- sigma_" << k + 1 << " = " << num(rank.singular_values[k]) << "\n";
+      std::cout << "- sigma_" << k + 1 << " = " << number_text(rank.singular_values[k]) << "\n";
     for (const auto& note : set.notes) std::cout << "\nNote: " << note << "\n";
   });
 }

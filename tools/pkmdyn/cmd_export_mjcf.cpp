@@ -30,12 +30,6 @@ struct export_mjcf_options {
 };
 
 #ifdef PKMDYN_HAVE_MUJOCO
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 std::string export_mjcf(const mechanism_description& m) {
   const std::string where = m.source.empty() ? m.name : m.source;
   if (!m.home)
@@ -43,7 +37,7 @@ std::string export_mjcf(const mechanism_description& m) {
                               "(MuJoCo derives the loop anchors from it)");
   const auto& h = *m.home;
   std::string pose_text = "[";
-  for (std::size_t k = 0; k < h.size(); ++k) pose_text += (k ? ", " : "") + number(h[k]);
+  for (std::size_t k = 0; k < h.size(); ++k) pose_text += (k ? ", " : "") + number_text(h[k]);
   pose_text += "]";
   const std::optional<reference::assembled_pose> pose = reference::assemble(m, h);
   if (!pose)
@@ -68,7 +62,7 @@ std::string export_mjcf(const mechanism_description& m) {
     gap = std::sqrt(gap);
     if (!(gap < 1e-9))
       throw kinematics_error(kinematic_failure::unreachable, static_cast<int>(i),
-                             where + ": home: " + pose_text + ": leg " + n + " misses its vertex by " + number(gap) +
+                             where + ": home: " + pose_text + ": leg " + n + " misses its vertex by " + number_text(gap) +
                                  " m in the assembled model");
   }
   return ref.mjcf();

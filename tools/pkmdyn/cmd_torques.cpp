@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli_common.hpp"
+#include "identify.hpp"
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/base_params.hpp"
 #include "pkmdyn/kinematics.hpp"
@@ -17,45 +18,6 @@ struct torques_options {
   std::string config, trajectory, paper, method = "ki", params = "full", out, plot;
   int samples = 0;
 };
-
-bool mepam_like(const mechanism_description& m) {
-  for (const auto& leg : m.legs) {
-    const auto& j = leg.joints;
-    if (!(j[0].type == joint_type::revolute && j[0].active && j[1].type == joint_type::revolute && j[1].active &&
-          j[2].type == joint_type::prismatic && !j[2].active))
-      return false;
-  }
-  return true;
-}
-
-std::vector<std::string> column_names(const mechanism_description& m) {
-  std::vector<std::string> c = {"t", "px", "py", "pz", "phi1", "phi2", "phi3"};
-  const bool named = mepam_like(m);
-  for (std::size_t i = 0; i < m.legs.size(); ++i) {
-    const std::string leg = std::to_string(i + 1);
-    for (std::size_t j = 0; j < 3; ++j)
-      c.push_back(named ? (j == 0 ? "beta_" + leg + "a" : j == 1 ? "beta_" + leg + "b" : "l_" + leg)
-                        : "q" + leg + "_" + std::to_string(j + 1));
-  }
-  for (const char* kind : {"lambda", "tau"})
-    for (std::size_t i = 0; i < m.legs.size(); ++i) {
-      const std::string leg = std::to_string(i + 1);
-      for (std::size_t j = 0; j < 3; ++j) {
-        if (!m.legs[i].joints[j].active) continue;
-        if (named)
-          c.push_back(std::string(kind) + "_" + leg + (j == 0 ? "a" : "b"));
-        else
-          c.push_back(std::string(kind) + leg + "_" + std::to_string(j + 1));
-      }
-    }
-  return c;
-}
-
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 const char* status_text(int s) {
   switch (s) {
@@ -84,16 +46,7 @@ void add_torques(CLI::App& app) {
     const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
     const trajectory_description tr = load_motion(opt->trajectory, opt->paper, opt->samples);
     const gen::reference_values ref = gen::compute_reference_values(m);
-    std::vector<double> chi;
-    for (const auto& leg : m.legs)
-      for (const auto& b : leg.bodies) {
-        const auto c = b.chi();
-        chi.insert(chi.end(), c.begin(), c.end());
-      }
-    {
-      const auto c = m.platform.chi();
-      chi.insert(chi.end(), c.begin(), c.end());
-    }
+    std::vector<double> chi = m.standard_parameters();
     gen::base_placement placement;
     if (opt->params == "base") {
       const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
@@ -106,7 +59,7 @@ void add_torques(CLI::App& app) {
     const std::string name = "idm_" + opt->method + "_" + opt->params;
     const gen::model_function f = gen::build_function(m, name, gen::emission_mode::inertia, ref, &placement);
 
-    const auto columns = column_names(m);
+    const auto columns = ident::torque_csv_columns(m);
     std::string csv;
     for (std::size_t k = 0; k < columns.size(); ++k) csv += (k ? "," : "") + columns[k];
     csv += "\n";
@@ -119,7 +72,7 @@ void add_torques(CLI::App& app) {
       try {
         st = runtime::solve_kinematics(m, ps, seed);
       } catch (const kinematics_error& e) {
-        throw kinematics_error(e.kind, e.leg, "t = " + number(t) + " s: " + e.what());
+        throw kinematics_error(e.kind, e.leg, "t = " + number_text(t) + " s: " + e.what());
       }
       seed.clear();
       std::vector<double> q, qd, qdd;
@@ -144,7 +97,7 @@ void add_torques(CLI::App& app) {
       std::vector<std::vector<double>> out;
       const int status = f.ir.evaluate(in, out);
       if (status != 0) throw kinematics_error(kinematic_failure::parallel_singular, -1,
-                                              "t = " + number(t) + " s: " + status_text(status));
+                                              "t = " + number_text(t) + " s: " + status_text(status));
       const std::vector<double>& lambda = out[0];
       std::vector<double> tau;
       std::size_t offset = 0;
@@ -169,8 +122,8 @@ void add_torques(CLI::App& app) {
       for (std::size_t k = 0; k < row.size(); ++k) {
         if (!std::isfinite(row[k]))
           throw kinematics_error(kinematic_failure::parallel_singular, -1,
-                                 "t = " + number(t) + " s: " + columns[k] + " is not finite");
-        csv += (k ? "," : "") + number(row[k]);
+                                 "t = " + number_text(t) + " s: " + columns[k] + " is not finite");
+        csv += (k ? "," : "") + number_text(row[k]);
       }
       csv += "\n";
     }

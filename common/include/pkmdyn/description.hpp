@@ -80,6 +80,20 @@ struct mechanism_description {
   // assembled and away from singularities: MEPaM's is (0, 0, 0.26, 0, 0, 0).
   std::optional<std::array<double, 6>> home;
 
+  // Inertial parameters of every body in the standard order (leg 1 links
+  // 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M].
+  std::vector<double> standard_parameters() const {
+    std::vector<double> chi;
+    for (const auto& leg : legs)
+      for (const auto& b : leg.bodies) {
+        const auto c = b.chi();
+        chi.insert(chi.end(), c.begin(), c.end());
+      }
+    const auto c = platform.chi();
+    chi.insert(chi.end(), c.begin(), c.end());
+    return chi;
+  }
+
   double length_scale() const {
     if (limits.length_scale) return *limits.length_scale;
     double sum = 0.0;

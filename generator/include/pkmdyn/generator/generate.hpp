@@ -36,6 +36,9 @@ std::string report_markdown(const mechanism_description& m, const std::vector<mo
 // renames each into place; on any failure nothing in `dir` changes.
 void write_files(const std::string& dir, const std::map<std::string, std::string>& files);
 
+// s as a JSON string literal (quotes and backslashes escaped).
+std::string json_string(const std::string& s);
+
 // A C++ identifier for the mechanism's namespace and file names.
 std::string mechanism_identifier(const mechanism_description& m);
 

@@ -69,13 +69,19 @@ joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& ve
 // B B^T, symmetric positive definite wherever B is regular: straight-line code
 // with no pivot that can vanish inside the workspace. `threshold[k]`: d_k below
 // it is a parallel singularity (its home value over parallel_condition^2).
+// The Gram matrix is B S^2 B^T with S = diag(1, 1, 1, 1/L, 1/L, 1/L), L the
+// length scale: the angular columns balanced against the linear ones, so that
+// its condition number is the square of the scaled one of J_M^-1 (the one the
+// limits speak of), small enough for float.
 struct pivot_order {
   std::array<double, 6> threshold{};
+  double length_scale = 1.0;
 };
 struct lu_factors {
   std::vector<ex> B;   // J_M^-1, 36 row-major
   std::vector<ex> L;   // 36 row-major, strictly lower part used
   std::array<ex, 6> inv_pivot;  // 1 / d_k
+  ex s2;                        // 1 / L^2, the weight of the angular columns
 };
 lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& order, bool guard);
 // x with B^T x = y, i.e. J_M^T y.
@@ -84,7 +90,7 @@ std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex,
 std::array<ex, 6> lu_solve_direct(program& p, const lu_factors& f, const std::array<ex, 6>& y);
 std::vector<ex> transpose6(const std::vector<ex>& A);
 // Thresholds from the numeric J_M^-1 at the reference pose.
-pivot_order choose_pivots(const std::vector<double>& B, double parallel_condition);
+pivot_order choose_pivots(const std::vector<double>& B, double parallel_condition, double length_scale);
 
 }  // namespace pkmdyn::gen
 
