@@ -252,4 +252,162 @@ BENCHMARK(BM_reference_mujoco_from_platform);
 BENCHMARK(BM_pipeline_ki_base_batch1024);
 BENCHMARK(BM_pipeline_ki_base_float);
 
+// --- BM_mj_step_reference: one mj_step of the MuJoCo reference model with its
+// loops closed (connect constraints), at the setting of
+// tests/reference_simulation_test.cpp (simulation_options' defaults: RK4,
+// h = 5e-5 s, solref 1e-4 s), driven along trajectory A by the generated
+// idm_ki_full (forces precomputed per step for 1 s; the state is reset to the
+// trajectory's start every 1 s of simulated time, outside the timing).
+#include "pkmdyn/reference_simulation.hpp"
+
+namespace {
+
+void BM_mj_step_reference(benchmark::State& st) {
+  auto& d = data();
+  const pkmdyn::reference::simulation_options options;
+  pkmdyn::reference::reference_simulation sim(d.mech, d.state.front(), options);
+  static const std::vector<Eigen::Matrix<double, 6, 1>> lambda = [&] {
+    std::vector<Eigen::Matrix<double, 6, 1>> out;
+    const int steps = static_cast<int>(1.0 / options.timestep + 0.5);
+    for (int k = 0; k < steps; ++k) {
+      const pkmdyn::mechanism_state s =
+          pkmdyn::runtime::solve_kinematics(d.mech, pkmdyn::evaluate(d.traj, (k + 0.5) * options.timestep));
+      double q[9], qd[9], qdd[9];
+      for (std::size_t i = 0; i < 3; ++i)
+        for (std::size_t j = 0; j < 3; ++j) {
+          q[3 * i + j] = s.legs[i].q[j];
+          qd[3 * i + j] = s.legs[i].qd[j];
+          qdd[3 * i + j] = s.legs[i].qdd[j];
+        }
+      const auto& p = s.platform;
+      Eigen::Matrix<double, 6, 1> l;
+      if (fx::idm_ki_full<double>(q, qd, qdd, p.R.data(), p.p.data(), p.v.data(), p.omega.data(), p.vdot.data(),
+                                  p.omegadot.data(), s.wrench.data(), l.data()) != 0) {
+        std::fprintf(stderr, "pkmdyn_bench: idm_ki_full failed at step %d\n", k);
+        std::exit(1);
+      }
+      out.push_back(l);
+    }
+    return out;
+  }();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    sim.step(lambda[i]);
+    if (++i == lambda.size()) {
+      st.PauseTiming();
+      sim.reset();
+      i = 0;
+      st.ResumeTiming();
+    }
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+}  // namespace
+
+BENCHMARK(BM_mj_step_reference);
+
+// --- The generated direct dynamic model and one step of the runtime's RK4
+// simulation with it (tests/simulation_test.cpp): BM_ddm_{noc,ki}_full give
+// qddot_A from the platform pose, twist and lambda (fixed mode);
+// BM_simulation_step simulates 1 s of trajectory A open loop at dt = 1e-3 per
+// iteration (1000 RK4 steps, each four evaluations of the direct geometry, the
+// twist and ddm_noc_full; feed-forward torques precomputed): time per step is
+// the iteration time / 1000 (items are steps).
+#include "pkmdyn/simulation.hpp"
+
+#define PKMDYN_BENCH_DDM(name)                                                                                      \
+  extern template int pkmdyn::mepam::fixed::name<double>(const double*, const double*, const double*, const double*, \
+                                                         const double*, const double*, double*, double*);
+PKMDYN_BENCH_DDM(ddm_noc_full)
+PKMDYN_BENCH_DDM(ddm_ki_full)
+#undef PKMDYN_BENCH_DDM
+
+namespace {
+
+struct ddm_sample {
+  platform_sample<double> pl;
+  std::array<double, 6> lambda{};
+};
+
+const std::vector<ddm_sample>& ddm_samples() {
+  static const std::vector<ddm_sample> out = [] {
+    std::vector<ddm_sample> v;
+    for (const auto& x : data().pl) {
+      ddm_sample d;
+      d.pl = x;
+      std::array<double, 9> q;
+      std::array<double, 6> tau;
+      if (fx::pipeline_ki_full<double>(x.R.data(), x.p.data(), x.v.data(), x.omega.data(), x.vdot.data(),
+                                       x.omegadot.data(), x.wrench.data(), q.data(), d.lambda.data(), tau.data()) != 0)
+        std::exit(1);
+      v.push_back(d);
+    }
+    return v;
+  }();
+  return out;
+}
+
+template <int (*F)(const double*, const double*, const double*, const double*, const double*, const double*, double*,
+                   double*)>
+void run_ddm(benchmark::State& st) {
+  const auto& samples = ddm_samples();
+  std::array<double, 6> qdd, tdot;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const auto& d = samples[i];
+    benchmark::DoNotOptimize(F(d.pl.R.data(), d.pl.p.data(), d.pl.v.data(), d.pl.omega.data(), d.lambda.data(),
+                               d.pl.wrench.data(), qdd.data(), tdot.data()));
+    benchmark::DoNotOptimize(qdd);
+    if (++i == samples.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_ddm_noc_full(benchmark::State& st) { run_ddm<&fx::ddm_noc_full<double>>(st); }
+void BM_ddm_ki_full(benchmark::State& st) { run_ddm<&fx::ddm_ki_full<double>>(st); }
+
+void BM_simulation_step(benchmark::State& st) {
+  auto& d = data();
+  using pkmdyn::runtime::vector6;
+  const pkmdyn::runtime::direct_model direct = [](const pkmdyn::runtime::resolved_state& s, const vector6& lambda) {
+    double R[9];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) R[3 * r + c] = s.pose.R(r, c);
+    const double wrench[6] = {0, 0, 0, 0, 0, 0};
+    vector6 qdd, tdot;
+    fx::ddm_noc_full<double>(R, s.pose.p.data(), s.twist.data(), s.twist.data() + 3, lambda.data(), wrench,
+                             qdd.data(), tdot.data());
+    return qdd;
+  };
+  // Feed-forward torques of the trajectory, one per step, outside the timing.
+  const double dt = 1e-3;
+  std::vector<vector6> lambda;
+  for (int k = 0; k < 1000; ++k) {
+    const auto x = to_sample<double>(pkmdyn::evaluate(d.traj, (k + 0.5) * dt));
+    std::array<double, 9> q;
+    std::array<double, 6> tau;
+    vector6 l;
+    fx::pipeline_ki_full<double>(x.R.data(), x.p.data(), x.v.data(), x.omega.data(), x.vdot.data(),
+                                 x.omegadot.data(), x.wrench.data(), q.data(), l.data(), tau.data());
+    lambda.push_back(l);
+  }
+  const auto x0 = pkmdyn::runtime::state_of(d.mech, pkmdyn::evaluate(d.traj, 0.0));
+  const pkmdyn::runtime::force_law u = [&lambda, dt](double t, const pkmdyn::runtime::resolved_state&) {
+    return lambda[std::min<std::size_t>(lambda.size() - 1, static_cast<std::size_t>(t / dt))];
+  };
+  for (auto _ : st) {
+    const auto run = pkmdyn::runtime::simulate(d.mech, 0.0, x0.x, x0.s.pose, dt, 1000, direct, u);
+    benchmark::DoNotOptimize(run.back().x.q);
+  }
+  // Items are steps: 1 s of simulated time per iteration.
+  st.SetItemsProcessed(st.iterations() * 1000);
+}
+
+}  // namespace
+
+BENCHMARK(BM_ddm_noc_full);
+BENCHMARK(BM_ddm_ki_full);
+BENCHMARK(BM_simulation_step);
+
 BENCHMARK_MAIN();

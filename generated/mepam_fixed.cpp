@@ -27,10 +27,16 @@ template int regressor_full<double>(const double* q, const double* qd, const dou
 template int regressor_full<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
 template int idm_ki_full_lu<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* jm_lu, double* lambda);
 template int idm_ki_full_lu<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* jm_lu, float* lambda);
+template int inertia_ki_full<double>(const double* q, const double* R, const double* p, double* inertia);
+template int inertia_ki_full<float>(const float* q, const float* R, const float* p, float* inertia);
 template int pipeline_ki_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 template int pipeline_ki_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
 template int pipeline_noc_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 template int pipeline_noc_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
+template int ddm_ki_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
+template int ddm_ki_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
+template int ddm_noc_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
+template int ddm_noc_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
 template int idm_ki_base<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 template int idm_ki_base<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
 template int idm_noc_base<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
@@ -43,10 +49,16 @@ template int regressor_base<double>(const double* q, const double* qd, const dou
 template int regressor_base<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
 template int idm_ki_base_lu<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* jm_lu, double* lambda);
 template int idm_ki_base_lu<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* jm_lu, float* lambda);
+template int inertia_ki_base<double>(const double* q, const double* R, const double* p, double* inertia);
+template int inertia_ki_base<float>(const float* q, const float* R, const float* p, float* inertia);
 template int pipeline_ki_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 template int pipeline_ki_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
 template int pipeline_noc_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 template int pipeline_noc_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
+template int ddm_ki_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
+template int ddm_ki_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
+template int ddm_noc_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
+template int ddm_noc_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
 
 }  // namespace fixed
 }  // namespace mepam
@@ -81,11 +93,20 @@ int pkmdyn_mepam_regressor_full(const double* q, const double* qd, const double*
 int pkmdyn_mepam_idm_ki_full_lu(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* jm_lu, double* lambda) {
   return pkmdyn::mepam::fixed::idm_ki_full_lu<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, wrench, jm_lu, lambda);
 }
+int pkmdyn_mepam_inertia_ki_full(const double* q, const double* R, const double* p, double* inertia) {
+  return pkmdyn::mepam::fixed::inertia_ki_full<double>(q, R, p, inertia);
+}
 int pkmdyn_mepam_pipeline_ki_full(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau) {
   return pkmdyn::mepam::fixed::pipeline_ki_full<double>(R, p, v, omega, vdot, omegadot, wrench, q, lambda, tau);
 }
 int pkmdyn_mepam_pipeline_noc_full(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau) {
   return pkmdyn::mepam::fixed::pipeline_noc_full<double>(R, p, v, omega, vdot, omegadot, wrench, q, lambda, tau);
+}
+int pkmdyn_mepam_ddm_ki_full(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration) {
+  return pkmdyn::mepam::fixed::ddm_ki_full<double>(R, p, v, omega, lambda, wrench, qdd, platform_acceleration);
+}
+int pkmdyn_mepam_ddm_noc_full(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration) {
+  return pkmdyn::mepam::fixed::ddm_noc_full<double>(R, p, v, omega, lambda, wrench, qdd, platform_acceleration);
 }
 int pkmdyn_mepam_idm_ki_base(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda) {
   return pkmdyn::mepam::fixed::idm_ki_base<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, wrench, lambda);
@@ -105,11 +126,20 @@ int pkmdyn_mepam_regressor_base(const double* q, const double* qd, const double*
 int pkmdyn_mepam_idm_ki_base_lu(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* jm_lu, double* lambda) {
   return pkmdyn::mepam::fixed::idm_ki_base_lu<double>(q, qd, qdd, R, p, v, omega, vdot, omegadot, wrench, jm_lu, lambda);
 }
+int pkmdyn_mepam_inertia_ki_base(const double* q, const double* R, const double* p, double* inertia) {
+  return pkmdyn::mepam::fixed::inertia_ki_base<double>(q, R, p, inertia);
+}
 int pkmdyn_mepam_pipeline_ki_base(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau) {
   return pkmdyn::mepam::fixed::pipeline_ki_base<double>(R, p, v, omega, vdot, omegadot, wrench, q, lambda, tau);
 }
 int pkmdyn_mepam_pipeline_noc_base(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau) {
   return pkmdyn::mepam::fixed::pipeline_noc_base<double>(R, p, v, omega, vdot, omegadot, wrench, q, lambda, tau);
+}
+int pkmdyn_mepam_ddm_ki_base(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration) {
+  return pkmdyn::mepam::fixed::ddm_ki_base<double>(R, p, v, omega, lambda, wrench, qdd, platform_acceleration);
+}
+int pkmdyn_mepam_ddm_noc_base(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration) {
+  return pkmdyn::mepam::fixed::ddm_noc_base<double>(R, p, v, omega, lambda, wrench, qdd, platform_acceleration);
 }
 
 }  // extern "C"

@@ -27,10 +27,16 @@ template int regressor_full<double>(const double* q, const double* qd, const dou
 template int regressor_full<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
 template int idm_ki_full_lu<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, const double* jm_lu, double* lambda);
 template int idm_ki_full_lu<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, const float* jm_lu, float* lambda);
+template int inertia_ki_full<double>(const double* q, const double* R, const double* p, const double* chi, double* inertia);
+template int inertia_ki_full<float>(const float* q, const float* R, const float* p, const float* chi, float* inertia);
 template int pipeline_ki_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 template int pipeline_ki_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
 template int pipeline_noc_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 template int pipeline_noc_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
+template int ddm_ki_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
+template int ddm_ki_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
+template int ddm_noc_full<double>(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
+template int ddm_noc_full<float>(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
 template int idm_ki_base<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* lambda);
 template int idm_ki_base<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* lambda);
 template int idm_noc_base<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* lambda);
@@ -43,10 +49,16 @@ template int regressor_base<double>(const double* q, const double* qd, const dou
 template int regressor_base<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
 template int idm_ki_base_lu<double>(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, const double* jm_lu, double* lambda);
 template int idm_ki_base_lu<float>(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, const float* jm_lu, float* lambda);
+template int inertia_ki_base<double>(const double* q, const double* R, const double* p, const double* chi_base, double* inertia);
+template int inertia_ki_base<float>(const float* q, const float* R, const float* p, const float* chi_base, float* inertia);
 template int pipeline_ki_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 template int pipeline_ki_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
 template int pipeline_noc_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 template int pipeline_noc_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
+template int ddm_ki_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
+template int ddm_ki_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);
+template int ddm_noc_base<double>(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
+template int ddm_noc_base<float>(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);
 
 }  // namespace inertia
 }  // namespace mepam

@@ -6,6 +6,9 @@ add_library(generator STATIC
   slp.cpp
   kk.cpp
   kinematics.cpp
+  ldlt.cpp
+  direct_dynamics.cpp
+  jm_transpose.cpp
   newton_euler.cpp
   khalil_ibrahim.cpp
   noc.cpp

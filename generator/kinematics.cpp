@@ -146,7 +146,6 @@ joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& ve
 lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& order, bool guard) {
   lu_factors f;
   f.B = B;
-  f.L.assign(36, 0);
   f.s2 = pow(number(order.length_scale), -2);
   std::vector<ex> M(36);
   for (int i = 0; i < 6; ++i)
@@ -158,47 +157,11 @@ lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& or
       }
       M[6 * i + j] = p.name(lin + f.s2 * p.name(ang));
     }
-  std::array<ex, 6> d;
-  for (int j = 0; j < 6; ++j) {
-    std::array<ex, 6> v;
-    ex s = M[6 * j + j];
-    for (int k = 0; k < j; ++k) {
-      v[k] = p.name(f.L[6 * j + k] * d[k]);
-      s -= f.L[6 * j + k] * v[k];
-    }
-    d[j] = p.name(s);
-    f.inv_pivot[j] = p.name(pow(d[j], -1));
-    if (guard)
-      p.guard(d[j], true, order.threshold[j], status_parallel_singular,
-              "parallel singularity: J_M^-1 loses rank (pivot " + std::to_string(j + 1) + " of its Gram matrix)", true,
-              f.inv_pivot[j]);
-    for (int i = j + 1; i < 6; ++i) {
-      ex t = M[6 * i + j];
-      for (int k = 0; k < j; ++k) t -= f.L[6 * i + k] * v[k];
-      f.L[6 * i + j] = p.name(p.name(t) * f.inv_pivot[j]);
-    }
-  }
+  const ldlt_guard g{order.threshold, status_parallel_singular,
+                     "parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1)"};
+  f.gram = ldlt_factor(p, M, guard ? &g : nullptr);
   return f;
 }
-
-namespace {
-// z with (B B^T) z = w, from the LDL^T factors.
-std::array<ex, 6> gram_solve(program& p, const lu_factors& f, const std::array<ex, 6>& w) {
-  std::array<ex, 6> z;
-  for (int i = 0; i < 6; ++i) {
-    ex s = w[i];
-    for (int k = 0; k < i; ++k) s -= f.L[6 * i + k] * z[k];
-    z[i] = p.name(s);
-  }
-  std::array<ex, 6> x;
-  for (int i = 5; i >= 0; --i) {
-    ex s = z[i] * f.inv_pivot[i];
-    for (int k = i + 1; k < 6; ++k) s -= f.L[6 * k + i] * x[k];
-    x[i] = p.name(s);
-  }
-  return x;
-}
-}  // namespace
 
 std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex, 6>& y) {
   // B^T x = y  <=>  (B S^2 B^T) x = B S^2 y.
@@ -211,12 +174,12 @@ std::array<ex, 6> lu_solve(program& p, const lu_factors& f, const std::array<ex,
     }
     w[i] = p.name(lin + f.s2 * p.name(ang));
   }
-  return gram_solve(p, f, w);
+  return ldlt_solve(p, f.gram, w);
 }
 
 std::array<ex, 6> lu_solve_direct(program& p, const lu_factors& f, const std::array<ex, 6>& y) {
   // B x = y  <=>  x = S^2 B^T (B S^2 B^T)^-1 y.
-  const std::array<ex, 6> z = gram_solve(p, f, y);
+  const std::array<ex, 6> z = ldlt_solve(p, f.gram, y);
   std::array<ex, 6> x;
   for (int i = 0; i < 6; ++i) {
     ex s = 0;
@@ -234,25 +197,15 @@ std::vector<ex> transpose6(const std::vector<ex>& A) {
 }
 
 pivot_order choose_pivots(const std::vector<double>& B, double parallel_condition, double length_scale) {
-  double M[6][6], L[6][6] = {}, d[6];
+  std::vector<double> M(36, 0.0);
   const double s2 = 1.0 / (length_scale * length_scale);
   for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) {
-      M[i][j] = 0;
-      for (int k = 0; k < 6; ++k) M[i][j] += B[6 * i + k] * B[6 * j + k] * (k < 3 ? 1.0 : s2);
-    }
+    for (int j = 0; j < 6; ++j)
+      for (int k = 0; k < 6; ++k) M[6 * i + j] += B[6 * i + k] * B[6 * j + k] * (k < 3 ? 1.0 : s2);
   pivot_order o;
   o.length_scale = length_scale;
-  for (int j = 0; j < 6; ++j) {
-    d[j] = M[j][j];
-    for (int k = 0; k < j; ++k) d[j] -= L[j][k] * L[j][k] * d[k];
-    for (int i = j + 1; i < 6; ++i) {
-      double t = M[i][j];
-      for (int k = 0; k < j; ++k) t -= L[i][k] * L[j][k] * d[k];
-      L[i][j] = t / d[j];
-    }
-    o.threshold[j] = std::fabs(d[j]) / (parallel_condition * parallel_condition);
-  }
+  const std::array<double, 6> d = ldlt_pivots(M);
+  for (int j = 0; j < 6; ++j) o.threshold[j] = std::fabs(d[j]) / (parallel_condition * parallel_condition);
   return o;
 }
 
@@ -260,32 +213,42 @@ pivot_order choose_pivots(const std::vector<double>& B, double parallel_conditio
 
 namespace pkmdyn::gen {
 
-platform_motion declare_platform_inputs(program& p, bool rates, std::array<ex, 6>* wrench) {
+std::array<ex, 6> declare_wrench_input(program& p) {
+  auto wr = p.input("wrench", 6,
+                    "external wrench on the platform from its environment, in B: force (N), then moment about "
+                    "P's origin (N m)");
+  std::array<ex, 6> w;
+  for (int k = 0; k < 6; ++k) {
+    w[k] = wr[k];
+    p.set_constant(wr[k]);
+  }
+  return w;
+}
+
+platform_motion declare_platform_inputs(program& p, platform_inputs what, std::array<ex, 6>* wrench) {
   platform_motion m;
   auto R = p.input("R", 9, "B_R_P, orientation of the platform frame P in B, row-major (1)");
   auto pos = p.input("p", 3, "origin of P in B (m)");
   for (int k = 0; k < 9; ++k) m.R[k] = R[k];
   for (int k = 0; k < 3; ++k) m.p[k] = pos[k];
-  if (!rates) return m;
+  if (what == platform_inputs::pose) return m;
   auto v = p.input("v", 3, "velocity of P's origin, in B (m/s)");
   auto w = p.input("omega", 3, "angular velocity of the platform, in B (rad/s)");
-  auto vd = p.input("vdot", 3, "acceleration of P's origin, in B (m/s^2)");
-  auto wd = p.input("omegadot", 3, "angular acceleration of the platform, in B (rad/s^2)");
   for (int k = 0; k < 3; ++k) {
     m.v[k] = v[k];
     m.w[k] = w[k];
-    m.vd[k] = vd[k];
-    m.wd[k] = wd[k];
+    m.vd[k] = 0;
+    m.wd[k] = 0;
   }
-  if (wrench) {
-    auto wr = p.input("wrench", 6,
-                      "external wrench on the platform from its environment, in B: force (N), then moment about "
-                      "P's origin (N m)");
-    for (int k = 0; k < 6; ++k) {
-      (*wrench)[k] = wr[k];
-      p.set_constant(wr[k]);
+  if (what == platform_inputs::pose_twist_acceleration) {
+    auto vd = p.input("vdot", 3, "acceleration of P's origin, in B (m/s^2)");
+    auto wd = p.input("omegadot", 3, "angular acceleration of the platform, in B (rad/s^2)");
+    for (int k = 0; k < 3; ++k) {
+      m.vd[k] = vd[k];
+      m.wd[k] = wd[k];
     }
   }
+  if (wrench) *wrench = declare_wrench_input(p);
   // d/dt B_R_P = hat(omega) B_R_P.
   for (int c = 0; c < 3; ++c) {
     const vec3 col = column(m.R, c);
@@ -324,7 +287,8 @@ mechanism_motion declare_motion_inputs(program& p, std::size_t legs, bool rates,
     x.qdd.push_back(c);
   }
   x.wrench = {0, 0, 0, 0, 0, 0};
-  x.platform = declare_platform_inputs(p, rates, rates && wrench ? &x.wrench : nullptr);
+  x.platform = declare_platform_inputs(p, rates ? platform_inputs::pose_twist_acceleration : platform_inputs::pose,
+                                       rates && wrench ? &x.wrench : nullptr);
   return x;
 }
 

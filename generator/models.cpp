@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pkmdyn/generator/direct_dynamics.hpp"
+#include "pkmdyn/generator/jm_transpose.hpp"
 #include "pkmdyn/generator/khalil_ibrahim.hpp"
 #include "pkmdyn/generator/noc.hpp"
 #include "pkmdyn/trajectory.hpp"
@@ -81,6 +83,33 @@ std::vector<ex> motor_torques(const mechanism_description& m, const std::vector<
   return tau;
 }
 
+namespace {
+
+// I_M at the home pose, from its joint values, numerically.
+std::array<double, 6> home_inertia_thresholds(const mechanism_description& m, const reference_values& ref,
+                                              const platform_state& home) {
+  program p;
+  mechanism_motion x;
+  x.platform = declare_platform_inputs(p, platform_inputs::pose, nullptr);
+  const sym_mechanism s = make_symbolic(m, emission_mode::fixed, p);
+  for (std::size_t i = 0; i < s.legs.size(); ++i) {
+    const vec3 rho = vertex_offset(p, x.platform, s.legs[i]);
+    x.q.push_back(leg_inverse_geometry(p, s.legs[i], p.name(x.platform.p + rho), static_cast<int>(i)));
+  }
+  p.output("inertia", noc_inertia(p, s, x, ref), "");
+  std::vector<std::vector<double>> out;
+  if (lower(p, "reference_inertia", "").evaluate({std::vector<double>(home.R.begin(), home.R.end()),
+                                                  std::vector<double>(home.p.begin(), home.p.end())},
+                                                 out) != 0)
+    throw std::invalid_argument(m.source + ": I_M cannot be evaluated at the home pose");
+  std::array<double, 6> t{};
+  const std::array<double, 6> d = ldlt_pivots(out[0]);
+  for (int k = 0; k < 6; ++k) t[k] = std::fabs(d[k]) * 1e-12;
+  return t;
+}
+
+}  // namespace
+
 reference_values compute_reference_values(const mechanism_description& m) {
   reference_values ref;
   ref.pivots.length_scale = m.length_scale();
@@ -88,19 +117,23 @@ reference_values compute_reference_values(const mechanism_description& m) {
   program p;
   const sym_mechanism s = make_symbolic(m, emission_mode::fixed, p);
   if (!m.home || !all_closed_form(s)) return ref;
-  const platform_motion x = declare_platform_inputs(p, false, nullptr);
+  const platform_motion x = declare_platform_inputs(p, platform_inputs::pose, nullptr);
   std::vector<ex> dets;
   std::vector<leg_inverse> inv;
   std::vector<vec3> rho;
+  std::vector<mat3> J;
   for (std::size_t i = 0; i < s.legs.size(); ++i) {
     rho.push_back(vertex_offset(p, x, s.legs[i]));
     const joint_values q = leg_inverse_geometry(p, s.legs[i], p.name(x.p + rho.back()), static_cast<int>(i));
     const leg_frames f = leg_geometry(p, s.legs[i], q);
-    inv.push_back(invert_leg_jacobian(p, leg_jacobian(p, s.legs[i], f), std::nullopt, static_cast<int>(i)));
+    J.push_back(leg_jacobian(p, s.legs[i], f));
+    inv.push_back(invert_leg_jacobian(p, J.back(), std::nullopt, static_cast<int>(i)));
     dets.push_back(inv.back().det);
   }
   p.output("det", dets, "");
   p.output("jm_inverse", inverse_manipulator_jacobian(p, s, inv, rho), "");
+  const auto structured = structured_jm_transpose::build(p, s, J, rho, 0.0);
+  p.output("wrench_det", {structured ? structured->det() : ex(0)}, "");
   const ir_function f = lower(p, "reference", "");
   const auto& h = *m.home;
   pose_coordinates c;
@@ -113,6 +146,8 @@ reference_values compute_reference_values(const mechanism_description& m) {
   for (std::size_t i = 0; i < m.legs.size(); ++i)
     ref.det_threshold[i] = std::fabs(out[0][i]) * m.limits.leg_condition;
   ref.pivots = choose_pivots(out[1], m.limits.parallel_condition, m.length_scale());
+  ref.wrench_det_threshold = std::fabs(out[2][0]) / m.limits.parallel_condition;
+  ref.inertia_threshold = home_inertia_thresholds(m, ref, st);
   return ref;
 }
 
@@ -131,9 +166,12 @@ std::vector<std::string> function_names(const mechanism_description& m, bool wit
     names.push_back("inertia_noc_" + par);
     names.push_back("regressor_" + par);
     names.push_back("idm_ki_" + par + "_lu");
+    names.push_back("inertia_ki_" + par);
     if (closed) {
       names.push_back("pipeline_ki_" + par);
       names.push_back("pipeline_noc_" + par);
+      names.push_back("ddm_ki_" + par);
+      names.push_back("ddm_noc_" + par);
     }
   }
   return names;
@@ -173,7 +211,7 @@ model_function build_function(const mechanism_description& m, const std::string&
   const bool pipeline = name.rfind("pipeline_", 0) == 0;
   const bool idm = name.rfind("idm_", 0) == 0 || name.rfind("inertia_", 0) == 0;
   if (name == "igm") {
-    const platform_motion x = declare_platform_inputs(p, false, nullptr);
+    const platform_motion x = declare_platform_inputs(p, platform_inputs::pose, nullptr);
     sym_mechanism s = make_symbolic(m, mode, p, false);
     std::vector<ex> q;
     for (std::size_t i = 0; i < s.legs.size(); ++i) {
@@ -185,7 +223,7 @@ model_function build_function(const mechanism_description& m, const std::string&
     doc = "Inverse geometric model: joint positions of every leg for the platform pose.";
   } else if (name == "kinematics" || pipeline) {
     std::array<ex, 6> wrench;
-    const platform_motion x = declare_platform_inputs(p, true, pipeline ? &wrench : nullptr);
+    const platform_motion x = declare_platform_inputs(p, platform_inputs::pose_twist_acceleration, pipeline ? &wrench : nullptr);
     sym_mechanism s = make_symbolic(m, mode, p, pipeline && !is_base);
     if (is_base) use_base_parameters(p, s, *base, mode);
     const solved_kinematics k = solve_kinematics(p, s, x, wrench, ref);
@@ -201,6 +239,28 @@ model_function build_function(const mechanism_description& m, const std::string&
       doc = "Fused pipeline: inverse geometry, kinematics and the " + std::string(f.method == "ki" ? "Khalil-Ibrahim" : "NOC projection") +
             " inverse dynamics from the platform motion.";
     }
+  } else if (name.rfind("ddm_", 0) == 0) {
+    const platform_motion x = declare_platform_inputs(p, platform_inputs::pose_twist, nullptr);
+    const auto lambda_in = p.input("lambda", 6, lambda_doc);
+    std::array<ex, 6> lambda;
+    for (int k = 0; k < 6; ++k) {
+      lambda[k] = lambda_in[k];
+      p.set_constant(lambda_in[k]);
+    }
+    const std::array<ex, 6> wrench = declare_wrench_input(p);
+    sym_mechanism s = make_symbolic(m, mode, p, !is_base);
+    if (is_base) use_base_parameters(p, s, *base, mode);
+    const solved_kinematics k = solve_kinematics(p, s, x, wrench, ref);
+    const direct_dynamics_result r = direct_dynamics(p, s, k, lambda, f.method, ref);
+    p.output("qdd", std::vector<ex>(r.qdd_active.begin(), r.qdd_active.end()),
+             "active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)");
+    p.output("platform_acceleration",
+             std::vector<ex>(r.platform_acceleration.begin(), r.platform_acceleration.end()),
+             "[vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, "
+             "rad/s^2)");
+    doc = std::string("Direct dynamic model: qddot_A = I_M^-1 (lambda - C_M qdot_A + lambda_g + J_M^T w_ext) from the "
+                      "platform pose and twist, I_M and the velocity terms by ") +
+          (f.method == "ki" ? "Khalil-Ibrahim" : "the NOC") + ", I_M solved by a straight-line LDL^T.";
   } else if (name == "jm_lu") {
     const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), false);
     sym_mechanism s = make_symbolic(m, mode, p, false);
@@ -242,8 +302,11 @@ model_function build_function(const mechanism_description& m, const std::string&
     sym_mechanism s = make_symbolic(m, mode, p, !is_base);
     if (is_base) use_base_parameters(p, s, *base, mode);
     if (name.rfind("inertia_", 0) == 0) {
-      p.output("inertia", noc_inertia(p, s, x, ref), "generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major");
-      doc = "Generalised inertia matrix I_M = S^T M S (NOC).";
+      const bool ki = f.method == "ki";
+      p.output("inertia", ki ? ki_inertia(p, s, x, ref) : noc_inertia(p, s, x, ref),
+               "generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major");
+      doc = ki ? "Generalised inertia matrix I_M by Khalil-Ibrahim with unit active accelerations, at rest, without gravity."
+               : "Generalised inertia matrix I_M = S^T M S (NOC).";
     } else {
       std::vector<ex> lambda;
       if (f.method == "ki" && name.size() > 3 && name.compare(name.size() - 3, 3, "_lu") == 0) {

@@ -47,19 +47,6 @@ std::vector<int> active_indices(const sym_mechanism& m) {
   return r;
 }
 
-// J_M = (J_M^-1)^-1, column by column through the Gram factors.
-mat6 manipulator_jacobian(program& p, const std::vector<ex>& jm_inverse, const reference_values& ref) {
-  const lu_factors f = lu_factor(p, jm_inverse, ref.pivots, true);
-  mat6 J(36);
-  for (int c = 0; c < 6; ++c) {
-    std::array<ex, 6> e{0, 0, 0, 0, 0, 0};
-    e[c] = 1;
-    const auto x = lu_solve_direct(p, f, e);
-    for (int r = 0; r < 6; ++r) J[6 * r + c] = x[r];
-  }
-  return J;
-}
-
 // The twist maps of every body, in its own frame, with the body's rotation
 // B_R_b and inertial parameters.
 struct twist_map {
@@ -208,14 +195,14 @@ std::vector<ex> noc_lambda(program& p, const sym_mechanism& m, const mechanism_m
     F = p.name(F + f_leg);
     N = p.name(N + cross(jac.rho[i], f_leg));
   }
-  const auto lam = apply_jm_transpose(p, jac.jm_inverse, {F[0], F[1], F[2], N[0], N[1], N[2]}, ref);
+  const auto lam = apply_jm_transpose(p, m, jac, {F[0], F[1], F[2], N[0], N[1], N[2]}, ref);
   return std::vector<ex>(lam.begin(), lam.end());
 }
 
 std::vector<ex> noc_dense_lambda(program& p, const sym_mechanism& m, const mechanism_motion& x,
                                  const reference_values& ref) {
   const leg_jacobians jac = jacobians_from_joints(p, m, x, ref);
-  const mat6 JM = manipulator_jacobian(p, jac.jm_inverse, ref);
+  const mat6 JM = manipulator_jacobian(p, m, jac, ref);
   const auto maps = twist_maps(p, m, x, jac, JM);
   const auto act = active_indices(m);
   vec6 qdA, qddA;
@@ -272,7 +259,7 @@ std::vector<ex> noc_dense_lambda(program& p, const sym_mechanism& m, const mecha
 
 std::vector<ex> noc_inertia(program& p, const sym_mechanism& m, const mechanism_motion& x, const reference_values& ref) {
   const leg_jacobians jac = jacobians_from_joints(p, m, x, ref);
-  const mat6 JM = manipulator_jacobian(p, jac.jm_inverse, ref);
+  const mat6 JM = manipulator_jacobian(p, m, jac, ref);
   const auto maps = twist_maps(p, m, x, jac, JM);
   mat6 I(36, 0);
   for (const auto& t : maps) {

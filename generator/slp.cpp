@@ -26,6 +26,10 @@ bool is_trivial(const ex& e) {
 
 ex program::name(const ex& e) {
   if (is_trivial(e)) return e;
+  return intern(e);
+}
+
+ex program::intern(const ex& e) {
   auto it = memo_.find(e);
   if (it != memo_.end()) return it->second;
   const ex s = symbol("t" + std::to_string(temps_.size()));
@@ -58,6 +62,21 @@ void program::guard(const ex& value, bool at_least, double threshold, int status
 }
 
 bool program::is_temporary(const ex& s) const { return temp_index_.count(s) != 0; }
+
+std::optional<double> program::constant_value(const ex& e) const {
+  exmap values;
+  for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it) {
+    if (!is_a<symbol>(*it) || values.count(*it)) continue;
+    const auto t = temp_index_.find(*it);
+    if (t == temp_index_.end()) return std::nullopt;  // an input
+    const auto v = constant_value(temps_[t->second].definition);
+    if (!v) return std::nullopt;
+    values[*it] = *v;
+  }
+  const ex n = e.subs(values).evalf();
+  if (!is_a<numeric>(n) || !ex_to<numeric>(n).is_real()) return std::nullopt;
+  return ex_to<numeric>(n).to_double();
+}
 
 void program::set_derivative(const ex& s, const ex& d) { derivative_[s] = d; }
 

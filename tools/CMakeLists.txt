@@ -13,6 +13,7 @@ add_executable(pkmdyn
   pkmdyn/cmd_kinematics.cpp
   pkmdyn/cmd_identify.cpp
   pkmdyn/cmd_export_mjcf.cpp
+  pkmdyn/cmd_simulate.cpp
 )
 target_link_libraries(pkmdyn PRIVATE pkmdyn_identify generator runtime CLI11::CLI11 fmt::fmt pkmdyn_warnings)
 target_compile_definitions(pkmdyn PRIVATE

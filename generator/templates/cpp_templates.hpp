@@ -32,6 +32,7 @@ enum status : int {
   status_leg_singular = -2,      // det J_3i vanishes (leg singularity)
   status_parallel_singular = -3, // J_M^-1 loses rank (parallel singularity)
   status_out_of_range = -4,      // a joint is outside its range
+  status_inertia_singular = -5,  // I_M is not positive definite (direct dynamics)
 };
 
 {{functions}}

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <unistd.h>
 
+#include <Eigen/Dense>
+
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/base_params.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
@@ -75,19 +77,33 @@ gen::base_placement base_placement_for(const mechanism_description& m) {
 
 void plot_csv(const std::string& csv_text, const std::vector<int>& columns, const std::vector<std::string>& titles,
               const std::string& ylabel, const std::string& title, const std::string& png) {
+  plot_panels(csv_text, {plot_panel{columns, titles, ylabel, 1.0}}, title, png);
+}
+
+void plot_panels(const std::string& csv_text, const std::vector<plot_panel>& panels, const std::string& title,
+                 const std::string& png) {
   const fs::path target(png);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(dir)) throw input_error(png + ": directory " + dir.string() + " does not exist");
   const std::string base = (dir / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
   const std::string data = base + ".csv", script = base + ".gp", image = base + ".png";
   write_atomically(data, csv_text);
-  std::string gp = "set terminal pngcairo size 1000,600 noenhanced\nset output '" + image +
-                   "'\nset datafile separator ','\nset key outside right\nset grid\nset title '" + title +
-                   "'\nset xlabel 't (s)'\nset ylabel '" + ylabel + "'\nplot ";
-  for (std::size_t k = 0; k < columns.size(); ++k)
-    gp += (k ? ", " : "") + std::string("'") + data + "' every ::1 using 1:" + std::to_string(columns[k] + 1) +
-          " with lines lw 2 title '" + titles[k] + "'";
-  gp += "\n";
+  const std::size_t n = panels.size();
+  std::string gp = "set terminal pngcairo size 1000," + std::to_string(n == 1 ? 600 : 330 * n) +
+                   " noenhanced\nset output '" + image +
+                   "'\nset datafile separator ','\nset key outside right\nset grid\nset xlabel 't (s)'\n";
+  if (n > 1) gp += "set multiplot layout " + std::to_string(n) + ",1 title '" + title + "'\n";
+  for (std::size_t p = 0; p < n; ++p) {
+    const plot_panel& panel = panels[p];
+    if (n == 1) gp += "set title '" + title + "'\n";
+    gp += "set ylabel '" + panel.ylabel + "'\nplot ";
+    for (std::size_t k = 0; k < panel.columns.size(); ++k)
+      gp += (k ? ", " : "") + std::string("'") + data + "' every ::1 using 1:($" +
+            std::to_string(panel.columns[k] + 1) + "*" + number_text(panel.scale) + ") with lines lw 2 title '" +
+            panel.titles[k] + "'";
+    gp += "\n";
+  }
+  if (n > 1) gp += "unset multiplot\n";
   write_atomically(script, gp);
   const std::string cmd = "gnuplot '" + script + "' 2>&1";
   const int rc = std::system(cmd.c_str());
@@ -99,6 +115,59 @@ void plot_csv(const std::string& csv_text, const std::vector<int>& columns, cons
     throw input_error(png + ": gnuplot failed (is gnuplot installed? tools/setup installs it)");
   }
   fs::rename(image, target);
+}
+
+std::vector<double> motor_torques(const mechanism_description& m, const std::vector<double>& lambda) {
+  std::vector<double> tau;
+  std::size_t offset = 0;
+  for (const auto& leg : m.legs) {
+    const auto n = static_cast<Eigen::Index>(leg.active_count());
+    // tau = A^-T lambda: solve A^T tau = lambda (A is small; Eigen does it).
+    Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n);
+    if (leg.motors.size() == static_cast<std::size_t>(n * n))
+      for (Eigen::Index r = 0; r < n; ++r)
+        for (Eigen::Index c = 0; c < n; ++c) A(r, c) = leg.motors[static_cast<std::size_t>(r * n + c)];
+    const Eigen::VectorXd l = Eigen::Map<const Eigen::VectorXd>(lambda.data() + offset, n);
+    const Eigen::VectorXd t = A.transpose().fullPivLu().solve(l);
+    tau.insert(tau.end(), t.data(), t.data() + n);
+    offset += static_cast<std::size_t>(n);
+  }
+  return tau;
+}
+
+const char* status_text(int status) {
+  switch (status) {
+    case gen::status_unreachable: return "a vertex is out of reach";
+    case gen::status_leg_singular: return "a leg is singular";
+    case gen::status_parallel_singular: return "parallel singularity";
+    case gen::status_out_of_range: return "a joint is out of its range";
+    case gen::status_inertia_singular: return "the generalised inertia matrix is not positive definite";
+  }
+  return "unknown failure";
+}
+
+interpreted_function::interpreted_function(gen::model_function f) : f_(std::move(f)) {
+  for (const auto& a : f_.ir.inputs) in_.emplace_back(a.size, 0.0);
+}
+
+void interpreted_function::set(const std::string& name, const double* values) {
+  for (std::size_t k = 0; k < f_.ir.inputs.size(); ++k)
+    if (f_.ir.inputs[k].name == name) in_[k].assign(values, values + f_.ir.inputs[k].size);
+}
+
+const std::vector<std::vector<double>>& interpreted_function::run(const std::string& where) {
+  const int status = f_.ir.evaluate(in_, out_);
+  if (status != 0)
+    throw kinematics_error(status == gen::status_unreachable ? kinematic_failure::unreachable
+                                                             : kinematic_failure::parallel_singular,
+                           -1, where + ": " + f_.name + ": " + status_text(status));
+  return out_;
+}
+
+const std::vector<double>& interpreted_function::output(const std::string& name) const {
+  for (std::size_t k = 0; k < f_.ir.outputs.size(); ++k)
+    if (f_.ir.outputs[k].name == name) return out_.at(k);
+  throw std::logic_error(f_.name + " has no output " + name);
 }
 
 }  // namespace pkmdyn::cli

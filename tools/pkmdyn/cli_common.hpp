@@ -31,6 +31,39 @@ gen::base_placement base_placement_for(const mechanism_description& m);
 // Draws columns of a CSV against its first column with gnuplot into a PNG.
 void plot_csv(const std::string& csv_text, const std::vector<int>& columns, const std::vector<std::string>& titles,
               const std::string& ylabel, const std::string& title, const std::string& png);
+// Several panels stacked in one PNG, each its columns (0-based) times `scale`.
+struct plot_panel {
+  std::vector<int> columns;
+  std::vector<std::string> titles;
+  std::string ylabel;
+  double scale = 1.0;
+};
+void plot_panels(const std::string& csv_text, const std::vector<plot_panel>& panels, const std::string& title,
+                 const std::string& png);
+
+// Motor torques tau = A^-T lambda, leg by leg with each leg's motors matrix.
+std::vector<double> motor_torques(const mechanism_description& m, const std::vector<double>& lambda);
+
+// What a generated function's nonzero status means.
+const char* status_text(int status);
+
+// A derived function evaluated by the generator's interpreter, its input
+// arrays filled by name.
+class interpreted_function {
+ public:
+  explicit interpreted_function(gen::model_function f);
+  // Copies n = the input's size values into the input `name` (ignored when the
+  // function has no such input).
+  void set(const std::string& name, const double* values);
+  // Evaluates; a nonzero status throws kinematics_error naming `where` and it.
+  const std::vector<std::vector<double>>& run(const std::string& where);
+  // The output `name` of the last run.
+  const std::vector<double>& output(const std::string& name) const;
+
+ private:
+  gen::model_function f_;
+  std::vector<std::vector<double>> in_, out_;
+};
 
 void add_generate(CLI::App& app);
 void add_report(CLI::App& app);
@@ -39,5 +72,6 @@ void add_baseparams(CLI::App& app);
 void add_kinematics(CLI::App& app);
 void add_identify(CLI::App& app);
 void add_export_mjcf(CLI::App& app);
+void add_simulate(CLI::App& app);
 
 }  // namespace pkmdyn::cli

@@ -19,16 +19,6 @@ struct torques_options {
   int samples = 0;
 };
 
-const char* status_text(int s) {
-  switch (s) {
-    case gen::status_unreachable: return "a vertex is out of reach";
-    case gen::status_leg_singular: return "a leg is singular";
-    case gen::status_parallel_singular: return "parallel singularity";
-    case gen::status_out_of_range: return "a joint is out of its range";
-  }
-  return "unknown failure";
-}
-
 }  // namespace
 
 void add_torques(CLI::App& app) {
@@ -99,21 +89,7 @@ void add_torques(CLI::App& app) {
       if (status != 0) throw kinematics_error(kinematic_failure::parallel_singular, -1,
                                               "t = " + number_text(t) + " s: " + status_text(status));
       const std::vector<double>& lambda = out[0];
-      std::vector<double> tau;
-      std::size_t offset = 0;
-      for (const auto& leg : m.legs) {
-        const std::size_t n = leg.active_count();
-        // tau = A^-T lambda: solve A^T tau = lambda (A is small; Eigen does it).
-        Eigen::MatrixXd A = Eigen::MatrixXd::Identity(static_cast<int>(n), static_cast<int>(n));
-        if (leg.motors.size() == n * n)
-          for (std::size_t r = 0; r < n; ++r)
-            for (std::size_t c = 0; c < n; ++c) A(static_cast<int>(r), static_cast<int>(c)) = leg.motors[r * n + c];
-        Eigen::VectorXd l(static_cast<int>(n));
-        for (std::size_t k = 0; k < n; ++k) l(static_cast<int>(k)) = lambda[offset + k];
-        const Eigen::VectorXd tl = A.transpose().fullPivLu().solve(l);
-        for (std::size_t k = 0; k < n; ++k) tau.push_back(tl(static_cast<int>(k)));
-        offset += n;
-      }
+      const std::vector<double> tau = motor_torques(m, lambda);
       std::vector<double> row = {t};
       row.insert(row.end(), pc.x.begin(), pc.x.end());
       row.insert(row.end(), q.begin(), q.end());

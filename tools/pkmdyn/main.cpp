@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   pkmdyn::cli::add_kinematics(app);
   pkmdyn::cli::add_identify(app);
   pkmdyn::cli::add_export_mjcf(app);
+  pkmdyn::cli::add_simulate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

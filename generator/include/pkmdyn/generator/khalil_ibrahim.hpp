@@ -17,6 +17,7 @@ std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_mo
 // The rows of J_3i^-1, J_M^-1 and rho from the joint positions of a motion.
 struct leg_jacobians {
   std::vector<leg_frames> frames;
+  std::vector<mat3> J;  // J_3i, in B
   std::vector<leg_inverse> inverse;
   std::vector<vec3> rho;
   std::vector<ex> jm_inverse;
@@ -24,8 +25,14 @@ struct leg_jacobians {
 leg_jacobians jacobians_from_joints(program& p, const sym_mechanism& m, const mechanism_motion& x,
                                     const reference_values& ref);
 
-// x = J_M^T y by the LU solve with (J_M^-1)^T.
-std::array<ex, 6> apply_jm_transpose(program& p, const std::vector<ex>& jm_inverse, const std::array<ex, 6>& y,
+// x = J_M^T y: by the structured solve (jm_transpose.hpp) where the legs'
+// passive axes keep their directions, else through the LDL^T factors of the
+// Gram matrix of J_M^-1.
+std::array<ex, 6> apply_jm_transpose(program& p, const sym_mechanism& m, const leg_jacobians& jac,
+                                     const std::array<ex, 6>& y, const reference_values& ref);
+
+// J_M (6 x 6, row-major), by the same solve: row k is J_M^T e_k.
+std::vector<ex> manipulator_jacobian(program& p, const sym_mechanism& m, const leg_jacobians& jac,
                                      const reference_values& ref);
 
 // The factorisation as an input array "jm_lu" (36 LU entries, then the 6

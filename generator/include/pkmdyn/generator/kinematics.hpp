@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pkmdyn/generator/kk.hpp"
+#include "pkmdyn/generator/ldlt.hpp"
 
 namespace pkmdyn::gen {
 
@@ -79,8 +80,7 @@ struct pivot_order {
 };
 struct lu_factors {
   std::vector<ex> B;   // J_M^-1, 36 row-major
-  std::vector<ex> L;   // 36 row-major, strictly lower part used
-  std::array<ex, 6> inv_pivot;  // 1 / d_k
+  ldlt_factors gram;   // of B S^2 B^T
   ex s2;                        // 1 / L^2, the weight of the angular columns
 };
 lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& order, bool guard);
@@ -109,15 +109,26 @@ struct mechanism_motion {
 // omegadot and wrench, with their time derivatives for program::dt.
 // Without `rates`, only the positions q, R and p (for I_M).
 mechanism_motion declare_motion_inputs(program& p, std::size_t legs, bool rates = true, bool wrench = true);
-// Declares the pipeline inputs: platform pose, then (with `rates`) twist and
-// acceleration, then (with a `wrench` to fill) the external wrench.
-platform_motion declare_platform_inputs(program& p, bool rates, std::array<ex, 6>* wrench);
+// Declares the pipeline inputs: platform pose, then (as `what` says) twist and
+// acceleration, then (with a `wrench` to fill) the external wrench. Without
+// the acceleration inputs the platform's acceleration is zero.
+enum class platform_inputs { pose, pose_twist, pose_twist_acceleration };
+platform_motion declare_platform_inputs(program& p, platform_inputs what, std::array<ex, 6>* wrench);
+// The external wrench on the platform (force, then moment about P's origin, in B).
+std::array<ex, 6> declare_wrench_input(program& p);
 
 // Values fixed at generation time from a numeric evaluation at the reference
 // pose: thresholds of the singularity guards and the LU pivot order.
 struct reference_values {
   std::vector<double> det_threshold;  // per leg, |det J_3i| below: leg singular
   pivot_order pivots;                 // for the solve with (J_M^-1)^T
+  // Pivots of the LDL^T of I_M below these (their home values times 1e-12)
+  // mean I_M is singular or indefinite: only nonphysical inertial parameters
+  // get there, since the J_M^-1 guards catch the singular poses first.
+  std::array<double, 6> inertia_threshold{};
+  // |det| of the structured solve's 3 x 3 system (jm_transpose.hpp) below this
+  // (its home value over parallel_condition): parallel singular. 0: unguarded.
+  double wrench_det_threshold = 0.0;
 };
 
 // Everything the kinematics gives from a platform motion: joint values,

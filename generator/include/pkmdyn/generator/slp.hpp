@@ -8,6 +8,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,7 @@ enum status_code : int {
   status_leg_singular = -2,
   status_parallel_singular = -3,
   status_out_of_range = -4,
+  status_inertia_singular = -5,
 };
 
 class program {
@@ -89,8 +91,12 @@ class program {
   const std::vector<slp_guard>& guards() const { return guards_; }
   // Definition of a temporary symbol, or the symbol itself for an input.
   bool is_temporary(const ex& s) const;
+  // The value of e when it depends on no input (through its temporaries).
+  std::optional<double> constant_value(const ex& e) const;
 
  private:
+  ex intern(const ex& e);
+
   std::vector<slp_input> inputs_;
   std::vector<temporary> temps_;
   std::vector<slp_output> outputs_;
