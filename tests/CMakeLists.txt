@@ -38,6 +38,9 @@ add_test(NAME export_mjcf_cli COMMAND pkmdyn export-mjcf --out ${PROJECT_BINARY_
 if(TARGET export_mjcf_test)
   add_dependencies(export_mjcf_test pkmdyn)  # it runs the binary
 endif()
+if(TARGET cli_test)
+  add_dependencies(cli_test pkmdyn)  # it runs the binary
+endif()
 
 # Packaging: the installed tree serves a find_package / pkg-config consumer
 # (tests/packaging/consumer), and the generated code compiles freestanding.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "identify.hpp"
 #include "pkmdyn/description.hpp"
 #include "pkmdyn/generator/models.hpp"
 #include "pkmdyn/trajectory.hpp"
@@ -40,6 +41,11 @@ struct plot_panel {
 };
 void plot_panels(const std::string& csv_text, const std::vector<plot_panel>& panels, const std::string& title,
                  const std::string& png);
+
+// Identified parameters over their config values with 3-sigma error bars
+// (parameters whose config value is zero or missing are left out and named in
+// the title); poorly excited ones in a second colour.
+void plot_estimates(const ident::identification_result& r, const std::string& title, const std::string& png);
 
 // Motor torques tau = A^-T lambda, leg by leg with each leg's motors matrix.
 std::vector<double> motor_torques(const mechanism_description& m, const std::vector<double>& lambda);

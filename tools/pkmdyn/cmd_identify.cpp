@@ -13,6 +13,7 @@ struct identify_options {
   std::string config, trajectory, paper, data, out;
   bool motor_model = false;
   double weak = 1e-2;
+  std::string plot;
 };
 }  // namespace
 
@@ -28,6 +29,7 @@ void add_identify(CLI::App& app) {
                 "append rotor inertia, viscous and Coulomb friction of every motor to the regressor");
   cmd->add_option("--weak", opt->weak, "report directions whose singular value is below this times the largest")
       ->capture_default_str();
+  cmd->add_option("--plot", opt->plot, "PNG plot: each estimate over its config value, with 3-sigma error bars");
   cmd->callback([opt] {
     const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
     const trajectory_description tr = load_motion(opt->trajectory, opt->paper, 0);
@@ -36,9 +38,12 @@ void add_identify(CLI::App& app) {
     o.out = opt->out;
     o.stack.motor_model = opt->motor_model;
     o.solve.weak_ratio = opt->weak;
-    std::cout << ident::run(m, tr, o, [](const std::string& path, const std::string& text) {
-      write_atomically(path, text);
-    });
+    ident::identification_result r;
+    const std::string report = ident::run(
+        m, tr, o, [](const std::string& path, const std::string& text) { write_atomically(path, text); }, nullptr,
+        &r);
+    if (!opt->plot.empty()) plot_estimates(r, m.name + ": identified base parameters (" + opt->data + ")", opt->plot);
+    std::cout << report;
   });
 }
 

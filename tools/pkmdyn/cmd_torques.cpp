@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <random>
 
 #include "cli_common.hpp"
 #include "identify.hpp"
@@ -17,6 +18,8 @@ namespace {
 struct torques_options {
   std::string config, trajectory, paper, method = "ki", params = "full", out, plot;
   int samples = 0;
+  double noise = 0.0;
+  unsigned seed = 1;
 };
 
 }  // namespace
@@ -32,6 +35,9 @@ void add_torques(CLI::App& app) {
   cmd->add_option("--params", opt->params, "full or base")->check(CLI::IsMember({"full", "base"}))->capture_default_str();
   cmd->add_option("--out", opt->out, "output CSV (default: stdout)");
   cmd->add_option("--plot", opt->plot, "PNG plot of the motor torques");
+  cmd->add_option("--noise", opt->noise,
+                  "add Gaussian noise of this fraction of each motor's RMS torque to tau (synthetic measurements)");
+  cmd->add_option("--seed", opt->seed, "seed of the noise")->capture_default_str();
   cmd->callback([opt] {
     const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
     const trajectory_description tr = load_motion(opt->trajectory, opt->paper, opt->samples);
@@ -53,6 +59,9 @@ void add_torques(CLI::App& app) {
     std::string csv;
     for (std::size_t k = 0; k < columns.size(); ++k) csv += (k ? "," : "") + columns[k];
     csv += "\n";
+    if (!(opt->noise >= 0) || !std::isfinite(opt->noise))
+      throw input_error("--noise: expected a fraction >= 0, got " + number_text(opt->noise));
+    std::vector<std::vector<double>> rows;
     std::vector<Eigen::Vector3d> seed;
     for (int s = 0; s < tr.samples; ++s) {
       const double t = tr.time(s);
@@ -95,12 +104,26 @@ void add_torques(CLI::App& app) {
       row.insert(row.end(), q.begin(), q.end());
       row.insert(row.end(), lambda.begin(), lambda.end());
       row.insert(row.end(), tau.begin(), tau.end());
-      for (std::size_t k = 0; k < row.size(); ++k) {
+      for (std::size_t k = 0; k < row.size(); ++k)
         if (!std::isfinite(row[k]))
           throw kinematics_error(kinematic_failure::parallel_singular, -1,
                                  "t = " + number_text(t) + " s: " + columns[k] + " is not finite");
-        csv += (k ? "," : "") + number_text(row[k]);
+      rows.push_back(row);
+    }
+    if (opt->noise > 0) {
+      // Noise on the motor torques only, scaled per motor by its RMS along the trajectory.
+      std::mt19937 rng(opt->seed);
+      std::normal_distribution<double> gauss(0.0, 1.0);
+      for (std::size_t k = 0; k < columns.size(); ++k) {
+        if (columns[k].rfind("tau", 0) != 0) continue;
+        double rms = 0;
+        for (const auto& r : rows) rms += r[k] * r[k];
+        rms = std::sqrt(rms / static_cast<double>(rows.size()));
+        for (auto& r : rows) r[k] += opt->noise * rms * gauss(rng);
       }
+    }
+    for (const auto& row : rows) {
+      for (std::size_t k = 0; k < row.size(); ++k) csv += (k ? "," : "") + number_text(row[k]);
       csv += "\n";
     }
     if (!opt->plot.empty()) {
