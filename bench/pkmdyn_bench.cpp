@@ -10,7 +10,8 @@
 //                                      15x15 LU solve (mujoco_reference::inverse_dynamics);
 //                                      the model is compiled once, outside the loop
 //   BM_reference_mujoco_from_platform  runtime::solve_kinematics + the above
-//   BM_pipeline_ki_base_batch1024      1024 samples per iteration (items_per_second)
+//   BM_pipeline_ki_base_batch1024      1024 samples per iteration (items_per_second), SoA
+//                                      on lanes<double, 4> (pkmdyn/batch.hpp)
 //   BM_pipeline_ki_base_float          the float instantiation
 //
 // Run from anywhere: the config is read from the source tree.
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "mepam_fixed.hpp"
+#include "pkmdyn/batch.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/kinematics.hpp"
 #include "pkmdyn/reference_mujoco.hpp"
@@ -218,22 +220,34 @@ void BM_reference_mujoco_from_platform(benchmark::State& st) {
 }
 
 // 1024 samples per iteration, outputs stored per sample (a controller's or an
-// identification's batch). A plain loop over the library's instantiation.
+// identification's batch), in structure-of-arrays columns evaluated 4 at a
+// time on lanes<double, 4> (pkmdyn/batch.hpp), falling back to the library's
+// double instantiation for a block with a failing sample (none here).
 void BM_pipeline_ki_base_batch1024(benchmark::State& st) {
   const auto& samples = data().batch;
   const std::size_t n = samples.size();
-  std::vector<std::array<double, 9>> q(n);
-  std::vector<std::array<double, 6>> lambda(n), tau(n);
+  // Columns in pkmdyn::simd::pipeline_signature order: R, p, v, omega, vdot,
+  // omegadot, wrench (30) -> q, lambda, tau (21).
+  std::vector<double> in(30 * n), out(21 * n);
+  std::vector<const double*> in_cols;
+  std::vector<double*> out_cols;
+  for (int c = 0; c < 30; ++c) in_cols.push_back(in.data() + c * n);
+  for (int c = 0; c < 21; ++c) out_cols.push_back(out.data() + c * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& x = samples[i];
+    const std::array<const double*, 7> args{x.R.data(),    x.p.data(),        x.v.data(),     x.omega.data(),
+                                            x.vdot.data(), x.omegadot.data(), x.wrench.data()};
+    const int sizes[7] = {9, 3, 3, 3, 3, 3, 6};
+    for (int a = 0, c = 0; a < 7; ++a)
+      for (int k = 0; k < sizes[a]; ++k, ++c) in[c * n + i] = args[a][k];
+  }
+  std::vector<int> status(n);
+  const auto f = [](auto... a) { return fx::pipeline_ki_base(a...); };
   for (auto _ : st) {
-    int failures = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto& x = samples[i];
-      failures += fx::pipeline_ki_base<double>(x.R.data(), x.p.data(), x.v.data(), x.omega.data(), x.vdot.data(),
-                                               x.omegadot.data(), x.wrench.data(), q[i].data(), lambda[i].data(),
-                                               tau[i].data()) != 0;
-    }
+    std::size_t failures = pkmdyn::simd::evaluate_batch(f, pkmdyn::simd::pipeline_signature{}, n, in_cols.data(),
+                                                        out_cols.data(), status.data());
     benchmark::DoNotOptimize(failures);
-    benchmark::DoNotOptimize(lambda.data());
+    benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(n));

@@ -135,6 +135,10 @@ class lowering {
         sign *= c.sign;
         if (c.key != "1") parts.push_back(c.key);
       }
+      // A signed single factor (GiNaC's -1 * x in a sum) has the factor's key,
+      // so that a term keys the same whatever its sign.
+      if (parts.empty()) return {"1", sign};
+      if (parts.size() == 1) return {parts[0], sign};
       std::sort(parts.begin(), parts.end());
       std::string k = "*(";
       for (const auto& part : parts) k += part + ",";

@@ -52,10 +52,3 @@ add_test(NAME generated_freestanding
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DNM=${CMAKE_NM} -DSRC=${PROJECT_SOURCE_DIR}
                  -DOUT=${PROJECT_BINARY_DIR}/freestanding -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/freestanding/check.cmake)
 set_tests_properties(packaging_consumer generated_freestanding PROPERTIES LABELS packaging TIMEOUT 900)
-
-# Open defect these tests expose: a derivation repeated inside one process can
-# still lower differently (GiNaC writes some sums in products by hash order),
-# so the in-process IR may differ from generated/ by an operation or two; the
-# pkmdyn binary itself is deterministic (generated_golden). They run with
-# `ctest -L known_issue`; tools/test leaves them out until fixed.
-set_tests_properties(emit_cpp_test generated_code_test PROPERTIES LABELS known_issue)

@@ -52,16 +52,22 @@
   X(mode, inertia_noc_full)             \
   X(mode, regressor_full)               \
   X(mode, idm_ki_full_lu)               \
+  X(mode, inertia_ki_full)              \
   X(mode, pipeline_ki_full)             \
   X(mode, pipeline_noc_full)            \
+  X(mode, ddm_ki_full)                  \
+  X(mode, ddm_noc_full)                 \
   X(mode, idm_ki_base)                  \
   X(mode, idm_noc_base)                 \
   X(mode, idm_noc_base_dense)           \
   X(mode, inertia_noc_base)             \
   X(mode, regressor_base)               \
   X(mode, idm_ki_base_lu)               \
+  X(mode, inertia_ki_base)              \
   X(mode, pipeline_ki_base)             \
-  X(mode, pipeline_noc_base)
+  X(mode, pipeline_noc_base)            \
+  X(mode, ddm_ki_base)                  \
+  X(mode, ddm_noc_base)
 
 // The double and float instantiations are the ones compiled into generated_mepam.
 #define PKMDYN_EXTERN_TEMPLATE(mode, fn)                                                                  \
@@ -257,6 +263,9 @@ std::vector<std::vector<double>> inputs_for(const gen::ir_function& f, const mec
       append(v, s.platform.omegadot);
     } else if (a.name == "wrench") {
       append(v, s.wrench);
+    } else if (a.name == "lambda") {
+      // Active joint forces of the direct models: a spread of signs and sizes (N m).
+      v = {0.31, -0.12, 0.05, 0.27, -0.22, 0.09};
     } else if (a.name == "chi") {
       v = fx.chi;
     } else if (a.name == "chi_base") {
@@ -586,7 +595,8 @@ TEST_CASE("an unreachable pose returns status_unreachable and writes nothing") {
       }
     }
   }
-  CHECK(tested == 3 * 6);
+  // igm, kinematics, four pipelines and four direct models, in three modes.
+  CHECK(tested == 3 * 10);
 }
 
 TEST_CASE("the regressor times the inertial parameters is the inverse dynamics") {
