@@ -424,4 +424,48 @@ BENCHMARK(BM_ddm_noc_full);
 BENCHMARK(BM_ddm_ki_full);
 BENCHMARK(BM_simulation_step);
 
+// --- BM_pipeline_transcendentals: the 21 calls of one pipeline_ki_base sample
+// alone (per leg: acos and sqrt of cos beta_b, two atan2, sin and cos of the two
+// active joints), on the arguments they see along trajectory A: the share of
+// the pipeline they take is this time over BM_pipeline_ki_base's.
+namespace {
+
+void BM_pipeline_transcendentals(benchmark::State& st) {
+  struct args {
+    double cb[3], y[6], x[6], q[6];
+  };
+  static const std::vector<args> samples = [] {
+    std::vector<args> v;
+    for (const auto& s : data().state) {
+      args a{};
+      for (int i = 0; i < 3; ++i) {
+        const auto& q = s.legs[static_cast<std::size_t>(i)].q;
+        a.cb[i] = std::cos(q[1]);
+        a.y[2 * i] = std::sin(q[0]);
+        a.x[2 * i] = std::cos(q[0]);
+        a.y[2 * i + 1] = std::sin(q[1]);
+        a.x[2 * i + 1] = 1 + std::cos(q[1]);
+        a.q[2 * i] = q[0];
+        a.q[2 * i + 1] = q[1];
+      }
+      v.push_back(a);
+    }
+    return v;
+  }();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const args& a = samples[i];
+    double acc = 0;
+    for (int k = 0; k < 3; ++k) acc += std::acos(a.cb[k]) + std::sqrt(1 - a.cb[k] * a.cb[k]);
+    for (int k = 0; k < 6; ++k) acc += std::atan2(a.y[k], a.x[k]) + std::sin(a.q[k]) + std::cos(a.q[k]);
+    benchmark::DoNotOptimize(acc);
+    if (++i == samples.size()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+}  // namespace
+
+BENCHMARK(BM_pipeline_transcendentals);
+
 BENCHMARK_MAIN();
