@@ -102,8 +102,8 @@ std::string report_markdown(const mechanism_description& m, const std::vector<mo
   s += "Counted on the emitted code by the rules of interfaces.md section 4 (mul: multiplications, div: divisions, "
        "add: additions and subtractions, standalone negations included; calls per function). The paper's figures "
        "(Abeywardena & Chen 2016, Sect. 6.2) stand beside the `inertia`-mode models, the mode comparable with them; "
-       "our counts include everything from the inputs listed (joint states and platform motion), the 6x6 solve with "
-       "J_M^-1 among it.\n\n";
+       "our counts include everything from the inputs listed (joint states and platform motion), the 6x6 solve "
+       "J_M^T y among it.\n\n";
   s += "| function | mode | inputs | mul | div | add | calls | paper mul | paper add | (mul+div)/paper |\n";
   s += "|---|---|---|---:|---:|---:|---|---:|---:|---:|\n";
   for (const auto& f : functions) {
@@ -118,6 +118,39 @@ std::string report_markdown(const mechanism_description& m, const std::vector<mo
          std::to_string(c.div) + " | " + std::to_string(c.add) + " | " + calls + " | " +
          (paper ? std::to_string(paper->mul) : "") + " | " + (paper ? std::to_string(paper->add) : "") + " | " +
          ratio + " |\n";
+  }
+  // The cut from the full to the base parameters, inertia mode (in fixed mode
+  // the two are the same function).
+  auto find = [&](const std::string& name) -> const model_function* {
+    for (const auto& f : functions)
+      if (f.name == name && f.mode == emission_mode::inertia) return &f;
+    return nullptr;
+  };
+  std::string rows;
+  for (const char* family : {"idm_ki", "idm_noc", "idm_noc_dense"}) {
+    const std::string stem = family;
+    const bool dense = stem == "idm_noc_dense";
+    const model_function* full = find(dense ? "idm_noc_full_dense" : stem + "_full");
+    const model_function* base = find(dense ? "idm_noc_base_dense" : stem + "_base");
+    if (!full || !base) continue;
+    const op_counts cf = full->ir.counts(), cb = base->ir.counts();
+    const double nf = double(cf.mul + cf.div), nb = double(cb.mul + cb.div);
+    const auto pf = paper_figure_for(*full), pb = paper_figure_for(*base);
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %.0f | %.0f | %.0f%% | ", stem.c_str(), nf, nb, 100.0 * (1.0 - nb / nf));
+    rows += line;
+    if (pf && pb) {
+      std::snprintf(line, sizeof line, "%d | %d | %.0f%% |\n", pf->mul, pb->mul,
+                    100.0 * (1.0 - double(pb->mul) / double(pf->mul)));
+      rows += line;
+    } else {
+      rows += " |  |  |\n";
+    }
+  }
+  if (!rows.empty()) {
+    s += "\n## From the full to the base parameters (inertia mode, mul+div)\n\n";
+    s += "| model | full | base | cut | paper full | paper base | paper cut |\n|---|---:|---:|---:|---:|---:|---:|\n";
+    s += rows;
   }
   return s;
 }
