@@ -65,11 +65,13 @@ struct closure {
   double norm = 0.0;   // max |r_k|, prismatic entries divided by the length scale
 };
 
-// Throws whatever inverse_geometry throws at (R, p).
+// Throws whatever inverse_geometry throws at (R, p); without `parallel_check`,
+// whatever legs_inverse_geometry throws (the trial steps: the pose the
+// iterations end on is checked once, which saves an SVD per trial).
 closure close_loops(const mechanism_description& m, const vector6& target, const Eigen::Matrix3d& R,
-                    const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& seed) {
+                    const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& seed, bool parallel_check) {
   closure c;
-  c.q = inverse_geometry(m, R, p, seed);
+  c.q = parallel_check ? inverse_geometry(m, R, p, seed) : legs_inverse_geometry(m, R, p, seed);
   const double scale = m.length_scale();
   int k = 0;
   c.norm = 0.0;
@@ -126,7 +128,7 @@ forward_geometry_result forward_geometry(const mechanism_description& m, const v
   Eigen::Vector3d p = p_seed;
   closure c;
   try {
-    c = close_loops(mb, q_active, R, p, q_seed);
+    c = close_loops(mb, q_active, R, p, q_seed, true);
   } catch (const kinematics_error& e) {
     throw kinematics_error(e.kind, e.leg, std::string("forward geometry: seed pose: ") + e.what());
   }
@@ -161,7 +163,7 @@ forward_geometry_result forward_geometry(const mechanism_description& m, const v
       if (angle > 0) Rn = orthonormalised(Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * R);
       const Eigen::Vector3d pn = p + alpha * t.head<3>();
       try {
-        closure cn = close_loops(mb, q_active, Rn, pn, c.q);
+        closure cn = close_loops(mb, q_active, Rn, pn, c.q, false);
         only_singular = false;
         if (cn.norm < c.norm) {
           R = Rn;
@@ -186,6 +188,14 @@ forward_geometry_result forward_geometry(const mechanism_description& m, const v
     }
   }
 
+  if (it > 0) {
+    const double cond = parallel_condition_number(mb, inverse_manipulator_jacobian(mb, R, c.q));
+    if (!(cond <= m.limits.parallel_condition))
+      throw kinematics_error(kinematic_failure::parallel_singular, -1,
+                             "forward geometry: the solution is parallel singular: the condition number of the "
+                             "scaled inverse manipulator Jacobian is " +
+                                 num(cond) + ", above the limit " + num(m.limits.parallel_condition) + ".");
+  }
   forward_geometry_result out;
   out.R = R;
   out.p = p;

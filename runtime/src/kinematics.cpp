@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
@@ -367,12 +368,17 @@ double parallel_condition_number(const mechanism_description& m, const Eigen::Ma
   Eigen::Matrix<double, 6, 6> s = jm_inv;
   s.rightCols<3>() /= m.length_scale();
   if (!s.allFinite()) return inf;
-  const auto sv = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(s).singularValues();
-  return sv(5) > 0 ? sv(0) / sv(5) : inf;
+  // Singular values as square roots of the Gram matrix's eigenvalues: a
+  // symmetric 6x6 eigensolve costs a fraction of a JacobiSVD, and resolves the
+  // smallest one to about 1e-16 cond^2 relative, ample at the limits used (1e6).
+  const Eigen::Matrix<double, 6, 6> gram = s * s.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(gram, Eigen::EigenvaluesOnly);
+  const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(5);
+  return lo > 0 && hi > 0 ? std::sqrt(hi / lo) : inf;
 }
 
-std::vector<Eigen::Vector3d> inverse_geometry(const mechanism_description& m, const Eigen::Matrix3d& R,
-                                              const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& seed) {
+std::vector<Eigen::Vector3d> legs_inverse_geometry(const mechanism_description& m, const Eigen::Matrix3d& R,
+                                                   const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& seed) {
   check_vertices(m);
   std::vector<Eigen::Vector3d> q(m.legs.size());
   for (std::size_t i = 0; i < m.legs.size(); ++i) {
@@ -381,6 +387,12 @@ std::vector<Eigen::Vector3d> inverse_geometry(const mechanism_description& m, co
     fit_ranges(m, leg, q[i]);
     check_leg_singular(m, leg, q[i]);
   }
+  return q;
+}
+
+std::vector<Eigen::Vector3d> inverse_geometry(const mechanism_description& m, const Eigen::Matrix3d& R,
+                                              const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& seed) {
+  const std::vector<Eigen::Vector3d> q = legs_inverse_geometry(m, R, p, seed);
   const double cond = parallel_condition_number(m, inverse_manipulator_jacobian(m, R, q));
   if (!(cond <= m.limits.parallel_condition)) {
     throw kinematics_error(kinematic_failure::parallel_singular, -1,

@@ -117,6 +117,11 @@ double parallel_condition_number(const mechanism_description& m, const Eigen::Ma
 std::vector<Eigen::Vector3d> inverse_geometry(const mechanism_description& m, const Eigen::Matrix3d& R,
                                               const Eigen::Vector3d& p,
                                               const std::vector<Eigen::Vector3d>& seed = {});
+// The same without the parallel-singularity check (the one that costs an SVD),
+// for iterations that check the pose they end on.
+std::vector<Eigen::Vector3d> legs_inverse_geometry(const mechanism_description& m, const Eigen::Matrix3d& R,
+                                                   const Eigen::Vector3d& p,
+                                                   const std::vector<Eigen::Vector3d>& seed = {});
 // Same, pose taken from a platform state.
 std::vector<Eigen::Vector3d> inverse_geometry(const mechanism_description& m, const platform_state& s,
                                               const std::vector<Eigen::Vector3d>& seed = {});
