@@ -19,6 +19,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # Warnings for the project's own targets, linked privately (no directory-wide flags).
 add_library(pkmdyn_warnings INTERFACE)
 target_compile_options(pkmdyn_warnings INTERFACE -Wall -Wextra)
+include(cmake/sanitizers.cmake)  # PKMDYN_SANITIZE, pkmdyn_sanitize(<target>)
 
 # Numeric mechanism description and trajectory, beneath generator and runtime.
 add_library(pkmdyn_common INTERFACE)

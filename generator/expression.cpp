@@ -3,6 +3,7 @@
 // accepted and every refusal names the offending token.
 #include "pkmdyn/generator/expression.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <sstream>
@@ -34,6 +35,42 @@ bool is_function_name(const std::string& name) {
 constexpr int max_depth = 200;
 // Keeps 10^k within what a double can represent, with margin.
 constexpr long max_decimal_exponent = 400;
+// GiNaC evaluates a rational raised to a rational exactly (and distributes
+// integer powers over products), so "7^9999999" would take minutes and
+// gigabytes before to_double could refuse it. A power whose exact value could
+// need more bits than this is refused first; 10^400, which to_double refuses
+// as out of range, needs about 1330.
+constexpr double max_power_bits = 100000;
+
+// Bit length of the largest numerator or denominator in `e` (1 at least).
+double largest_numeric_bits(const GiNaC::ex& e) {
+  double bits = 1;
+  for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end(); ++it) {
+    if (!GiNaC::is_a<GiNaC::numeric>(*it)) continue;
+    const GiNaC::numeric& n = GiNaC::ex_to<GiNaC::numeric>(*it);
+    for (const GiNaC::numeric& part : {n.real(), n.imag()}) {
+      if (!part.is_rational()) continue;  // floats are never built from config text
+      bits = std::max({bits, static_cast<double>(part.numer().int_length()),
+                       static_cast<double>(part.denom().int_length())});
+    }
+  }
+  return bits;
+}
+
+// True when `e` is zero or evaluates to zero (0^pi, sin(1)^2+cos(1)^2-1): GiNaC
+// throws from evalf on a division by such a value, and leaks memory when it does.
+bool zero_valued(const GiNaC::ex& e) {
+  if (e.is_zero()) return true;
+  const GiNaC::ex v = e.evalf();
+  return GiNaC::is_a<GiNaC::numeric>(v) && GiNaC::ex_to<GiNaC::numeric>(v).is_zero();
+}
+
+// 0, 1, -1, I, -I: any power of these stays as small.
+bool is_unit_or_zero(const GiNaC::ex& e) {
+  if (!GiNaC::is_a<GiNaC::numeric>(e)) return false;
+  const GiNaC::numeric& n = GiNaC::ex_to<GiNaC::numeric>(e);
+  return n.is_zero() || (n * n).is_equal(GiNaC::numeric(1)) || (n * n).is_equal(GiNaC::numeric(-1));
+}
 
 class parser {
  public:
@@ -165,7 +202,7 @@ class parser {
       if (op.text == "*") {
         e = e * rhs;
       } else {
-        if (rhs.is_zero()) fail("division by zero at column " + std::to_string(op.column));
+        if (zero_valued(rhs)) fail("division by zero at column " + std::to_string(op.column));
         e = e / rhs;
       }
     }
@@ -200,9 +237,23 @@ class parser {
       fail("'^' at column " + std::to_string(peek().column) +
            " follows another '^': a^b^c is ambiguous, write the parentheses: (a^b)^c or a^(b^c)");
     }
-    if (base.is_zero() && GiNaC::is_a<GiNaC::numeric>(exponent) &&
-        !GiNaC::ex_to<GiNaC::numeric>(exponent).is_positive()) {
-      fail("zero raised to a non-positive power at column " + std::to_string(caret.column));
+    // The exponent's value; a symbolic one (2^(pi*10^300), 0^-sqrt(2)) is
+    // checked by its value too: CLN's floating-point power silently gives 1 for
+    // the first, and GiNaC leaks memory when it throws on the second.
+    const GiNaC::ex k = GiNaC::is_a<GiNaC::numeric>(exponent) ? exponent : exponent.evalf();
+    if (zero_valued(base)) {
+      if (!(GiNaC::is_a<GiNaC::numeric>(k) && GiNaC::ex_to<GiNaC::numeric>(k).is_positive()))
+        fail("zero raised to a non-positive power at column " + std::to_string(caret.column));
+      if (base.is_zero()) return 0;  // GiNaC keeps 0^pi unevaluated, so that 1/0^pi got past the division check
+    }
+    // An upper bound on the bits of the exact result, for numeric and symbolic bases alike.
+    if (GiNaC::is_a<GiNaC::numeric>(k) && !is_unit_or_zero(base)) {
+      const double magnitude = GiNaC::abs(GiNaC::ex_to<GiNaC::numeric>(k)).to_double();
+      if (!(magnitude * largest_numeric_bits(base) <= max_power_bits)) {
+        fail("'^' at column " + std::to_string(caret.column) +
+             ": the power is too large to evaluate (its exact value could exceed " +
+             std::to_string(static_cast<long>(max_power_bits)) + " bits)");
+      }
     }
     return GiNaC::pow(base, exponent);
   }
@@ -242,7 +293,14 @@ class parser {
       }
       if (t.text == "pi") return GiNaC::Pi;
       auto it = constants_.find(t.text);
-      if (it != constants_.end()) return it->second;
+      if (it != constants_.end()) {
+        nodes_ += expression_size(it->second, max_expression_nodes);
+        if (nodes_ > max_expression_nodes) {
+          fail("too large: with the named constants it uses (here '" + t.text + "' at column " +
+               std::to_string(t.column) + ") it has more than " + std::to_string(max_expression_nodes) + " terms");
+        }
+        return it->second;
+      }
       std::string known = "pi";
       for (const auto& kv : constants_) known += ", " + kv.first;
       fail("unknown name '" + t.text + "' at column " + std::to_string(t.column) + " (known names: " + known + ")");
@@ -255,6 +313,7 @@ class parser {
   const constant_table& constants_;
   std::vector<token> tokens_;
   std::size_t pos_ = 0;
+  std::size_t nodes_ = 0;  // of the named constants used so far (tokens are bounded by the text)
 };
 
 }  // namespace
@@ -291,6 +350,12 @@ double to_double(const GiNaC::ex& e) {
   const double d = n.to_double();
   if (!std::isfinite(d)) throw expression_error("'" + text() + "' is out of the range of a double");
   return d;
+}
+
+std::size_t expression_size(const GiNaC::ex& e, std::size_t limit) {
+  std::size_t n = 0;
+  for (GiNaC::const_preorder_iterator it = e.preorder_begin(); it != e.preorder_end() && n <= limit; ++it) ++n;
+  return n;
 }
 
 bool is_identifier(const std::string& name) {

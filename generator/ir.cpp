@@ -193,6 +193,13 @@ class lowering {
     return id;
   }
 
+  // The node emit would return, or -1 where there is none yet.
+  int find(op_kind op, int a, int b) const {
+    if ((op == op_kind::add || op == op_kind::mul) && a > b) std::swap(a, b);
+    auto it = hash_.find(node_key{op, a, b, -1, -1, 0});
+    return it == hash_.end() ? -1 : it->second;
+  }
+
   int materialise(ir_ref r) { return r.negated ? emit(op_kind::neg, r.node) : r.node; }
 
   ir_ref constant(double v) {
@@ -299,7 +306,18 @@ class lowering {
       }
       bool neg = c < 0;
       c = std::fabs(c);
-      if (c != 1.0) num.insert(num.begin(), constant(c));
+      if (c != 1.0) {
+        const ir_ref k = constant(c);
+        // c x y: where c x is already a node (a scaled column read by several
+        // consumers), (c x) y reuses it.
+        bool folded = false;
+        for (std::size_t i = 0; i < num.size() && !folded && num.size() > 1; ++i)
+          if (const int n = find(op_kind::mul, k.node, num[i].node); n >= 0) {
+            num[i] = {n, num[i].negated};
+            folded = true;
+          }
+        if (!folded) num.insert(num.begin(), k);
+      }
       ir_ref r = num.empty() ? constant(1.0) : product(num);
       if (!den.empty()) {
         ir_ref d = product(den);

@@ -56,11 +56,11 @@ vec3 times(const dvec3& a, const ex& s) { return {number(a[0]) * s, number(a[1])
 }  // namespace
 
 std::optional<structured_jm_transpose> structured_jm_transpose::build(program& p, const sym_mechanism& m,
-                                                                     const std::vector<mat3>& J,
+                                                                     const std::vector<axis_jacobian>& J,
                                                                      const std::vector<vec3>& rho,
                                                                      double det_threshold) {
   structured_jm_transpose s;
-  s.J_ = J;
+  for (const auto& j : J) s.J_.push_back(j.J);
   s.rho_ = rho;
   int n_col = 0;
   for (std::size_t i = 0; i < m.legs.size(); ++i) {
@@ -77,20 +77,41 @@ std::optional<structured_jm_transpose> structured_jm_transpose::build(program& p
       }
     }
     if (passive < 0 || n_active != 2 || n_col + 2 > 6) return std::nullopt;
-    const auto c = constant_vector(p, column(J[i], passive));
-    if (!c) return std::nullopt;
+    // The basis is chosen in the leg's axis frame A, where J_3i has its
+    // zeros, and carried into B (B_R_A is constant) for the balance.
+    const auto c = constant_vector(p, column(J[i].J, passive));
+    std::array<std::optional<dvec3>, 3> R_cols;
+    for (int k = 0; k < 3; ++k) R_cols[k] = constant_vector(p, column(J[i].B_R_A, k));
+    if (!c || !R_cols[0] || !R_cols[1] || !R_cols[2]) return std::nullopt;
     const dvec3 cn = normalised(*c);
-    // The axis least aligned with c, made normal to it: u; then w = c x u.
-    int k_min = 0;
-    for (int k = 1; k < 3; ++k)
-      if (std::fabs(cn[k]) < std::fabs(cn[k_min])) k_min = k;
-    dvec3 e{0, 0, 0};
-    e[k_min] = 1;
-    const double ec = cn[k_min];
-    const dvec3 u = normalised({e[0] - ec * cn[0], e[1] - ec * cn[1], e[2] - ec * cn[2]});
-    const dvec3 w = normalised(dcross(cn, u));
-    s.col_[n_col++] = {static_cast<int>(i), u};
-    s.col_[n_col++] = {static_cast<int>(i), w};
+    dvec3 u{0, 0, 0}, w{0, 0, 0};
+    int n_zero = 0;
+    for (int k = 0; k < 3; ++k) n_zero += cn[k] == 0.0;
+    if (n_zero == 2) {
+      // c along an axis of A: the other two axes, in order.
+      int k_u = -1, k_w = -1;
+      for (int k = 0; k < 3; ++k)
+        if (cn[k] == 0.0) (k_u < 0 ? k_u : k_w) = k;
+      u[k_u] = 1;
+      w[k_w] = 1;
+    } else {
+      // The axis least aligned with c, made normal to it: u; then w = c x u.
+      int k_min = 0;
+      for (int k = 1; k < 3; ++k)
+        if (std::fabs(cn[k]) < std::fabs(cn[k_min])) k_min = k;
+      dvec3 e{0, 0, 0};
+      e[k_min] = 1;
+      const double ec = cn[k_min];
+      u = normalised({e[0] - ec * cn[0], e[1] - ec * cn[1], e[2] - ec * cn[2]});
+      w = normalised(dcross(cn, u));
+    }
+    const auto in_B = [&](const dvec3& a) {
+      dvec3 b{};
+      for (int r = 0; r < 3; ++r) b[r] = snap((*R_cols[0])[r] * a[0] + (*R_cols[1])[r] * a[1] + (*R_cols[2])[r] * a[2]);
+      return b;
+    };
+    s.col_[n_col++] = {static_cast<int>(i), in_B(u), u};
+    s.col_[n_col++] = {static_cast<int>(i), in_B(w), w};
     s.active_.push_back(act);
   }
   if (n_col != 6) return std::nullopt;
@@ -184,7 +205,7 @@ std::array<ex, 6> structured_jm_transpose::apply(program& p, const std::array<ex
   for (std::size_t i = 0; i < rho_.size(); ++i) {
     vec3 F = {0, 0, 0};
     for (int c = 0; c < 6; ++c)
-      if (col_[c].leg == static_cast<int>(i)) F = F + times(col_[c].basis, z[c]);
+      if (col_[c].leg == static_cast<int>(i)) F = F + times(col_[c].local, z[c]);
     F = p.name(F);
     for (int a = 0; a < 2; ++a) x[out++] = p.name(dot(column(J_[i], active_[i][a]), F));
   }

@@ -11,7 +11,8 @@ leg_jacobians jacobians_from_joints(program& p, const sym_mechanism& m, const me
     const auto& leg = m.legs[i];
     j.frames.push_back(leg_geometry(p, leg, x.q[i]));
     j.J.push_back(leg_jacobian(p, leg, j.frames.back()));
-    j.inverse.push_back(invert_leg_jacobian(p, j.J.back(), ref.det_threshold.at(i), static_cast<int>(i)));
+    j.J_axis.push_back(leg_jacobian_in_axis_frame(p, leg, x.q[i]));
+    j.inverse.push_back(invert_leg_jacobian_in_axis_frame(p, leg, x.q[i], ref.det_threshold.at(i), static_cast<int>(i)));
     j.rho.push_back(vertex_offset(p, x.platform, leg));
   }
   j.jm_inverse = inverse_manipulator_jacobian(p, m, j.inverse, j.rho);
@@ -20,7 +21,7 @@ leg_jacobians jacobians_from_joints(program& p, const sym_mechanism& m, const me
 
 std::array<ex, 6> apply_jm_transpose(program& p, const sym_mechanism& m, const leg_jacobians& jac,
                                      const std::array<ex, 6>& y, const reference_values& ref) {
-  if (const auto s = structured_jm_transpose::build(p, m, jac.J, jac.rho, ref.wrench_det_threshold))
+  if (const auto s = structured_jm_transpose::build(p, m, jac.J_axis, jac.rho, ref.wrench_det_threshold))
     return s->apply(p, y);
   return lu_solve(p, lu_factor(p, jac.jm_inverse, ref.pivots, true), y);
 }
@@ -28,7 +29,7 @@ std::array<ex, 6> apply_jm_transpose(program& p, const sym_mechanism& m, const l
 std::vector<ex> manipulator_jacobian(program& p, const sym_mechanism& m, const leg_jacobians& jac,
                                      const reference_values& ref) {
   std::vector<ex> JM(36);
-  if (const auto s = structured_jm_transpose::build(p, m, jac.J, jac.rho, ref.wrench_det_threshold)) {
+  if (const auto s = structured_jm_transpose::build(p, m, jac.J_axis, jac.rho, ref.wrench_det_threshold)) {
     for (int k = 0; k < 6; ++k) {
       std::array<ex, 6> e{0, 0, 0, 0, 0, 0};
       e[k] = 1;

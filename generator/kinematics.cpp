@@ -61,10 +61,41 @@ mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f) {
   for (int k = 0; k < 3; ++k) {
     const vec3 z = column(f.B_R[k], 2);
     vec3 c = z;
-    if (leg.joints[k].type == joint_type::revolute) c = p.name(cross(z, p.name(f.r_B[2] - f.r_B[k])));
+    if (leg.joints[k].type == joint_type::revolute) {
+      // r_3 - r_k as the sum of the links beyond k (the terms leg_geometry
+      // named), not as a difference of origins whose common part would not cancel.
+      vec3 d = {0, 0, 0};
+      for (int j = k + 1; j < 3; ++j) d = d + p.name(mul(f.B_R[j - 1], f.local[j].p));
+      c = p.name(cross(z, p.name(d)));
+    }
     for (int i = 0; i < 3; ++i) J[3 * i + k] = c[i];
   }
   return J;
+}
+
+axis_jacobian leg_jacobian_in_axis_frame(program& p, const sym_leg& leg, const joint_values& q) {
+  sym_leg in_a = leg;
+  sym_joint& j0 = in_a.joints.at(0);
+  const ex cg = cos(j0.gamma), sg = sin(j0.gamma), ca = cos(j0.alpha), sa = sin(j0.alpha);
+  axis_jacobian a;
+  a.B_R_A = mul(mat3{cg, -sg, 0, sg, cg, 0, 0, 0, 1}, mat3{1, 0, 0, 0, ca, -sa, 0, sa, ca});
+  // The first joint seen from A; its offsets b, d move every origin alike and
+  // drop out of the columns.
+  j0.gamma = 0;
+  j0.alpha = 0;
+  j0.b = 0;
+  j0.d = 0;
+  a.J = leg_jacobian(p, in_a, leg_geometry(p, in_a, q));
+  return a;
+}
+
+leg_inverse invert_leg_jacobian_in_axis_frame(program& p, const sym_leg& leg, const joint_values& q,
+                                              std::optional<double> threshold, int leg_index) {
+  const axis_jacobian a = leg_jacobian_in_axis_frame(p, leg, q);
+  leg_inverse inv = invert_leg_jacobian(p, a.J, threshold, leg_index);
+  // J_3i^-1 = J_A^-1 B_R_A^T: rows into B.
+  for (auto& row : inv.rows) row = p.name(mul(a.B_R_A, row));
+  return inv;
 }
 
 leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg,
@@ -305,8 +336,7 @@ solved_kinematics solve_kinematics(program& p, const sym_mechanism& m, const pla
     const vec3 vertex = p.name(x.p + rho);
     const joint_values q = leg_inverse_geometry(p, leg, vertex, static_cast<int>(i));
     const leg_frames f = leg_geometry(p, leg, q);
-    const leg_inverse inv =
-        invert_leg_jacobian(p, leg_jacobian(p, leg, f), ref.det_threshold.at(i), static_cast<int>(i));
+    const leg_inverse inv = invert_leg_jacobian_in_axis_frame(p, leg, q, ref.det_threshold.at(i), static_cast<int>(i));
     // Vertex velocity v + omega x rho and acceleration, both in B.
     const vec3 wr = p.name(cross(x.w, rho));
     const vec3 v_vertex = p.name(x.v + wr);

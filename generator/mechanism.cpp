@@ -37,9 +37,37 @@ constexpr double length_snap = 1e-15;
 // Relative tolerance of the inertia checks.
 constexpr double inertia_tol = 1e-9;
 
+// An upper bound on the number of terms GiNaC::expand makes of `e` (it
+// multiplies out products and integer powers of sums, function arguments
+// included), saturating at `cap`. (sqrt(2)+sqrt(3))*(sqrt(5)+sqrt(7))*... in a
+// config field would otherwise expand to 2^k terms.
+double expanded_terms(const GiNaC::ex& e, double cap) {
+  double n = 1;
+  if (GiNaC::is_a<GiNaC::add>(e)) {
+    n = 0;
+    for (const GiNaC::ex& op : e) n += expanded_terms(op, cap);
+  } else if (GiNaC::is_a<GiNaC::mul>(e)) {
+    for (const GiNaC::ex& op : e) n *= expanded_terms(op, cap);
+  } else if (GiNaC::is_a<GiNaC::power>(e)) {
+    n = expanded_terms(e.op(0), cap);
+    const GiNaC::ex k = e.op(1);
+    if (GiNaC::is_a<GiNaC::numeric>(k) && GiNaC::ex_to<GiNaC::numeric>(k).is_integer()) {
+      n = std::pow(n, std::abs(GiNaC::ex_to<GiNaC::numeric>(k).to_double()));
+    }
+  } else if (GiNaC::is_a<GiNaC::function>(e)) {
+    for (const GiNaC::ex& op : e) n = std::max(n, expanded_terms(op, cap));
+  }
+  return std::isfinite(n) ? std::min(n, cap) : cap;
+}
+
+// Above this many terms the exact multiple of pi is not looked for (the angle
+// is still snapped numerically to a multiple of pi/2).
+constexpr double max_expanded_terms = 4096;
+
 pkmdyn::angle make_angle(const GiNaC::ex& e) {
   pkmdyn::angle a;
-  const GiNaC::ex q = GiNaC::expand(e / GiNaC::Pi);
+  const GiNaC::ex q =
+      expanded_terms(e, max_expanded_terms) < max_expanded_terms ? GiNaC::expand(e / GiNaC::Pi) : e / GiNaC::Pi;
   if (GiNaC::is_a<GiNaC::numeric>(q)) {
     const GiNaC::numeric n = GiNaC::ex_to<GiNaC::numeric>(q);
     if (n.is_rational() && n.denom() <= max_pi_denominator && GiNaC::abs(n.numer()) <= max_pi_numerator) {

@@ -122,17 +122,19 @@ reference_values compute_reference_values(const mechanism_description& m) {
   std::vector<leg_inverse> inv;
   std::vector<vec3> rho;
   std::vector<mat3> J;
+  std::vector<axis_jacobian> J_axis;
   for (std::size_t i = 0; i < s.legs.size(); ++i) {
     rho.push_back(vertex_offset(p, x, s.legs[i]));
     const joint_values q = leg_inverse_geometry(p, s.legs[i], p.name(x.p + rho.back()), static_cast<int>(i));
     const leg_frames f = leg_geometry(p, s.legs[i], q);
     J.push_back(leg_jacobian(p, s.legs[i], f));
+    J_axis.push_back(leg_jacobian_in_axis_frame(p, s.legs[i], q));
     inv.push_back(invert_leg_jacobian(p, J.back(), std::nullopt, static_cast<int>(i)));
     dets.push_back(inv.back().det);
   }
   p.output("det", dets, "");
   p.output("jm_inverse", inverse_manipulator_jacobian(p, s, inv, rho), "");
-  const auto structured = structured_jm_transpose::build(p, s, J, rho, 0.0);
+  const auto structured = structured_jm_transpose::build(p, s, J_axis, rho, 0.0);
   p.output("wrench_det", {structured ? structured->det() : ex(0)}, "");
   const ir_function f = lower(p, "reference", "");
   const auto& h = *m.home;

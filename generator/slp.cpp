@@ -17,6 +17,12 @@ std::vector<ex> program::input(const std::string& name, std::size_t n, const std
 namespace {
 bool is_trivial(const ex& e) {
   if (is_a<numeric>(e) || is_a<symbol>(e)) return true;
+  // An exact constant (sqrt(3)/2 of a rotation by pi/6) stays exact, so that
+  // products of such constants fold.
+  bool constant = true;
+  for (auto it = e.preorder_begin(); constant && it != e.preorder_end(); ++it)
+    if (is_a<symbol>(*it)) constant = false;
+  if (constant) return true;
   // A number times a symbol folds into whatever consumes it.
   return is_a<GiNaC::mul>(e) && e.nops() == 2 &&
          ((is_a<numeric>(e.op(0)) && is_a<symbol>(e.op(1))) ||

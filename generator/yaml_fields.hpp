@@ -38,6 +38,10 @@ inline std::string kind_of(const YAML::Node& n) {
   }
 }
 
+// Bound on all the expressions of one file together (MEPaM's hold about 230
+// terms), so that the work of loading stays in proportion.
+constexpr std::size_t max_file_nodes = 10000;
+
 class reader {
  public:
   explicit reader(std::string source) : source_(std::move(source)) {}
@@ -102,11 +106,21 @@ class reader {
 
   GiNaC::ex expression(const YAML::Node& n, const std::string& path, const constant_table& constants) const {
     if (!n.IsScalar()) fail(n, path, "expected a number or an expression, got " + kind_of(n));
+    GiNaC::ex e;
     try {
-      return parse_expression(n.Scalar(), constants);
-    } catch (const expression_error& e) {
-      fail(n, path, e.what());
+      e = parse_expression(n.Scalar(), constants);
+    } catch (const expression_error& err) {
+      fail(n, path, err.what());
     }
+    // Each field costs about its size to evaluate; YAML aliases (*a) and constants
+    // let a small file hold many large fields.
+    nodes_ += expression_size(e, max_file_nodes);
+    if (nodes_ > max_file_nodes) {
+      fail(n, path,
+           "the file's expressions are too large in all (more than " + std::to_string(max_file_nodes) +
+               " terms, named constants and YAML aliases counted at each use)");
+    }
+    return e;
   }
 
   double number(const YAML::Node& n, const std::string& path, const constant_table& constants) const {
@@ -153,6 +167,7 @@ class reader {
 
  private:
   std::string source_;
+  mutable std::size_t nodes_ = 0;  // of the expressions read so far
 };
 
 }  // namespace pkmdyn::gen::yaml_fields

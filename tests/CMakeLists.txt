@@ -52,3 +52,15 @@ add_test(NAME generated_freestanding
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DNM=${CMAKE_NM} -DSRC=${PROJECT_SOURCE_DIR}
                  -DOUT=${PROJECT_BINARY_DIR}/freestanding -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/freestanding/check.cmake)
 set_tests_properties(packaging_consumer generated_freestanding PROPERTIES LABELS packaging TIMEOUT 900)
+
+
+# --- fuzz (issue 7): libFuzzer targets for the config loader, the trajectory
+# loader and the expression parser (tests/fuzz/, docs/robustness.md). Builds
+# tests/fuzz with clang++ into the build tree, replays tests/fuzz/regressions,
+# fuzzes each target 20 s; skipped without clang++ or libFuzzer. `ctest -L fuzz`.
+add_test(NAME fuzz
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/fuzz -DTIME=20
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.cmake)
+set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "PKMDYN_FUZZ_SKIP")
+# --- end fuzz

@@ -123,3 +123,47 @@ TEST_CASE("identifier and reserved-name helpers", "[expression]") {
   CHECK(pkmdyn::gen::is_reserved_name("sqrt"));
   CHECK_FALSE(pkmdyn::gen::is_reserved_name("wz"));
 }
+
+// Found by tests/fuzz (fuzz_expression; inputs in tests/fuzz/regressions/fuzz_expression).
+TEST_CASE("fuzz regressions: powers too large to evaluate are refused at once", "[expression][fuzz]") {
+  using Catch::Contains;
+  // GiNaC evaluated these exactly: minutes and gigabytes before any refusal.
+  CHECK_THAT(refusal("077775333770577^05555755"), Contains("'^' at column 16") && Contains("too large to evaluate"));
+  CHECK_THAT(refusal("2^(10^400)"), Contains("too large to evaluate"));
+  CHECK_THAT(refusal("sqrt(2)^1000000"), Contains("too large to evaluate"));
+  CHECK_THAT(refusal("(2^(1/3)*3^(1/5))^1000000000"), Contains("too large to evaluate"));
+  // A symbolic exponent is bounded by its value (CLN gave 1 for this one).
+  CHECK_THAT(refusal("2^(pi*10^300)"), Contains("too large to evaluate"));
+  // Large but representable powers still evaluate, and 10^400 is still out of the double range.
+  CHECK(to_double(parse("2^1000")) == std::ldexp(1.0, 1000));
+  CHECK(to_double(parse("(1+sqrt(2))^10")) == Approx(std::pow(1 + std::sqrt(2.0), 10)));
+  CHECK(to_double(parse("(-1)^(10^300)")) == 1.0);
+  CHECK_THAT(refusal("10^400"), Contains("out of the range"));
+}
+
+TEST_CASE("fuzz regressions: zero to a symbolic non-positive power", "[expression][fuzz]") {
+  using Catch::Contains;
+  // GiNaC threw from evalf and leaked; now refused while parsing.
+  CHECK_THAT(refusal("-(2+--(1+1^cos(w))^w+1^1+0^-w)", {{"w", GiNaC::sqrt(GiNaC::ex(2))}}),
+             Contains("zero raised to a non-positive power at column 27"));
+  CHECK_THAT(refusal("0^-sqrt(2)"), Contains("zero raised to a non-positive power at column 2"));
+  CHECK_THAT(refusal("0^sin(0)"), Contains("zero raised to a non-positive power"));
+  CHECK(to_double(parse("0^pi")) == 0.0);
+  // 0^pi stayed unevaluated, so dividing by it passed the division check and GiNaC threw (and leaked).
+  CHECK_THAT(refusal("pi/0^psi", {{"psi", GiNaC::Pi / 6}}), Contains("division by zero at column 3"));
+  CHECK_THAT(refusal("1/(sqrt(2)^2-2)"), Contains("division by zero at column 2"));
+}
+
+TEST_CASE("fuzz regressions: expression size with named constants", "[expression][fuzz]") {
+  using Catch::Contains;
+  constant_table c{{"c0", GiNaC::sqrt(GiNaC::ex(2))}};
+  std::string msg;
+  for (int k = 1; k < 40 && msg.empty(); ++k) {
+    const std::string prev = "c" + std::to_string(k - 1);
+    const std::string text = prev + " + sin(" + prev + ")";
+    msg = refusal(text, c);
+    if (msg.empty()) c["c" + std::to_string(k)] = parse(text, c);
+  }
+  CHECK_THAT(msg, Contains("\"c7 + sin(c7)\": too large") && Contains("more than 1000 terms"));
+  CHECK(pkmdyn::gen::expression_size(c["c7"], 100000) <= pkmdyn::gen::max_expression_nodes);
+}

@@ -520,3 +520,51 @@ TEST_CASE("refused: file not found, empty file, and the file name in messages", 
   }
   std::remove(path.c_str());
 }
+
+// Found by tests/fuzz (fuzz_config, fuzz_expression; inputs in tests/fuzz/regressions/).
+TEST_CASE("fuzz regressions: expensive expressions in a config", "[mechanism][errors][fuzz]") {
+  SECTION("an angle that expands to 2^24 terms loads at once, not as an exact multiple of pi") {
+    // make_angle expanded (sqrt(2)+sqrt(3))*(sqrt(5)+sqrt(7))*... to look for a multiple of pi: a hang.
+    std::ifstream in(std::string(PKMDYN_SOURCE_DIR) +
+                     "/tests/fuzz/regressions/fuzz_config/timeout-expand-product-of-sums.yaml");
+    std::ostringstream s;
+    s << in.rdbuf();
+    REQUIRE(s.str().find("(sqrt(2)+sqrt(3))*(sqrt(5)+sqrt(7))") != std::string::npos);
+    const auto m = parse_mechanism(s.str(), "fuzz.yaml");
+    CHECK_FALSE(m.legs[0].joints[0].gamma.exact);
+    CHECK(std::isfinite(m.legs[0].joints[0].gamma.value));
+  }
+  SECTION("a small product of sums still gives the exact multiple of pi") {
+    const auto m = parse_mechanism(mutate("gamma: pi/2,", "gamma: (pi/4 + pi/12)*(1 + 1/2),"), "ok.yaml");
+    CHECK(m.legs[0].joints[0].gamma.exact);
+    CHECK(m.legs[0].joints[0].gamma.pi_num == 1);
+    CHECK(m.legs[0].joints[0].gamma.pi_den == 2);
+  }
+  SECTION("a power too large to evaluate") {
+    check_refused("m: 0.0809", "m: 7^9999999", "m: 7^9999999", "platform.body.m",
+                  "bad expression \"7^9999999\": '^' at column 2: the power is too large to evaluate");
+  }
+  SECTION("zero to a symbolic negative power") {
+    check_refused("b: wz,", "b: 0^-sqrt(2),", "b: 0^-sqrt(2)", "legs[0].joints[0].b",
+                  "zero raised to a non-positive power");
+  }
+  SECTION("constants that double at each line") {
+    // c_k: c_{k-1} + sin(c_{k-1}) for 40 lines took minutes to evaluate.
+    std::string chain = "  c0: sqrt(2)\n";
+    for (int k = 1; k < 40; ++k)
+      chain += "  c" + std::to_string(k) + ": c" + std::to_string(k - 1) + " + sin(c" + std::to_string(k - 1) + ")\n";
+    check_refused("  d3: 0.052\n", "  d3: 0.052\n" + chain, "  c8: ", "constants.c8",
+                  "bad expression \"c7 + sin(c7)\": too large: with the named constants it uses (here 'c7' at column "
+                  "10) it has more than 1000 terms");
+  }
+  SECTION("thousands of legs through one YAML alias") {
+    std::string legs;
+    for (int k = 0; k < 8000; ++k) legs += "  - *L\n";
+    const std::string text = mutate("  - name: \"1\"\n    elbow: 1\n", "  - &L\n    elbow: 1\n");
+    const std::string big = std::string(text).insert(text.find("  - name: \"2\""), legs);
+    const std::string msg = refusal(big);
+    INFO("message: " << msg);
+    CHECK_THAT(msg, Contains("bad.yaml:") && Contains(": legs[") &&
+                        Contains("the file's expressions are too large in all (more than 10000 terms"));
+  }
+}

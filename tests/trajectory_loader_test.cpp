@@ -122,3 +122,13 @@ TEST_CASE("refused trajectories", "[trajectory][errors]") {
     std::remove(path.c_str());
   }
 }
+
+// Found by tests/fuzz (fuzz_expression; inputs in tests/fuzz/regressions/fuzz_expression).
+TEST_CASE("fuzz regressions: powers too large to evaluate", "[trajectory][errors][fuzz]") {
+  CHECK_THAT(refusal(replaced("duration: 10", "duration: 077775333770577^05555755")),
+             Contains("traj.yaml:2: trajectory.duration: ") && Contains("'^' at column 16: the power is too large"));
+  CHECK_THAT(refusal(replaced("samples: 201", "samples: 2^(pi*10^300)")),
+             Contains("traj.yaml:3: trajectory.samples: ") && Contains("too large to evaluate"));
+  CHECK_THAT(refusal(replaced("3*pi/2", "0^-pi")),
+             Contains("traj.yaml:7: trajectory.phase[2]: ") && Contains("zero raised to a non-positive power"));
+}

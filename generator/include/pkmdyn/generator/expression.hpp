@@ -6,6 +6,7 @@
 
 #include <ginac/ginac.h>
 
+#include <cstddef>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,16 @@ using constant_table = std::map<std::string, GiNaC::ex>;
 //   func    := sin | cos | tan | sqrt
 // Throws expression_error.
 GiNaC::ex parse_expression(const std::string& text, const constant_table& constants = {});
+
+// Bound on the tree of one expression, a named constant counted at each use
+// (parse_expression refuses more). Constants defined from the ones before them
+// (c2: c1 + sin(c1), ...) double at each step, and GiNaC evaluates a shared
+// subtree once per use: forty such lines took longer than anyone would wait.
+constexpr std::size_t max_expression_nodes = 1000;
+
+// Nodes of the tree of `e`, a shared subtree counted at each use; counts no
+// further than limit + 1, so it costs O(limit) at most.
+std::size_t expression_size(const GiNaC::ex& e, std::size_t limit);
 
 // Numeric value of an expression without free symbols; throws expression_error
 // when it is not a finite real number.

@@ -10,24 +10,29 @@
 // has a constant upper half. Three of the six unknowns are eliminated with
 // numbers fixed at generation time, leaving a 3 x 3 system whose matrix is
 // linear in the rho_i, solved by its adjugate; then x_i = active rows of
-// J_3i^T F_i. The 3 x 3 determinant vanishes exactly where J_M^-1 loses rank
-// (a true parallel singularity, never a pivot of an elimination order), and
-// J_3i is never inverted.
+// J_3i^T F_i. The basis is taken in the leg's axis frame A (axis_jacobian),
+// on the axes of A normal to c_i where there are two, so F_i has no
+// constants there and x_i reads J_3i in A, where it has its zeros. The 3 x 3
+// determinant vanishes exactly where J_M^-1 loses rank (a true parallel
+// singularity, never a pivot of an elimination order), and J_3i is never
+// inverted.
 #pragma once
 
 #include <optional>
 #include <vector>
 
-#include "pkmdyn/generator/kk.hpp"
+#include "pkmdyn/generator/kinematics.hpp"
 
 namespace pkmdyn::gen {
 
 class structured_jm_transpose {
  public:
   // nullopt unless every leg has one passive joint whose column of J_3i
-  // (in B, `J`) is a constant and the mechanism has six active joints.
+  // (in the leg's axis frame, `J`) is a constant and the mechanism has six
+  // active joints.
   // det_threshold > 0 guards |det| with status_parallel_singular.
-  static std::optional<structured_jm_transpose> build(program& p, const sym_mechanism& m, const std::vector<mat3>& J,
+  static std::optional<structured_jm_transpose> build(program& p, const sym_mechanism& m,
+                                                      const std::vector<axis_jacobian>& J,
                                                       const std::vector<vec3>& rho, double det_threshold);
   // J_M^T y (active joints, legs in order, KK order).
   std::array<ex, 6> apply(program& p, const std::array<ex, 6>& y) const;
@@ -37,9 +42,10 @@ class structured_jm_transpose {
  private:
   struct unknown {
     int leg = 0;
-    std::array<double, 3> basis{};
+    std::array<double, 3> basis{};  // in B
+    std::array<double, 3> local{};  // the same in the leg's axis frame
   };
-  std::vector<mat3> J_;
+  std::vector<mat3> J_;  // J_3i in the legs' axis frames
   std::vector<vec3> rho_;
   std::vector<std::array<int, 3>> active_;  // per leg: active joint indices (-1 unused)
   std::array<unknown, 6> col_;              // unknowns: (a_i, b_i) leg by leg

@@ -18,6 +18,7 @@ std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_mo
 struct leg_jacobians {
   std::vector<leg_frames> frames;
   std::vector<mat3> J;  // J_3i, in B
+  std::vector<axis_jacobian> J_axis;  // J_3i in each leg's axis frame
   std::vector<leg_inverse> inverse;
   std::vector<vec3> rho;
   std::vector<ex> jm_inverse;

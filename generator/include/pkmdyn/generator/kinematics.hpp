@@ -41,6 +41,15 @@ std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_
 // J_3i in B: v_vertex = J_3i qdot_i; columns z_k x (r_3 - r_k) (R) or z_k (P).
 mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f);
 
+// J_3i written in the leg's axis frame A: B turned by the constant rotation
+// Rz(gamma) Rx(alpha) of the first joint, so that its axis is z there and the
+// columns carry no constants of the leg's placement. J_3i (in B) = B_R_A J.
+struct axis_jacobian {
+  mat3 B_R_A;  // exact constants
+  mat3 J;
+};
+axis_jacobian leg_jacobian_in_axis_frame(program& p, const sym_leg& leg, const joint_values& q);
+
 // Rows of J_3i^-1 (adjugate over the determinant). Guards the determinant
 // against the leg-singular threshold when `threshold` is given.
 struct leg_inverse {
@@ -50,6 +59,11 @@ struct leg_inverse {
 // `inv_det` reuses 1/det J of the same Jacobian in another frame.
 leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg,
                                 const ex* inv_det = nullptr);
+
+// The same inverse (rows in B, the same determinant), formed from
+// leg_jacobian_in_axis_frame, where J_3i has its zeros.
+leg_inverse invert_leg_jacobian_in_axis_frame(program& p, const sym_leg& leg, const joint_values& q,
+                                              std::optional<double> threshold, int leg_index);
 
 // rho_i = B_R_P b_i.
 vec3 vertex_offset(program& p, const platform_motion& m, const sym_leg& leg);

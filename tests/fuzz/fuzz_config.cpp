@@ -1,0 +1,23 @@
+// libFuzzer target: the mechanism config loader (generator/mechanism.cpp).
+// Any input must either load or be refused with pkmdyn::input_error naming
+// "<file>:<line>:"; anything else (another exception, a crash, a sanitizer
+// report, a hang) is a finding.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "fuzz_common.hpp"
+#include "pkmdyn/errors.hpp"
+#include "pkmdyn/generator/mechanism.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size > pkmdyn_fuzz::max_input) return -1;  // not added to the corpus
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  const std::string source = "fuzz.yaml";
+  try {
+    (void)pkmdyn::gen::parse_mechanism(text, source);
+  } catch (const pkmdyn::input_error& e) {
+    pkmdyn_fuzz::check_located(e.what(), source);
+  }
+  return 0;
+}
