@@ -78,7 +78,9 @@ foreach(target ${targets})
   endif()
   file(GLOB seeds ${fuzz_src}/corpus/${target}/*)
   file(COPY ${seeds} DESTINATION ${work}/corpus)
-  execute_process(COMMAND ${env} ${build}/${target} -max_total_time=${TIME} -timeout=10 -rss_limit_mb=4096
+  # A fixed seed: the CTest run walks the same inputs each time (up to where the
+  # time runs out), so a finding there reproduces; longer runs by hand vary it.
+  execute_process(COMMAND ${env} ${build}/${target} -seed=1 -max_total_time=${TIME} -timeout=10 -rss_limit_mb=4096
                           -dict=${fuzz_src}/${dict_${target}} -print_final_stats=1 -artifact_prefix=${work}/
                           ${work}/corpus
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
