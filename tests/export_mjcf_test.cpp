@@ -10,59 +10,27 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <mujoco/mujoco.h>
-#include <unistd.h>
 
 #include "pkmdyn/description.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/reference_mujoco.hpp"
+#include "support/cli.hpp"
 
 namespace fs = std::filesystem;
+using pkmdyn::test::cli_result;
+using pkmdyn::test::run_pkmdyn;
+using pkmdyn::test::scratch_dir;
+using pkmdyn::test::slurp;
 
 namespace {
 
 const std::string config_path = std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml";
-const std::string pkmdyn_binary = std::string(PKMDYN_BINARY_DIR) + "/bin/pkmdyn";
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-// A fresh scratch directory, removed at the end of the test case.
-struct scratch_dir {
-  fs::path path;
-  scratch_dir() {
-    path = fs::temp_directory_path() / ("pkmdyn_export_mjcf_test." + std::to_string(::getpid()) + "." +
-                                        std::to_string(counter()++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~scratch_dir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  static int& counter() {
-    static int n = 0;
-    return n;
-  }
-};
-
-// Runs the binary through the shell; stdout and stderr to files. Returns the exit code.
-int run_pkmdyn(const std::string& args, const fs::path& out, const fs::path& err) {
-  const std::string cmd = "'" + pkmdyn_binary + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 struct loaded_model {
   mjModel* m = nullptr;
@@ -121,13 +89,13 @@ TEST_CASE("export-mjcf writes the assembled reference model, and it closes in Mu
   const auto pose = pkmdyn::reference::assemble(mech, *mech.home);
   REQUIRE(pose);
 
-  scratch_dir dir;
+  scratch_dir dir("export_mjcf_test");
   const fs::path xml = dir.path / "mepam.xml";
-  REQUIRE(run_pkmdyn("export-mjcf --config '" + config_path + "' --out '" + xml.string() + "'",
-                     dir.path / "stdout", dir.path / "stderr") == 0);
+  const cli_result r = run_pkmdyn("export-mjcf --config '" + config_path + "' --out '" + xml.string() + "'", dir.path);
+  REQUIRE(r.code == 0);
   REQUIRE(fs::exists(xml));
-  CHECK(slurp(dir.path / "stdout").empty());
-  CHECK(slurp(dir.path / "stderr").empty());
+  CHECK(r.out.empty());
+  CHECK(r.err.empty());
 
   // The same model the tests use as their reference.
   const std::string text = slurp(xml);
@@ -136,8 +104,9 @@ TEST_CASE("export-mjcf writes the assembled reference model, and it closes in Mu
   CHECK(text.find("<connect name=\"loop1\" body1=\"platform\" body2=\"leg1_link3\" anchor=\"") != std::string::npos);
 
   // Without --out (and without --config: the project's configs/mepam.yaml), the same text on stdout.
-  REQUIRE(run_pkmdyn("export-mjcf", dir.path / "stdout2", dir.path / "stderr2") == 0);
-  CHECK(slurp(dir.path / "stdout2") == text);
+  const cli_result r2 = run_pkmdyn("export-mjcf", dir.path);
+  REQUIRE(r2.code == 0);
+  CHECK(r2.out == text);
 
   loaded_model lm(xml);
   const mjModel* m = lm.m;
@@ -241,8 +210,9 @@ TEST_CASE("export-mjcf writes the assembled reference model, and it closes in Mu
 }
 
 TEST_CASE("export-mjcf refuses bad input and writes nothing", "[export_mjcf]") {
-  scratch_dir dir;
+  scratch_dir dir("export_mjcf_test");
   const fs::path xml = dir.path / "out.xml";
+  cli_result r;
 
   SECTION("a config without a home pose") {
     std::string yaml = slurp(config_path);
@@ -251,10 +221,9 @@ TEST_CASE("export-mjcf refuses bad input and writes nothing", "[export_mjcf]") {
     yaml.erase(at + 1, yaml.find('\n', at + 1) - at);
     const fs::path cfg = dir.path / "nohome.yaml";
     std::ofstream(cfg) << yaml;
-    const int rc = run_pkmdyn("export-mjcf --config '" + cfg.string() + "' --out '" + xml.string() + "'",
-                              dir.path / "stdout", dir.path / "stderr");
-    CHECK(rc == 2);
-    const std::string err = slurp(dir.path / "stderr");
+    r = run_pkmdyn("export-mjcf --config '" + cfg.string() + "' --out '" + xml.string() + "'", dir.path);
+    CHECK(r.code == 2);
+    const std::string& err = r.err;
     INFO(err);
     CHECK(err.find("nohome.yaml") != std::string::npos);
     CHECK(err.find("home: missing") != std::string::npos);
@@ -268,24 +237,23 @@ TEST_CASE("export-mjcf refuses bad input and writes nothing", "[export_mjcf]") {
     yaml.replace(at, from.size(), "home: [0, 0, 2.0, 0, 0, 0]");
     const fs::path cfg = dir.path / "far.yaml";
     std::ofstream(cfg) << yaml;
-    const int rc = run_pkmdyn("export-mjcf --config '" + cfg.string() + "' --out '" + xml.string() + "'",
-                              dir.path / "stdout", dir.path / "stderr");
-    const std::string err = slurp(dir.path / "stderr");
+    r = run_pkmdyn("export-mjcf --config '" + cfg.string() + "' --out '" + xml.string() + "'", dir.path);
+    const std::string& err = r.err;
     INFO(err);
-    CHECK(rc != 0);
+    CHECK(r.code != 0);
     CHECK(err.find("home") != std::string::npos);
   }
 
   SECTION("an output directory that does not exist") {
     const fs::path missing = dir.path / "no" / "such" / "out.xml";
-    const int rc = run_pkmdyn("export-mjcf --out '" + missing.string() + "'", dir.path / "stdout", dir.path / "stderr");
-    CHECK(rc == 2);
-    CHECK(slurp(dir.path / "stderr").find("does not exist") != std::string::npos);
+    r = run_pkmdyn("export-mjcf --out '" + missing.string() + "'", dir.path);
+    CHECK(r.code == 2);
+    CHECK(r.err.find("does not exist") != std::string::npos);
     CHECK(!fs::exists(missing));
   }
 
   CHECK(!fs::exists(xml));
-  CHECK(slurp(dir.path / "stdout").empty());
+  CHECK(r.out.empty());
   // No temporary file left behind either.
   for (const auto& e : fs::directory_iterator(dir.path))
     CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
