@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <functional>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 #include <unordered_map>
@@ -69,9 +72,15 @@ class lowering {
     }
     const auto& temps = p_.temporaries();
     for (std::size_t k = 0; k < temps.size(); ++k)
-      atoms_.emplace(temps[k].symbol, atom{"t" + std::to_string(k), static_cast<int>(k), -1, -1, false});
+      atoms_.emplace(temps[k].symbol, atom{"", static_cast<int>(k), -1, -1, false});
+    // Definitions refer to earlier temporaries only, so in index order no key
+    // is computed recursively.
+    for (std::size_t k = 0; k < temps.size(); ++k) canon(temps[k].symbol);
     temp_refs_.assign(temps.size(), ir_ref{});
     temp_done_.assign(temps.size(), false);
+    for (const auto& t : temps) note_scaled_symbols(t.definition);
+    for (const auto& o : p_.outputs())
+      for (const ex& v : o.values) note_scaled_symbols(v);
     for (const auto& g : p_.guards()) {
       ir_ref r = convert(g.value);
       if (!g.absolute && r.negated) r = {emit(op_kind::neg, r.node), false};
@@ -107,6 +116,7 @@ class lowering {
     if (is_a<symbol>(e)) {
       auto it = atoms_.find(e);
       if (it == atoms_.end()) throw std::logic_error("lower: unknown symbol " + ex_to<symbol>(e).get_name());
+      if (it->second.key.empty()) structural_key(it->second);
       return {it->second.key, 1};
     }
     if (is_a<numeric>(e)) {
@@ -162,6 +172,36 @@ class lowering {
     throw std::logic_error("lower: unsupported expression node");
   }
 
+  // Every c x (a number times one symbol) that some expression computes: in
+  // c x y the number goes with x where c x is needed anyway.
+  void note_scaled_symbols(const ex& e) {
+    for (const_preorder_iterator i = e.preorder_begin(); i != e.preorder_end(); ++i)
+      if (is_a<GiNaC::mul>(*i) && i->nops() == 2) {
+        const ex a = i->op(0), b = i->op(1);
+        if (is_a<numeric>(a) && is_a<symbol>(b)) scaled_symbols_.insert(scaled_key(a, b));
+        if (is_a<numeric>(b) && is_a<symbol>(a)) scaled_symbols_.insert(scaled_key(b, a));
+      }
+  }
+
+  std::string scaled_key(const ex& number, const ex& symbol) { return canon(number).key + "|" + canon(symbol).key; }
+
+  // A temporary keys by the structure of its definition, hashed so that keys
+  // stay short, and not by its index: the index follows the order in which the
+  // derivation created it, which C++ leaves unspecified between the operands of
+  // one expression (and compilers do differ there), so an index key made the
+  // generated text depend on the build configuration.
+  void structural_key(atom& a) {
+    const ex& definition = p_.temporaries()[a.temp].definition;
+    const canonical c = canon(definition);
+    std::uint64_t h = 14695981039346656037ull;  // FNV-1a
+    auto feed = [&h](char ch) { h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull; };
+    feed(c.sign < 0 ? '-' : '+');
+    for (char ch : c.key) feed(ch);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "t%016llx", static_cast<unsigned long long>(h));
+    a.key = buf;
+  }
+
   // The key with its sign, where the sign cannot be taken out.
   std::string key(const ex& e) {
     const canonical c = canon(e);
@@ -200,6 +240,11 @@ class lowering {
     return it == hash_.end() ? -1 : it->second;
   }
 
+  int find_ordered(op_kind op, int a, int b) const {
+    auto it = hash_.find(node_key{op, a, b, -1, -1, 0});
+    return it == hash_.end() ? -1 : it->second;
+  }
+
   int materialise(ir_ref r) { return r.negated ? emit(op_kind::neg, r.node) : r.node; }
 
   ir_ref constant(double v) {
@@ -220,8 +265,45 @@ class lowering {
     return temp_refs_[a.temp];
   }
 
+  // A node that already computes the pair (a, b), as a term or a factor of
+  // the same sign, or -1: reusing it costs nothing.
+  int existing_pair(bool is_sum, const ir_ref& a, const ir_ref& b, bool& negated) const {
+    negated = false;
+    if (!is_sum) {
+      negated = a.negated != b.negated;
+      return find(op_kind::mul, a.node, b.node);
+    }
+    if (a.negated == b.negated) {
+      negated = a.negated;
+      return find(op_kind::add, a.node, b.node);
+    }
+    const ir_ref& pos = a.negated ? b : a;
+    const ir_ref& neg = a.negated ? a : b;
+    return find_ordered(op_kind::sub, pos.node, neg.node);
+  }
+
+  // Pairs that some earlier expression has already computed are merged first
+  // (greedily, in order), so that a sum or product shares what it can
+  // whichever order its operands come in.
+  void merge_existing(std::vector<ir_ref>& xs, bool is_sum) const {
+    bool merged = true;
+    while (merged && xs.size() > 2) {
+      merged = false;
+      for (std::size_t i = 0; i < xs.size() && !merged; ++i)
+        for (std::size_t j = i + 1; j < xs.size() && !merged; ++j) {
+          bool neg = false;
+          const int n = existing_pair(is_sum, xs[i], xs[j], neg);
+          if (n < 0) continue;
+          xs[i] = {n, neg};
+          xs.erase(xs.begin() + static_cast<std::ptrdiff_t>(j));
+          merged = true;
+        }
+    }
+  }
+
   // Sum of signed terms: positives first, then subtractions.
   ir_ref sum(std::vector<ir_ref> terms) {
+    merge_existing(terms, true);
     std::stable_partition(terms.begin(), terms.end(), [](const ir_ref& r) { return !r.negated; });
     if (terms.empty()) return constant(0.0);
     ir_ref acc = terms[0];
@@ -236,6 +318,7 @@ class lowering {
   }
 
   ir_ref product(std::vector<ir_ref> factors) {
+    merge_existing(factors, false);
     bool neg = false;
     int acc = -1;
     for (const auto& f : factors) {
@@ -293,6 +376,7 @@ class lowering {
     if (is_a<GiNaC::mul>(e)) {
       double c = 1.0;
       std::vector<ir_ref> num, den;
+      std::vector<ex> num_symbols;  // the factor where it is a symbol, else 0
       for (const ex& f : sorted_operands(e)) {
         if (!has_symbols(f)) {
           c *= real_value(f);
@@ -303,6 +387,7 @@ class lowering {
           continue;
         }
         num.push_back(is_a<add>(f) ? convert_sum(f, true) : convert(f));
+        num_symbols.push_back(is_a<symbol>(f) ? f : ex(0));
       }
       bool neg = c < 0;
       c = std::fabs(c);
@@ -314,6 +399,11 @@ class lowering {
         for (std::size_t i = 0; i < num.size() && !folded && num.size() > 1; ++i)
           if (const int n = find(op_kind::mul, k.node, num[i].node); n >= 0) {
             num[i] = {n, num[i].negated};
+            folded = true;
+          }
+        for (std::size_t i = 0; i < num.size() && !folded && num.size() > 1; ++i)
+          if (!num_symbols[i].is_zero() && scaled_symbols_.count(scaled_key(numeric(c), num_symbols[i]))) {
+            num[i] = {emit(op_kind::mul, k.node, num[i].node), num[i].negated};
             folded = true;
           }
         if (!folded) num.insert(num.begin(), k);
@@ -410,6 +500,7 @@ class lowering {
   std::map<ex, atom, ex_is_less> atoms_;
   std::vector<ir_ref> temp_refs_;
   std::vector<bool> temp_done_;
+  std::set<std::string> scaled_symbols_;
   std::unordered_map<node_key, int, node_key_hash> hash_;
 };
 

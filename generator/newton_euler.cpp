@@ -12,11 +12,13 @@ vec3 inertia_times(const chi_vector& c, const vec3& w) {
 wrench body_wrench(program& p, const chi_vector& chi, const body_motion& m) {
   const vec3 eta = {chi[6], chi[7], chi[8]};
   const ex mass = chi[9];
-  const vec3 w_eta = p.name(cross(m.w, eta));
+  // omega x eta and J omega stay unnamed: where omega lies along one axis (a
+  // planar chain), GiNaC folds omega x (omega x eta) and omega x J omega into
+  // omega_z^2 times parameters, one square shared by both; elsewhere the
+  // lowering still shares the inner sums.
   wrench out;
-  out.f = p.name(mass * m.vd + cross(m.wd, eta) + cross(m.w, w_eta));
-  const vec3 Jw = p.name(inertia_times(chi, m.w));
-  out.n = p.name(inertia_times(chi, m.wd) + cross(m.w, Jw) + cross(eta, m.vd));
+  out.f = p.name(mass * m.vd + cross(m.wd, eta) + cross(m.w, cross(m.w, eta)));
+  out.n = p.name(inertia_times(chi, m.wd) + cross(m.w, inertia_times(chi, m.w)) + cross(eta, m.vd));
   return out;
 }
 
