@@ -149,6 +149,15 @@ std::optional<structured_jm_transpose> structured_jm_transpose::build(program& p
       for (int k = 0; k < 3; ++k) q -= s.P_[r][k] * s.col_[s.rest_[j]].basis[k];
       s.Q_[r][j] = snap(q);
     }
+  // The vertex offsets as combinations of B_R_P's entries, so that the sums
+  // over legs below collect their coefficients (the three vertices of a
+  // symmetric platform cancel most of them).
+  std::vector<vec3> rho_lin;
+  for (const auto& r : rho) {
+    vec3 v;
+    for (int k = 0; k < 3; ++k) v[k] = p.linear_form(r[k], 9).value_or(r[k]);
+    rho_lin.push_back(v);
+  }
   // S z_r = n - M_p P f with S[:, j] = M[:, rest_j] + M_p Q[:, j]: each column
   // a sum over legs of rho_i x g_ij, g_ij constant.
   mat3 S;
@@ -160,9 +169,10 @@ std::optional<structured_jm_transpose> structured_jm_transpose::build(program& p
     vec3 sum = {0, 0, 0};
     for (std::size_t i = 0; i < g.size(); ++i) {
       const vec3 gi = {number(snap(g[i][0])), number(snap(g[i][1])), number(snap(g[i][2]))};
-      sum = sum + p.name(cross(rho[i], gi));
+      sum = sum + cross(rho_lin[i], gi);
     }
-    const vec3 col = p.name(sum);
+    vec3 col;
+    for (int r = 0; r < 3; ++r) col[r] = p.name(sum[r].expand());
     for (int r = 0; r < 3; ++r) S[3 * r + j] = col[r];
   }
   // Adjugate: adj[j][i] = cofactor of S[i][j].

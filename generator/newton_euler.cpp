@@ -45,15 +45,19 @@ joint_values leg_inverse_dynamics(program& p, const sym_leg& leg, const leg_fram
 
 wrench platform_wrench(program& p, const chi_vector& chi, const platform_motion& m, const vec3& gravity,
                        const std::array<ex, 6>& ext) {
-  body_motion bm;
-  bm.w = p.name(mul_t(m.R, m.w));
-  bm.wd = p.name(mul_t(m.R, m.wd));
-  bm.vd = p.name(mul_t(m.R, p.name(m.vd - gravity)));
-  bm.v = {0, 0, 0};
-  const wrench w = body_wrench(p, chi, bm);
+  // The force in B, from the first moment rotated into B (c_B = B_R_P eta):
+  // that costs one rotation where the body-frame form would rotate the
+  // acceleration in and the force out. The rotational part of the moment
+  // stays in P, where the inertia matrix is constant.
+  const vec3 eta = {chi[6], chi[7], chi[8]};
+  const vec3 a_B = p.name(m.vd - gravity);
+  const vec3 c_B = p.name(mul(m.R, eta));
   wrench out;
-  out.f = p.name(mul(m.R, w.f) - vec3{ext[0], ext[1], ext[2]});
-  out.n = p.name(mul(m.R, w.n) - vec3{ext[3], ext[4], ext[5]});
+  out.f = p.name(chi[9] * a_B + cross(m.wd, c_B) + cross(m.w, p.name(cross(m.w, c_B))) - vec3{ext[0], ext[1], ext[2]});
+  const vec3 w_P = p.name(mul_t(m.R, m.w));
+  const vec3 wd_P = p.name(mul_t(m.R, m.wd));
+  const vec3 n_P = p.name(inertia_times(chi, wd_P) + cross(w_P, p.name(inertia_times(chi, w_P))));
+  out.n = p.name(mul(m.R, n_P) + cross(c_B, a_B) - vec3{ext[3], ext[4], ext[5]});
   return out;
 }
 

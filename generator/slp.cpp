@@ -84,6 +84,34 @@ std::optional<double> program::constant_value(const ex& e) const {
   return ex_to<numeric>(n).to_double();
 }
 
+namespace {
+bool is_linear_term(const ex& t) {
+  if (is_a<numeric>(t) || is_a<symbol>(t)) return true;
+  return is_a<GiNaC::mul>(t) && t.nops() == 2 && is_a<symbol>(t.op(0)) && is_a<numeric>(t.op(1));
+}
+}  // namespace
+
+std::optional<ex> program::linear_form(const ex& e, std::size_t max_terms) const {
+  exmap forms;
+  for (auto it = e.preorder_begin(); it != e.preorder_end(); ++it) {
+    if (!is_a<symbol>(*it) || forms.count(*it)) continue;
+    const auto t = temp_index_.find(*it);
+    if (t == temp_index_.end()) continue;  // an input
+    const auto f = linear_form(temps_[t->second].definition, max_terms);
+    if (!f) return std::nullopt;
+    forms[*it] = *f;
+  }
+  const ex r = e.subs(forms).expand();
+  if (is_a<add>(r)) {
+    if (r.nops() > max_terms) return std::nullopt;
+    for (std::size_t i = 0; i < r.nops(); ++i)
+      if (!is_linear_term(r.op(i))) return std::nullopt;
+    return r;
+  }
+  if (!is_linear_term(r)) return std::nullopt;
+  return r;
+}
+
 void program::set_derivative(const ex& s, const ex& d) { derivative_[s] = d; }
 
 ex program::dt(const ex& e) {

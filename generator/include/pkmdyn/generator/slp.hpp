@@ -93,6 +93,11 @@ class program {
   bool is_temporary(const ex& s) const;
   // The value of e when it depends on no input (through its temporaries).
   std::optional<double> constant_value(const ex& e) const;
+  // e written out through its temporaries and expanded, where that is a
+  // combination of at most max_terms inputs with numeric coefficients (a
+  // vertex offset B_R_P r_P): combinations of such values then collect their
+  // coefficients, which the named temporaries would hide.
+  std::optional<ex> linear_form(const ex& e, std::size_t max_terms) const;
 
  private:
   ex intern(const ex& e);
