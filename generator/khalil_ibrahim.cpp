@@ -78,7 +78,7 @@ std::vector<ex> ki_lambda(program& p, const sym_mechanism& m, const mechanism_mo
   for (std::size_t i = 0; i < m.legs.size(); ++i) {
     const auto& leg = m.legs[i];
     const auto motion = leg_motion(p, leg, jac.frames[i], x.qd[i], x.qdd[i], minus_g);
-    const joint_values h = leg_inverse_dynamics(p, leg, jac.frames[i], motion);
+    const joint_values h = leg_inverse_dynamics(p, leg, jac.frames[i], motion, x.qd[i], x.qdd[i]);
     vec3 f_leg = {0, 0, 0};
     for (int k = 0; k < 3; ++k) {
       if (leg.joints[k].active) {

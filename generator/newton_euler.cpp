@@ -22,22 +22,70 @@ wrench body_wrench(program& p, const chi_vector& chi, const body_motion& m) {
   return out;
 }
 
+namespace {
+// Body j's own wrench is cheaper in its parent's frame where its joint turns
+// about the parent's z axis and its inertia has only ZZ (a planar chain with
+// grouped parameters): rotating MX, MY costs what rotating the acceleration in
+// costs, and the wrench then needs no rotation back.
+bool wrench_in_parent_frame(const sym_leg& leg, const leg_frames& f, int j) {
+  if (j < 1 || leg.joints[j].type != joint_type::revolute) return false;
+  const vec3 z = column(f.local[j].R, 2);
+  if (!z[0].is_zero() || !z[1].is_zero() || !(z[2] - 1).is_zero()) return false;
+  for (int k = 0; k < 5; ++k)
+    if (!leg.chi[j][k].is_zero()) return false;
+  return true;
+}
+
+// chi of a body, its first moment and inertia written in the parent frame.
+chi_vector rotated_parameters(const chi_vector& c, const mat3& R) {
+  const vec3 m = mul(R, vec3{c[6], c[7], c[8]});
+  const mat3 I = {c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5]};
+  mat3 Rt;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) Rt[3 * a + b] = R[3 * b + a];
+  const mat3 J = mul(mul(R, I), Rt);
+  return {J[0].expand(), J[1].expand(), J[2].expand(), J[4].expand(), J[5].expand(), J[8].expand(),
+          m[0], m[1], m[2], c[9]};
+}
+}  // namespace
+
 joint_values leg_inverse_dynamics(program& p, const sym_leg& leg, const leg_frames& f,
-                                  const std::array<body_motion, 3>& motion) {
+                                  const std::array<body_motion, 3>& motion, const joint_values& qd,
+                                  const joint_values& qdd) {
   joint_values h;
+  // The wrench of bodies j..2 about the origin of frame j, in frame j, or in
+  // frame j - 1 where body j's own wrench was taken there.
   vec3 F = {0, 0, 0}, N = {0, 0, 0};
+  bool in_parent = false;
   for (int j = 2; j >= 0; --j) {
-    const wrench w = body_wrench(p, leg.chi[j], motion[j]);
-    if (j == 2) {
-      F = w.f;
-      N = w.n;
-    } else {
-      // Child's wrench brought into this frame and about this origin.
-      const vec3 Fc = p.name(mul(f.local[j + 1].R, F));
-      const vec3 Nc = p.name(mul(f.local[j + 1].R, N));
-      F = p.name(w.f + Fc);
-      N = p.name(w.n + Nc + cross(f.local[j + 1].p, Fc));
+    vec3 Fc = {0, 0, 0}, Nc = {0, 0, 0};  // the children's, about O_j, in frame j
+    if (j < 2) {
+      Fc = in_parent ? F : p.name(mul(f.local[j + 1].R, F));
+      Nc = in_parent ? N : p.name(mul(f.local[j + 1].R, N));
+      Nc = Nc + cross(f.local[j + 1].p, Fc);
     }
+    if (wrench_in_parent_frame(leg, f, j)) {
+      // Body j's motion in frame j - 1, as leg_motion forms it before rotating.
+      const body_motion& prev = motion[j - 1];
+      const vec3& r = f.local[j].p;
+      const vec3 wr = p.name(cross(prev.w, r));
+      const vec3 u = p.name(cross(prev.wd, r) + cross(prev.w, wr));
+      const vec3 z_qd = {0, 0, qd[j]};
+      body_motion m;
+      m.w = p.name(prev.w + z_qd);
+      m.wd = p.name(prev.wd + vec3{0, 0, qdd[j]} + cross(prev.w, z_qd));
+      m.vd = p.name(prev.vd + u);
+      const wrench w = body_wrench(p, rotated_parameters(leg.chi[j], f.local[j].R), m);
+      F = p.name(w.f + mul(f.local[j].R, Fc));
+      N = p.name(w.n + mul(f.local[j].R, Nc));
+      in_parent = true;
+    } else {
+      const wrench w = body_wrench(p, leg.chi[j], motion[j]);
+      F = p.name(w.f + Fc);
+      N = p.name(w.n + Nc);
+      in_parent = false;
+    }
+    // Along joint j's axis: z of frame j, also z of frame j - 1 in the first case.
     h[j] = leg.joints[j].type == joint_type::revolute ? N[2] : F[2];
   }
   return h;

@@ -18,7 +18,8 @@ wrench body_wrench(program& p, const chi_vector& chi, const body_motion& m);
 // h_i: joint forces of the free leg (cut at its spherical joint) for the leg
 // motion (with gravity folded into the base acceleration).
 joint_values leg_inverse_dynamics(program& p, const sym_leg& leg, const leg_frames& f,
-                                  const std::array<body_motion, 3>& motion);
+                                  const std::array<body_motion, 3>& motion, const joint_values& qd,
+                                  const joint_values& qdd);
 
 // Inertial minus external wrench of the platform, in B at P's origin: what
 // the legs must supply. `ext` is the environment's wrench on the platform.
