@@ -20,6 +20,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(pkmdyn_warnings INTERFACE)
 target_compile_options(pkmdyn_warnings INTERFACE -Wall -Wextra)
 include(cmake/sanitizers.cmake)  # PKMDYN_SANITIZE, pkmdyn_sanitize(<target>)
+include(cmake/libmvec.cmake)     # PKMDYN_HAVE_AVX2_LIBMVEC
 
 # Numeric mechanism description and trajectory, beneath generator and runtime.
 add_library(pkmdyn_common INTERFACE)

@@ -11,6 +11,15 @@ target_link_libraries(pkmdyn_bench PRIVATE generated_mepam reference runtime gen
                       pkmdyn_warnings)
 target_compile_definitions(pkmdyn_bench PRIVATE PKMDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The batch on glibc's vector math (cmake/libmvec.cmake): one translation unit
+# with its own flags, nothing else built so.
+if(PKMDYN_HAVE_AVX2_LIBMVEC)
+  target_sources(pkmdyn_bench PRIVATE batch_libmvec.cpp)
+  set_source_files_properties(batch_libmvec.cpp PROPERTIES COMPILE_OPTIONS "${PKMDYN_AVX2_LIBMVEC_FLAGS}")
+  target_compile_definitions(pkmdyn_bench PRIVATE PKMDYN_BENCH_LIBMVEC)
+  target_link_libraries(pkmdyn_bench PRIVATE mvec)
+endif()
+
 # Smoke test: the executable runs (not timed).
 if(PKMDYN_BUILD_TESTS)
   add_test(NAME pkmdyn_bench_smoke

@@ -12,6 +12,9 @@
 //   BM_reference_mujoco_from_platform  runtime::solve_kinematics + the above
 //   BM_pipeline_ki_base_batch1024      1024 samples per iteration (items_per_second), SoA
 //                                      on lanes<double, 4> (pkmdyn/batch.hpp)
+//   BM_pipeline_ki_base_batch1024_libmvec  the same on lanes<double, 4, libmvec_avx2>,
+//                                      an AVX2 build of the batch alone (where the
+//                                      configuring machine runs it)
 //   BM_pipeline_ki_base_float          the float instantiation
 //
 // Run from anywhere: the config is read from the source tree.
@@ -26,6 +29,9 @@
 
 #include "mepam_fixed.hpp"
 #include "pkmdyn/batch.hpp"
+#ifdef PKMDYN_BENCH_LIBMVEC
+#include "batch_libmvec.hpp"
+#endif
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/kinematics.hpp"
 #include "pkmdyn/reference_mujoco.hpp"
@@ -219,6 +225,19 @@ void BM_reference_mujoco_from_platform(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 
+// The samples' inputs as structure-of-arrays columns, 30 of samples.size().
+void fill_columns(const std::vector<platform_sample<double>>& samples, std::vector<double>& in) {
+  const std::size_t n = samples.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& x = samples[i];
+    const std::array<const double*, 7> args{x.R.data(),    x.p.data(),        x.v.data(),     x.omega.data(),
+                                            x.vdot.data(), x.omegadot.data(), x.wrench.data()};
+    const int sizes[7] = {9, 3, 3, 3, 3, 3, 6};
+    for (int a = 0, c = 0; a < 7; ++a)
+      for (int k = 0; k < sizes[a]; ++k, ++c) in[c * n + i] = args[a][k];
+  }
+}
+
 // 1024 samples per iteration, outputs stored per sample (a controller's or an
 // identification's batch), in structure-of-arrays columns evaluated 4 at a
 // time on lanes<double, 4> (pkmdyn/batch.hpp), falling back to the library's
@@ -233,14 +252,7 @@ void BM_pipeline_ki_base_batch1024(benchmark::State& st) {
   std::vector<double*> out_cols;
   for (int c = 0; c < 30; ++c) in_cols.push_back(in.data() + c * n);
   for (int c = 0; c < 21; ++c) out_cols.push_back(out.data() + c * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& x = samples[i];
-    const std::array<const double*, 7> args{x.R.data(),    x.p.data(),        x.v.data(),     x.omega.data(),
-                                            x.vdot.data(), x.omegadot.data(), x.wrench.data()};
-    const int sizes[7] = {9, 3, 3, 3, 3, 3, 6};
-    for (int a = 0, c = 0; a < 7; ++a)
-      for (int k = 0; k < sizes[a]; ++k, ++c) in[c * n + i] = args[a][k];
-  }
+  fill_columns(samples, in);
   std::vector<int> status(n);
   const auto f = [](auto... a) { return fx::pipeline_ki_base(a...); };
   for (auto _ : st) {
@@ -253,6 +265,29 @@ void BM_pipeline_ki_base_batch1024(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(n));
 }
 
+#ifdef PKMDYN_BENCH_LIBMVEC
+// The same batch with the transcendental calls on glibc's libmvec, four lanes
+// a call, in an AVX2 build of the batch (batch_libmvec.cpp).
+void BM_pipeline_ki_base_batch1024_libmvec(benchmark::State& st) {
+  const auto& samples = data().batch;
+  const std::size_t n = samples.size();
+  std::vector<double> in(30 * n), out(21 * n);
+  std::vector<const double*> in_cols;
+  std::vector<double*> out_cols;
+  for (int c = 0; c < 30; ++c) in_cols.push_back(in.data() + c * n);
+  for (int c = 0; c < 21; ++c) out_cols.push_back(out.data() + c * n);
+  fill_columns(samples, in);
+  std::vector<int> status(n);
+  for (auto _ : st) {
+    std::size_t failures = pkmdyn::bench::pipeline_ki_base_batch_libmvec(n, in_cols.data(), out_cols.data(), status.data());
+    benchmark::DoNotOptimize(failures);
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(n));
+}
+#endif
+
 }  // namespace
 
 BENCHMARK(BM_pipeline_ki_full);
@@ -264,6 +299,9 @@ BENCHMARK(BM_idm_ki_full);
 BENCHMARK(BM_reference_mujoco);
 BENCHMARK(BM_reference_mujoco_from_platform);
 BENCHMARK(BM_pipeline_ki_base_batch1024);
+#ifdef PKMDYN_BENCH_LIBMVEC
+BENCHMARK(BM_pipeline_ki_base_batch1024_libmvec);
+#endif
 BENCHMARK(BM_pipeline_ki_base_float);
 
 // --- BM_mj_step_reference: one mj_step of the MuJoCo reference model with its

@@ -82,12 +82,12 @@ int evaluate_one(F& f, std::size_t i, const S* const* in, S* const* out) {
 // Evaluates f over samples [0, n): in has In::columns pointers, out
 // Out::columns, each to n values; status (n values) receives each sample's
 // status. Returns the number of samples whose status is nonzero.
-template <class S = double, int N = 4, class F, int... in_sizes, int... out_sizes>
+template <class S = double, int N = 4, class M = lane_math<S, N>, class F, int... in_sizes, int... out_sizes>
 std::size_t evaluate_batch(F f, signature<arguments<in_sizes...>, arguments<out_sizes...>>, std::size_t n,
                            const S* const* in, S* const* out, int* status) {
   using in_args = arguments<in_sizes...>;
   using out_args = arguments<out_sizes...>;
-  using block = lanes<S, N>;
+  using block = lanes<S, N, M>;
   static_assert(in_args::columns > 0 && out_args::columns > 0, "a generated function has inputs and outputs");
   constexpr auto nin = std::make_index_sequence<in_args::count>{};
   constexpr auto nout = std::make_index_sequence<out_args::count>{};

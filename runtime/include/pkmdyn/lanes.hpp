@@ -18,13 +18,42 @@
 //
 // The transcendental functions (sin, cos, atan2, acos, asin, sqrt, tan) call
 // std:: lane by lane: results are those of the scalar build, bit for bit
-// (sqrt and abs vectorise; the others stay scalar libm calls).
+// (sqrt and abs vectorise; the others stay scalar libm calls), unless the
+// third parameter names another policy: lanes<double, 4, libmvec_avx2>
+// (pkmdyn/lanes_libmvec.hpp) calls glibc's vector math, within a few ulp.
 #pragma once
 
 #include <cmath>
 #include <cstddef>
 
+
 namespace pkmdyn::simd {
+
+// The transcendental functions on N lanes, one std:: call a lane: bit for bit
+// the scalar build's results. lanes' third parameter can name another such
+// policy (pkmdyn/lanes_libmvec.hpp).
+template <class S, int N>
+struct lane_math {
+  static void sin(const S* a, S* r) {
+    for (int k = 0; k < N; ++k) r[k] = std::sin(a[k]);
+  }
+  static void cos(const S* a, S* r) {
+    for (int k = 0; k < N; ++k) r[k] = std::cos(a[k]);
+  }
+  static void tan(const S* a, S* r) {
+    for (int k = 0; k < N; ++k) r[k] = std::tan(a[k]);
+  }
+  static void asin(const S* a, S* r) {
+    for (int k = 0; k < N; ++k) r[k] = std::asin(a[k]);
+  }
+  static void acos(const S* a, S* r) {
+    for (int k = 0; k < N; ++k) r[k] = std::acos(a[k]);
+  }
+  static void atan2(const S* y, const S* x, S* r) {
+    for (int k = 0; k < N; ++k) r[k] = std::atan2(y[k], x[k]);
+  }
+};
+
 
 // Per-lane result of a comparison.
 template <int N>
@@ -50,7 +79,7 @@ constexpr std::size_t lanes_alignment(std::size_t bytes, std::size_t fallback) {
   return (bytes & (bytes - 1)) == 0 ? bytes : fallback;
 }
 
-template <class S, int N>
+template <class S, int N, class M = lane_math<S, N>>
 struct alignas(lanes_alignment(sizeof(S) * N, alignof(S))) lanes {
   static_assert(N > 0, "lanes needs at least one lane");
   S v[N];
@@ -142,32 +171,32 @@ struct alignas(lanes_alignment(sizeof(S) * N, alignof(S))) lanes {
   }
   friend lanes sin(const lanes& a) {
     lanes r;
-    for (int k = 0; k < N; ++k) r.v[k] = std::sin(a.v[k]);
+    M::sin(a.v, r.v);
     return r;
   }
   friend lanes cos(const lanes& a) {
     lanes r;
-    for (int k = 0; k < N; ++k) r.v[k] = std::cos(a.v[k]);
+    M::cos(a.v, r.v);
     return r;
   }
   friend lanes tan(const lanes& a) {
     lanes r;
-    for (int k = 0; k < N; ++k) r.v[k] = std::tan(a.v[k]);
+    M::tan(a.v, r.v);
     return r;
   }
   friend lanes asin(const lanes& a) {
     lanes r;
-    for (int k = 0; k < N; ++k) r.v[k] = std::asin(a.v[k]);
+    M::asin(a.v, r.v);
     return r;
   }
   friend lanes acos(const lanes& a) {
     lanes r;
-    for (int k = 0; k < N; ++k) r.v[k] = std::acos(a.v[k]);
+    M::acos(a.v, r.v);
     return r;
   }
   friend lanes atan2(const lanes& y, const lanes& x) {
     lanes r;
-    for (int k = 0; k < N; ++k) r.v[k] = std::atan2(y.v[k], x.v[k]);
+    M::atan2(y.v, x.v, r.v);
     return r;
   }
 };
