@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "pkmdyn/generator/base_params.hpp"
 #include "pkmdyn/generator/direct_dynamics.hpp"
 #include "pkmdyn/generator/jm_transpose.hpp"
 #include "pkmdyn/generator/khalil_ibrahim.hpp"
@@ -198,6 +199,15 @@ void use_base_parameters(program& p, sym_mechanism& s, const base_placement& bas
 }
 
 }  // namespace
+
+base_placement placement_of(const base_parameter_set& set) {
+  base_placement b;
+  for (const auto& p : set.parameters) {
+    b.slot.push_back(p.standard_index);
+    b.names.push_back(p.name);
+  }
+  return b;
+}
 
 model_function build_function(const mechanism_description& m, const std::string& name, emission_mode mode,
                               const reference_values& ref, const base_placement* base) {

@@ -73,3 +73,6 @@ add_test(NAME fuzz
 set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE
                      SKIP_RETURN_CODE 77 SKIP_REGULAR_EXPRESSION "PKMDYN_FUZZ_SKIP")
 # --- end fuzz
+
+# The CLI examples of README.md and docs/*.md run and exit 0 (tests/docs_examples.cmake).
+add_test(NAME docs_examples COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/docs_examples -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.cmake)

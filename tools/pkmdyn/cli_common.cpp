@@ -68,13 +68,7 @@ void write_atomically(const std::string& path, const std::string& text) {
 }
 
 gen::base_placement base_placement_for(const mechanism_description& m) {
-  const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
-  gen::base_placement b;
-  for (const auto& p : set.parameters) {
-    b.slot.push_back(p.standard_index);
-    b.names.push_back(p.name);
-  }
-  return b;
+  return gen::placement_of(gen::base_parameters_by_rules(m));
 }
 
 void plot_csv(const std::string& csv_text, const std::vector<int>& columns, const std::vector<std::string>& titles,

@@ -46,10 +46,7 @@ void add_torques(CLI::App& app) {
     gen::base_placement placement;
     if (opt->params == "base") {
       const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
-      for (const auto& p : set.parameters) {
-        placement.slot.push_back(p.standard_index);
-        placement.names.push_back(p.name);
-      }
+      placement = gen::placement_of(set);
       chi = set.base_values(chi);
     }
     const std::string name = "idm_" + opt->method + "_" + opt->params;

@@ -226,11 +226,7 @@ sample_table read_samples(const std::string& path, const mechanism_description& 
 
 regressor_model build_regressor_model(const mechanism_description& m) {
   const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
-  gen::base_placement placement;
-  for (const auto& p : set.parameters) {
-    placement.slot.push_back(p.standard_index);
-    placement.names.push_back(p.name);
-  }
+  const gen::base_placement placement = gen::placement_of(set);
   regressor_model r;
   const gen::reference_values ref = gen::compute_reference_values(m);
   r.function = gen::build_function(m, "regressor_base", gen::emission_mode::inertia, ref, &placement);

@@ -19,6 +19,9 @@ struct base_placement {
   std::vector<int> slot;
   std::vector<std::string> names;
 };
+struct base_parameter_set;
+// The placement of a base parameter set's parameters.
+base_placement placement_of(const base_parameter_set& set);
 
 struct model_function {
   std::string name;    // e.g. "idm_ki_full"
