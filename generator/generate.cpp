@@ -140,7 +140,7 @@ std::string report_markdown(const mechanism_description& m, const std::vector<mo
     std::snprintf(line, sizeof line, "| %s | %.0f | %.0f | %.0f%% | ", stem.c_str(), nf, nb, 100.0 * (1.0 - nb / nf));
     rows += line;
     if (pf && pb) {
-      std::snprintf(line, sizeof line, "%d | %d | %.0f%% |\n", pf->mul, pb->mul,
+      std::snprintf(line, sizeof line, "%ld | %ld | %.0f%% |\n", pf->mul, pb->mul,
                     100.0 * (1.0 - double(pb->mul) / double(pf->mul)));
       rows += line;
     } else {
