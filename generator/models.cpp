@@ -186,8 +186,15 @@ namespace {
 // zero): the full model evaluated there is the base model. In fixed mode the
 // numbers of the full set already give the same function.
 void use_base_parameters(program& p, sym_mechanism& s, const base_placement& base, emission_mode mode) {
-  if (mode == emission_mode::fixed) return;
   std::vector<ex> placed(s.standard_parameters().size(), 0);
+  if (mode == emission_mode::fixed) {
+    // The base values as numbers: the same model as the full one at the
+    // config's parameters, with the grouped zeros folded.
+    if (base.values.size() != base.slot.size()) return;
+    for (std::size_t k = 0; k < base.slot.size(); ++k) placed.at(base.slot[k]) = number(base.values[k]);
+    s.set_standard_parameters(placed);
+    return;
+  }
   std::string doc = "base inertial parameters, in the order of `pkmdyn baseparams`:";
   for (const auto& n : base.names) doc += " " + n;
   auto b = p.input("chi_base", base.slot.size(), doc);
@@ -206,6 +213,7 @@ base_placement placement_of(const base_parameter_set& set) {
     b.slot.push_back(p.standard_index);
     b.names.push_back(p.name);
   }
+  b.values = set.base_values(set.standard_values);
   return b;
 }
 

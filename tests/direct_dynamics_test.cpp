@@ -120,11 +120,7 @@ TEST_CASE("the direct model in inertia mode with the base parameters equals the 
   const auto& m = mepam_config();
   const auto ref = gen::compute_reference_values(m);
   const auto base = gen::base_parameters_by_rules(m);
-  gen::base_placement placement;
-  for (const auto& b : base.parameters) {
-    placement.slot.push_back(b.standard_index);
-    placement.names.push_back(b.name);
-  }
+  const gen::base_placement placement = gen::placement_of(base);
   const std::vector<double> chi_base = base.base_values(m.standard_parameters());
   const auto f = gen::build_function(m, "ddm_noc_base", gen::emission_mode::inertia, ref, &placement);
   const auto rs = test::random_states(m, 100, 99u, true);

@@ -290,10 +290,7 @@ derived& derived_for(const mechanism_description& m) {
     d->mech = &m;
     d->ref = gen::compute_reference_values(m);
     d->base = gen::base_parameters_by_rules(m);
-    for (const auto& p : d->base.parameters) {
-      d->placement.slot.push_back(p.standard_index);
-      d->placement.names.push_back(p.name);
-    }
+    d->placement = gen::placement_of(d->base);
     d->chi = standard_chi(m);
     d->chi_base = d->base.base_values(d->chi);
   }

@@ -176,10 +176,7 @@ fixture& the_fixture() {
     x.mech = gen::load_mechanism("configs/mepam.yaml");
     x.ref = gen::compute_reference_values(x.mech);
     const gen::base_parameter_set set = gen::base_parameters_by_rules(x.mech);
-    for (const auto& p : set.parameters) {
-      x.placement.slot.push_back(p.standard_index);
-      x.placement.names.push_back(p.name);
-    }
+    x.placement = gen::placement_of(set);
     x.chi = set.standard_values;
     x.chi_base = set.base_values(set.standard_values);
     x.geometry = gen::geometry_values(x.mech);

@@ -50,11 +50,7 @@ struct fixture {
     m = gen::load_mechanism(std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml");
     regressor = ident::build_regressor_model(m);
     const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
-    gen::base_placement placement;
-    for (const auto& p : set.parameters) {
-      placement.slot.push_back(p.standard_index);
-      placement.names.push_back(p.name);
-    }
+    const gen::base_placement placement = gen::placement_of(set);
     chi_base = set.base_values(set.standard_values);
     idm = gen::build_function(m, "idm_ki_base", gen::emission_mode::inertia, gen::compute_reference_values(m),
                               &placement);

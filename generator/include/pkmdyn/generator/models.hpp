@@ -18,6 +18,7 @@ namespace pkmdyn::gen {
 struct base_placement {
   std::vector<int> slot;
   std::vector<std::string> names;
+  std::vector<double> values;  // the config's base values (K chi), folded in fixed mode
 };
 struct base_parameter_set;
 // The placement of a base parameter set's parameters.
