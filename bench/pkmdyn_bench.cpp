@@ -239,10 +239,10 @@ void fill_columns(const std::vector<platform_sample<double>>& samples, std::vect
 }
 
 // 1024 samples per iteration, outputs stored per sample (a controller's or an
-// identification's batch), in structure-of-arrays columns evaluated 4 at a
-// time on lanes<double, 4> (pkmdyn/batch.hpp), falling back to the library's
-// double instantiation for a block with a failing sample (none here).
-void BM_pipeline_ki_base_batch1024(benchmark::State& st) {
+// identification's batch), in structure-of-arrays columns: `evaluate(n, in,
+// out, status)` is a batch entry point over them.
+template <class Evaluate>
+void run_batch(benchmark::State& st, Evaluate evaluate) {
   const auto& samples = data().batch;
   const std::size_t n = samples.size();
   // Columns in pkmdyn::simd::pipeline_signature order: R, p, v, omega, vdot,
@@ -254,10 +254,8 @@ void BM_pipeline_ki_base_batch1024(benchmark::State& st) {
   for (int c = 0; c < 21; ++c) out_cols.push_back(out.data() + c * n);
   fill_columns(samples, in);
   std::vector<int> status(n);
-  const auto f = [](auto... a) { return fx::pipeline_ki_base(a...); };
   for (auto _ : st) {
-    std::size_t failures = pkmdyn::simd::evaluate_batch(f, pkmdyn::simd::pipeline_signature{}, n, in_cols.data(),
-                                                        out_cols.data(), status.data());
+    std::size_t failures = evaluate(n, in_cols.data(), out_cols.data(), status.data());
     benchmark::DoNotOptimize(failures);
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
@@ -265,26 +263,20 @@ void BM_pipeline_ki_base_batch1024(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(n));
 }
 
+// Evaluated 4 at a time on lanes<double, 4> (pkmdyn/batch.hpp), falling back to
+// the library's double instantiation for a block with a failing sample (none here).
+void BM_pipeline_ki_base_batch1024(benchmark::State& st) {
+  run_batch(st, [](std::size_t n, const double* const* in, double* const* out, int* status) {
+    const auto f = [](auto... a) { return fx::pipeline_ki_base(a...); };
+    return pkmdyn::simd::evaluate_batch(f, pkmdyn::simd::pipeline_signature{}, n, in, out, status);
+  });
+}
+
 #ifdef PKMDYN_BENCH_LIBMVEC
 // The same batch with the transcendental calls on glibc's libmvec, four lanes
 // a call, in an AVX2 build of the batch (batch_libmvec.cpp).
 void BM_pipeline_ki_base_batch1024_libmvec(benchmark::State& st) {
-  const auto& samples = data().batch;
-  const std::size_t n = samples.size();
-  std::vector<double> in(30 * n), out(21 * n);
-  std::vector<const double*> in_cols;
-  std::vector<double*> out_cols;
-  for (int c = 0; c < 30; ++c) in_cols.push_back(in.data() + c * n);
-  for (int c = 0; c < 21; ++c) out_cols.push_back(out.data() + c * n);
-  fill_columns(samples, in);
-  std::vector<int> status(n);
-  for (auto _ : st) {
-    std::size_t failures = pkmdyn::bench::pipeline_ki_base_batch_libmvec(n, in_cols.data(), out_cols.data(), status.data());
-    benchmark::DoNotOptimize(failures);
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  }
-  st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(n));
+  run_batch(st, pkmdyn::bench::pipeline_ki_base_batch_libmvec);
 }
 #endif
 

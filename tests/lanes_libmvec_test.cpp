@@ -12,7 +12,7 @@
 #include "mepam_fixed.hpp"
 #include "pkmdyn/batch.hpp"
 #include "pkmdyn/lanes_libmvec.hpp"
-#include "pkmdyn/trajectory.hpp"
+#include "support/pipeline_samples.hpp"
 
 // The scalar reference is generated_mepam's compiled (portable) instantiation.
 extern template int pkmdyn::mepam::fixed::pipeline_ki_base<double>(const double*, const double*, const double*,
@@ -21,25 +21,17 @@ extern template int pkmdyn::mepam::fixed::pipeline_ki_base<double>(const double*
 
 namespace {
 
-constexpr int in_columns = 30;
-constexpr int out_columns = 21;
+constexpr int in_columns = pkmdyn::test::pipeline_in_columns;
+constexpr int out_columns = pkmdyn::test::pipeline_out_columns;
 
 }  // namespace
 
 TEST_CASE("lanes_libmvec: the batch on libmvec stays within 1e-12 of the scalar pipeline along A", "[lanes]") {
-  pkmdyn::trajectory_description tr = pkmdyn::paper_trajectory('A');
-  const int n = tr.samples;  // 201: 50 blocks of four and one sample alone
+  const auto samples = pkmdyn::test::trajectory_a_samples(201);  // 50 blocks of four and one alone
+  const int n = static_cast<int>(samples.size());
   std::vector<double> in(in_columns * n), out(out_columns * n, 0.0), ref(out_columns * n, 0.0);
   for (int i = 0; i < n; ++i) {
-    const pkmdyn::platform_state s = pkmdyn::evaluate(tr, tr.time(i));
-    double x[in_columns];
-    std::copy(s.R.begin(), s.R.end(), x);
-    std::copy(s.p.begin(), s.p.end(), x + 9);
-    std::copy(s.v.begin(), s.v.end(), x + 12);
-    std::copy(s.omega.begin(), s.omega.end(), x + 15);
-    std::copy(s.vdot.begin(), s.vdot.end(), x + 18);
-    std::copy(s.omegadot.begin(), s.omegadot.end(), x + 21);
-    for (int k = 0; k < 6; ++k) x[24 + k] = (k + 1) * 0.5 * std::cos(0.01 * i + k);
+    const double* x = samples[i].x;
     for (int c = 0; c < in_columns; ++c) in[c * n + i] = x[c];
     double y[out_columns];
     REQUIRE(pkmdyn::mepam::fixed::pipeline_ki_base(x, x + 9, x + 12, x + 15, x + 18, x + 21, x + 24, y, y + 9,

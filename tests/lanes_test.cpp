@@ -13,6 +13,7 @@
 #include "pkmdyn/batch.hpp"
 #include "pkmdyn/lanes.hpp"
 #include "pkmdyn/trajectory.hpp"
+#include "support/pipeline_samples.hpp"
 
 // The scalar reference is generated_mepam's compiled instantiation.
 extern template int pkmdyn::mepam::fixed::pipeline_ki_base<double>(const double*, const double*, const double*,
@@ -24,32 +25,10 @@ namespace {
 namespace fx = pkmdyn::mepam::fixed;
 using lanes4 = pkmdyn::simd::lanes<double, 4>;
 
-constexpr int in_columns = 30;   // R 9, p v omega vdot omegadot 3 each, wrench 6
-constexpr int out_columns = 21;  // q 9, lambda 6, tau 6
-
-// One sample, its arguments flattened in the order of batch.hpp's columns.
-struct sample {
-  double x[in_columns];
-};
-
-std::vector<sample> trajectory_a(int n) {
-  pkmdyn::trajectory_description tr = pkmdyn::paper_trajectory('A');
-  tr.samples = n;
-  std::vector<sample> out(n);
-  for (int i = 0; i < n; ++i) {
-    const pkmdyn::platform_state s = pkmdyn::evaluate(tr, tr.time(i));
-    double* x = out[i].x;
-    std::copy(s.R.begin(), s.R.end(), x);
-    std::copy(s.p.begin(), s.p.end(), x + 9);
-    std::copy(s.v.begin(), s.v.end(), x + 12);
-    std::copy(s.omega.begin(), s.omega.end(), x + 15);
-    std::copy(s.vdot.begin(), s.vdot.end(), x + 18);
-    std::copy(s.omegadot.begin(), s.omegadot.end(), x + 21);
-    // A nonzero wrench, so that its columns reach the outputs too.
-    for (int k = 0; k < 6; ++k) x[24 + k] = (k + 1) * 0.5 * std::cos(0.01 * i + k);
-  }
-  return out;
-}
+constexpr int in_columns = pkmdyn::test::pipeline_in_columns;
+constexpr int out_columns = pkmdyn::test::pipeline_out_columns;
+using sample = pkmdyn::test::pipeline_sample;
+std::vector<sample> trajectory_a(int n) { return pkmdyn::test::trajectory_a_samples(n); }
 
 struct scalar_result {
   int status = 0;
