@@ -130,7 +130,20 @@ class lowering {
     if (is_a<add>(e)) {
       std::vector<canonical> terms;
       for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(canon(e.op(i)));
-      std::sort(terms.begin(), terms.end(), [](const canonical& x, const canonical& y) { return x.key < y.key; });
+      std::sort(terms.begin(), terms.end(), [](const canonical& x, const canonical& y) {
+        return x.key < y.key || (x.key == y.key && x.sign < y.sign);
+      });
+      // Equal keys are equal values (two temporaries of one definition that
+      // GiNaC could not tell apart): x - x drops out, as sum() drops it.
+      std::vector<canonical> kept;
+      for (const auto& t : terms) {
+        if (!kept.empty() && kept.back().key == t.key && kept.back().sign != t.sign) {
+          kept.pop_back();
+          continue;
+        }
+        kept.push_back(t);
+      }
+      terms = std::move(kept);
       // The key-first term sets the sign of the sum.
       const int flip = terms.empty() ? 1 : terms[0].sign;
       std::string k = "+(";
@@ -303,6 +316,18 @@ class lowering {
 
   // Sum of signed terms: positives first, then subtractions.
   ir_ref sum(std::vector<ir_ref> terms) {
+    // x - x: two temporaries of one definition lower to one node.
+    for (std::size_t i = 0; i < terms.size();) {
+      const ir_ref t = terms[i];
+      const auto opposite = std::find_if(terms.begin() + static_cast<std::ptrdiff_t>(i) + 1, terms.end(),
+                                         [&t](const ir_ref& u) { return u.node == t.node && u.negated != t.negated; });
+      if (opposite == terms.end()) {
+        ++i;
+        continue;
+      }
+      terms.erase(opposite);
+      terms.erase(terms.begin() + static_cast<std::ptrdiff_t>(i));
+    }
     merge_existing(terms, true);
     std::stable_partition(terms.begin(), terms.end(), [](const ir_ref& r) { return !r.negated; });
     if (terms.empty()) return constant(0.0);
@@ -328,10 +353,14 @@ class lowering {
     return {acc, neg};
   }
 
+  // Operands by canonical key, then sign: equal keys are equal values, so
+  // what remains of GiNaC's order among them changes nothing.
   std::vector<ex> sorted_operands(const ex& e) {
-    std::vector<std::pair<std::string, ex>> ops;
-    for (std::size_t i = 0; i < e.nops(); ++i) ops.emplace_back(canon(e.op(i)).key, e.op(i));
-    std::stable_sort(ops.begin(), ops.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<std::pair<canonical, ex>> ops;
+    for (std::size_t i = 0; i < e.nops(); ++i) ops.emplace_back(canon(e.op(i)), e.op(i));
+    std::stable_sort(ops.begin(), ops.end(), [](const auto& x, const auto& y) {
+      return x.first.key < y.first.key || (x.first.key == y.first.key && x.first.sign < y.first.sign);
+    });
     std::vector<ex> r;
     for (auto& o : ops) r.push_back(o.second);
     return r;
