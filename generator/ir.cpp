@@ -253,11 +253,6 @@ class lowering {
     return it == hash_.end() ? -1 : it->second;
   }
 
-  int find_ordered(op_kind op, int a, int b) const {
-    auto it = hash_.find(node_key{op, a, b, -1, -1, 0});
-    return it == hash_.end() ? -1 : it->second;
-  }
-
   int materialise(ir_ref r) { return r.negated ? emit(op_kind::neg, r.node) : r.node; }
 
   ir_ref constant(double v) {
@@ -292,7 +287,7 @@ class lowering {
     }
     const ir_ref& pos = a.negated ? b : a;
     const ir_ref& neg = a.negated ? a : b;
-    return find_ordered(op_kind::sub, pos.node, neg.node);
+    return find(op_kind::sub, pos.node, neg.node);
   }
 
   // Pairs that some earlier expression has already computed are merged first

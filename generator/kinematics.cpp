@@ -23,6 +23,12 @@ leg_frames leg_geometry(program& p, const sym_leg& leg, const joint_values& q) {
   return f;
 }
 
+vec3 child_origin_acceleration(program& p, const body_motion& parent, const vec3& r) {
+  const vec3 wr = p.name(cross(parent.w, r));
+  const vec3 u = p.name(cross(parent.wd, r) + cross(parent.w, wr));
+  return p.name(parent.vd + u);
+}
+
 std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_frames& f, const joint_values& qd,
                                       const joint_values& qdd, const vec3& base_vd) {
   std::array<body_motion, 3> out;
@@ -35,9 +41,8 @@ std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_
     body_motion b;
     const vec3 w_in = p.name(mul_t(R, prev.w));  // antecedent's rate in this frame
     const vec3 wr = p.name(cross(prev.w, r));
-    const vec3 u = p.name(cross(prev.wd, r) + cross(prev.w, wr));
     const vec3 v_base = p.name(mul_t(R, prev.v + wr));
-    const vec3 vd_base = p.name(mul_t(R, p.name(prev.vd + u)));
+    const vec3 vd_base = p.name(mul_t(R, child_origin_acceleration(p, prev, r)));
     const vec3 wd_base = p.name(mul_t(R, prev.wd));
     if (revolute) {
       b.w = p.name(w_in + z_qd);

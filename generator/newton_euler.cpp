@@ -67,14 +67,11 @@ joint_values leg_inverse_dynamics(program& p, const sym_leg& leg, const leg_fram
     if (wrench_in_parent_frame(leg, f, j)) {
       // Body j's motion in frame j - 1, as leg_motion forms it before rotating.
       const body_motion& prev = motion[j - 1];
-      const vec3& r = f.local[j].p;
-      const vec3 wr = p.name(cross(prev.w, r));
-      const vec3 u = p.name(cross(prev.wd, r) + cross(prev.w, wr));
       const vec3 z_qd = {0, 0, qd[j]};
       body_motion m;
       m.w = p.name(prev.w + z_qd);
       m.wd = p.name(prev.wd + vec3{0, 0, qdd[j]} + cross(prev.w, z_qd));
-      m.vd = p.name(prev.vd + u);
+      m.vd = child_origin_acceleration(p, prev, f.local[j].p);
       const wrench w = body_wrench(p, rotated_parameters(leg.chi[j], f.local[j].R), m);
       F = p.name(w.f + mul(f.local[j].R, Fc));
       N = p.name(w.n + mul(f.local[j].R, Nc));

@@ -75,6 +75,14 @@ struct soa {
   double y(int c, std::size_t i) const { return out_cols[c][i]; }
 };
 
+// Sample i of the batch against the scalar function on the same inputs.
+double error_against_scalar(const soa& b, const sample& s, std::size_t i) {
+  const scalar_result ref = scalar(s);
+  double got[out_columns];
+  for (int c = 0; c < out_columns; ++c) got[c] = b.y(c, i);
+  return relative_error(got, ref.y);
+}
+
 const auto pipeline = [](auto... a) { return fx::pipeline_ki_base(a...); };
 
 }  // namespace
@@ -133,10 +141,7 @@ TEST_CASE("lanes: evaluate_batch over 1024 samples of trajectory A", "[lanes]") 
   double worst = 0.0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     REQUIRE(b.status[i] == 0);
-    const scalar_result ref = scalar(samples[i]);
-    double got[out_columns];
-    for (int c = 0; c < out_columns; ++c) got[c] = b.y(c, i);
-    worst = std::max(worst, relative_error(got, ref.y));
+    worst = std::max(worst, error_against_scalar(b, samples[i], i));
   }
   CHECK(worst <= 1e-14);
 }
@@ -168,10 +173,7 @@ TEST_CASE("lanes: an unreachable sample gets its status, the others their output
       continue;
     }
     REQUIRE(b.status[i] == 0);
-    const scalar_result ref = scalar(samples[i]);
-    double got[out_columns];
-    for (int c = 0; c < out_columns; ++c) got[c] = b.y(c, i);
-    worst = std::max(worst, relative_error(got, ref.y));
+    worst = std::max(worst, error_against_scalar(b, samples[i], i));
   }
   CHECK(worst <= 1e-14);
 }

@@ -158,6 +158,14 @@ struct alignas(lanes_alignment(sizeof(S) * N, alignof(S))) lanes {
     return m;
   }
 
+  // Every lane of a through one of the policy's functions (lane_math above).
+  template <void (*f)(const S*, S*)>
+  static lanes through(const lanes& a) {
+    lanes r;
+    f(a.v, r.v);
+    return r;
+  }
+
   // The functions the generated code calls (its `using std::...;` list).
   friend lanes abs(const lanes& a) {
     lanes r;
@@ -169,31 +177,11 @@ struct alignas(lanes_alignment(sizeof(S) * N, alignof(S))) lanes {
     for (int k = 0; k < N; ++k) r.v[k] = std::sqrt(a.v[k]);
     return r;
   }
-  friend lanes sin(const lanes& a) {
-    lanes r;
-    M::sin(a.v, r.v);
-    return r;
-  }
-  friend lanes cos(const lanes& a) {
-    lanes r;
-    M::cos(a.v, r.v);
-    return r;
-  }
-  friend lanes tan(const lanes& a) {
-    lanes r;
-    M::tan(a.v, r.v);
-    return r;
-  }
-  friend lanes asin(const lanes& a) {
-    lanes r;
-    M::asin(a.v, r.v);
-    return r;
-  }
-  friend lanes acos(const lanes& a) {
-    lanes r;
-    M::acos(a.v, r.v);
-    return r;
-  }
+  friend lanes sin(const lanes& a) { return through<&M::sin>(a); }
+  friend lanes cos(const lanes& a) { return through<&M::cos>(a); }
+  friend lanes tan(const lanes& a) { return through<&M::tan>(a); }
+  friend lanes asin(const lanes& a) { return through<&M::asin>(a); }
+  friend lanes acos(const lanes& a) { return through<&M::acos>(a); }
   friend lanes atan2(const lanes& y, const lanes& x) {
     lanes r;
     M::atan2(y.v, x.v, r.v);

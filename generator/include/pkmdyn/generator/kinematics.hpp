@@ -33,6 +33,9 @@ leg_frames leg_geometry(program& p, const sym_leg& leg, const joint_values& q);
 struct body_motion {
   vec3 w, wd, v, vd;
 };
+// Linear acceleration of the origin of a child frame, at r in the parent's
+// frame, in the parent's frame (before any rotation into the child).
+vec3 child_origin_acceleration(program& p, const body_motion& parent, const vec3& r);
 // Forward recursion from the base (at rest, linear acceleration base_vd in B,
 // e.g. -g to fold gravity in) along the leg.
 std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_frames& f, const joint_values& qd,
