@@ -111,6 +111,10 @@ class lowering {
     std::string key;
     int sign = 1;
   };
+  // Canonical order: by key, then sign (equal keys are equal values).
+  static bool before(const canonical& x, const canonical& y) {
+    return x.key < y.key || (x.key == y.key && x.sign < y.sign);
+  }
 
   canonical canon(const ex& e) {
     if (is_a<symbol>(e)) {
@@ -130,9 +134,7 @@ class lowering {
     if (is_a<add>(e)) {
       std::vector<canonical> terms;
       for (std::size_t i = 0; i < e.nops(); ++i) terms.push_back(canon(e.op(i)));
-      std::sort(terms.begin(), terms.end(), [](const canonical& x, const canonical& y) {
-        return x.key < y.key || (x.key == y.key && x.sign < y.sign);
-      });
+      std::sort(terms.begin(), terms.end(), before);
       // Equal keys are equal values (two temporaries of one definition that
       // GiNaC could not tell apart): x - x drops out, as sum() drops it.
       std::vector<canonical> kept;
@@ -200,9 +202,8 @@ class lowering {
 
   // A temporary keys by the structure of its definition, hashed so that keys
   // stay short, and not by its index: the index follows the order in which the
-  // derivation created it, which C++ leaves unspecified between the operands of
-  // one expression (and compilers do differ there), so an index key made the
-  // generated text depend on the build configuration.
+  // derivation created it, which differed between builds (an ASan build wrote
+  // other text; docs/derivation.md, "Determinism").
   void structural_key(atom& a) {
     const ex& definition = p_.temporaries()[a.temp].definition;
     const canonical c = canon(definition);
@@ -353,9 +354,7 @@ class lowering {
   std::vector<ex> sorted_operands(const ex& e) {
     std::vector<std::pair<canonical, ex>> ops;
     for (std::size_t i = 0; i < e.nops(); ++i) ops.emplace_back(canon(e.op(i)), e.op(i));
-    std::stable_sort(ops.begin(), ops.end(), [](const auto& x, const auto& y) {
-      return x.first.key < y.first.key || (x.first.key == y.first.key && x.first.sign < y.first.sign);
-    });
+    std::stable_sort(ops.begin(), ops.end(), [](const auto& x, const auto& y) { return before(x.first, y.first); });
     std::vector<ex> r;
     for (auto& o : ops) r.push_back(o.second);
     return r;
