@@ -292,7 +292,7 @@ class mechanism_parser {
 
   pkmdyn::leg_description parse_leg(const YAML::Node& n, const std::string& path, std::size_t i) {
     rd_.expect_map(n, path, "a leg");
-    rd_.check_keys(n, path, {"name", "elbow", "motors", "joints", "bodies"});
+    rd_.check_keys(n, path, {"name", "elbow", "motors", "joints", "bodies", "tip"});
     pkmdyn::leg_description leg;
     leg.name = std::to_string(i + 1);
     if (const YAML::Node name = n["name"]; name.IsDefined()) {
@@ -331,7 +331,11 @@ class mechanism_parser {
                "expected one body per joint (" + std::to_string(leg.joints.size()) + "), got " +
                    std::to_string(bodies.size()));
     }
-    for (std::size_t j = 0; j < bodies.size(); ++j) leg.bodies.push_back(parse_body(bodies[j], index(bpath, j)));
+    for (std::size_t j = 0; j < bodies.size(); ++j) leg.bodies.push_back(parse_leg_body(bodies[j], index(bpath, j)));
+    if (const YAML::Node t = n["tip"]; t.IsDefined()) {
+      leg.tip = rd_.vector<3>(t, child(path, "tip"), constants_);
+      for (double& c : leg.tip) c = snap_length(c);
+    }
 
     const std::size_t na = leg.active_count();
     if (const YAML::Node a = n["motors"]; a.IsDefined()) {
@@ -414,6 +418,26 @@ class mechanism_parser {
       j.range = lim;
     }
     return j;
+  }
+
+  // A leg body may be massless: `null`, or `{m: 0}` with J and ms absent or zero.
+  pkmdyn::body_description parse_leg_body(const YAML::Node& n, const std::string& path) {
+    if (n.IsNull()) return {};
+    rd_.expect_map(n, path, "a body {J, ms, m}, or null for a massless body");
+    const YAML::Node m = rd_.require(n, path, "m");
+    if (rd_.number(m, child(path, "m"), constants_) != 0.0) return parse_body(n, path);
+    rd_.check_keys(n, path, {"J", "ms", "m"});
+    pkmdyn::body_description b;
+    if (const YAML::Node J = n["J"]; J.IsDefined()) {
+      const auto Jv = rd_.matrix(J, child(path, "J"), 3, 3, constants_);
+      for (double v : Jv)
+        if (v != 0.0) rd_.fail(J, child(path, "J"), "a massless body (m: 0) must have no inertia, got J entry " + fmt_g(v));
+    }
+    if (const YAML::Node ms = n["ms"]; ms.IsDefined()) {
+      for (double v : rd_.vector<3>(ms, child(path, "ms"), constants_))
+        if (v != 0.0) rd_.fail(ms, child(path, "ms"), "a massless body (m: 0) must have no first moment, got " + fmt_g(v));
+    }
+    return b;
   }
 
   pkmdyn::body_description parse_body(const YAML::Node& n, const std::string& path) {

@@ -568,3 +568,34 @@ TEST_CASE("fuzz regressions: expensive expressions in a config", "[mechanism][er
                         Contains("the file's expressions are too large in all (more than 10000 terms"));
   }
 }
+
+TEST_CASE("massless leg bodies and the tip offset", "[mechanism]") {
+  const std::string first_body =
+      "{J: [[2.851e-6, 0, -0.7160e-6], [0, 196.5e-6, 0], [-0.7160e-6, 0, 199.0e-6]],\n"
+      "         ms: [0.0021, 0, -5.913e-6], m: 0.0415}";
+  SECTION("null and {m: 0} load as massless") {
+    for (const std::string body : {"null", "{m: 0}", "{J: [[0, 0, 0], [0, 0, 0], [0, 0, 0]], ms: [0, 0, 0], m: 0}"}) {
+      INFO(body);
+      const auto m = parse_mechanism(mutate(first_body, body), "ok.yaml");
+      CHECK(m.legs[0].bodies[0].massless());
+      CHECK(m.legs[0].bodies[0].chi() == std::array<double, 10>{});
+      CHECK_FALSE(m.legs[1].bodies[0].massless());
+    }
+  }
+  SECTION("m: 0 with an inertia or a first moment is refused") {
+    check_refused(first_body, "{J: [[1e-6, 0, 0], [0, 0, 0], [0, 0, 0]], m: 0}", "{J: [[1e-6", "legs[0].bodies[0].J",
+                  "massless body (m: 0) must have no inertia");
+    check_refused(first_body, "{ms: [0, 0.01, 0], m: 0}", "{ms: [0, 0.01", "legs[0].bodies[0].ms",
+                  "massless body (m: 0) must have no first moment");
+  }
+  SECTION("the platform keeps a positive mass") {
+    check_refused("m: 0.0809", "m: 0", "    m: 0\n", "platform.body.m", "mass must be positive");
+  }
+  SECTION("tip: default zero, expressions allowed, shape checked") {
+    CHECK(parse_mechanism(mepam_text(), "ok.yaml").legs[0].tip == std::array<double, 3>{});
+    const auto m = parse_mechanism(mutate("    elbow: 1\n", "    elbow: 1\n    tip: [0, 0.5*wz, 1e-17]\n"), "ok.yaml");
+    CHECK(m.legs[0].tip[1] == Approx(0.055));
+    CHECK(m.legs[0].tip[2] == 0.0);  // snapped like every length
+    check_refused("    elbow: 1\n", "    elbow: 1\n    tip: [0, 1]\n", "tip: [0, 1]", "legs[0].tip", "expected");
+  }
+}

@@ -46,6 +46,9 @@ struct body_description {
   std::array<double, 10> chi() const {
     return {J[0], J[1], J[2], J[4], J[5], J[8], ms[0], ms[1], ms[2], m};
   }
+  // A leg body with no mass and no inertia (a universal joint's cross);
+  // the loader refuses m = 0 with a non-zero J or ms.
+  bool massless() const { return m == 0.0; }
 };
 
 struct leg_description {
@@ -53,6 +56,9 @@ struct leg_description {
   int elbow = 1;  // assembly mode of a planar 2R pair: sign of sin of its second angle
   std::vector<joint_description> joints;  // base outward, exactly three
   std::vector<body_description> bodies;   // one per joint
+  // Centre of the spherical joint in the frame of the last joint (m); the
+  // vertex is B_T_3 tip. Zero: the origin of frame 3 (MEPaM).
+  std::array<double, 3> tip{};
   // motor rates = motors * active joint rates, row-major n_active x n_active
   std::vector<double> motors;
   std::size_t active_count() const {
