@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "pkmdyn/errors.hpp"
+
 namespace pkmdyn::gen {
 
 using namespace GiNaC;
@@ -112,6 +114,12 @@ leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double>
     inv.inv_det = *inv_det;
   } else {
     inv.det = p.name(dot(c1, a1));
+    // Zero as an expression: no pose moves the spherical joint in all three
+    // directions (a structural singularity of the config, not of a state).
+    if (inv.det.is_zero())
+      throw input_error("leg " + std::to_string(leg + 1) +
+                        " is singular in every pose: det J_3i is identically zero (its joints cannot move the "
+                        "spherical joint in three independent directions)");
     inv.inv_det = p.name(pow(inv.det, -1));
     if (threshold)
       p.guard(inv.det, true, *threshold, status_leg_singular,

@@ -8,6 +8,7 @@
 #include "pkmdyn/generator/jm_transpose.hpp"
 #include "pkmdyn/generator/khalil_ibrahim.hpp"
 #include "pkmdyn/generator/noc.hpp"
+#include "pkmdyn/errors.hpp"
 #include "pkmdyn/trajectory.hpp"
 
 namespace pkmdyn::gen {
@@ -102,7 +103,7 @@ std::array<double, 6> home_inertia_thresholds(const mechanism_description& m, co
   if (lower(p, "reference_inertia", "").evaluate({std::vector<double>(home.R.begin(), home.R.end()),
                                                   std::vector<double>(home.p.begin(), home.p.end())},
                                                  out) != 0)
-    throw std::invalid_argument(m.source + ": I_M cannot be evaluated at the home pose");
+    throw input_error(m.source + ": I_M cannot be evaluated at the home pose");
   std::array<double, 6> t{};
   const std::array<double, 6> d = ldlt_pivots(out[0]);
   for (int k = 0; k < 6; ++k) t[k] = std::fabs(d[k]) * 1e-12;
@@ -144,12 +145,22 @@ reference_values compute_reference_values(const mechanism_description& m) {
   const platform_state st = platform_state_from_coordinates(c);
   std::vector<std::vector<double>> out;
   const int status = f.evaluate({std::vector<double>(st.R.begin(), st.R.end()), {h[0], h[1], h[2]}}, out);
-  if (status != 0) throw std::invalid_argument(m.source + ": the home pose is not assembled (status " +
+  if (status != 0) throw input_error(m.source + ": the home pose is not assembled (status " +
                                                std::to_string(status) + ")");
   for (std::size_t i = 0; i < m.legs.size(); ++i)
     ref.det_threshold[i] = std::fabs(out[0][i]) * m.limits.leg_condition;
   ref.pivots = choose_pivots(out[1], m.limits.parallel_condition, m.length_scale());
   ref.wrench_det_threshold = std::fabs(out[2][0]) / m.limits.parallel_condition;
+  // Thresholds are fractions of their home values: a singular home pose would
+  // leave a guard at zero, which no state fails.
+  for (std::size_t i = 0; i < m.legs.size(); ++i)
+    if (!(ref.det_threshold[i] > 0.0))
+      throw input_error(m.source + ": home: leg " + m.legs[i].name + " is singular at the home pose (det J_3i = " +
+                        std::to_string(out[0][i]) + ")");
+  for (double t : ref.pivots.threshold)
+    if (!(t > 0.0)) throw input_error(m.source + ": home: the home pose is parallel singular (J_M^-1 is rank deficient)");
+  if (structured && !(ref.wrench_det_threshold > 0.0))
+    throw input_error(m.source + ": home: the home pose is parallel singular (the J_M^T solve's determinant is 0)");
   ref.inertia_threshold = home_inertia_thresholds(m, ref, st);
   return ref;
 }

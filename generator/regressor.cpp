@@ -1,5 +1,7 @@
 #include "pkmdyn/generator/regressor.hpp"
 
+#include "pkmdyn/errors.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
@@ -29,7 +31,7 @@ rank_report check_minimality(const mechanism_description& m, const base_paramete
   const model_function kin = build_function(m, "kinematics", emission_mode::fixed, ref);
   const model_function idm = build_function(m, "idm_ki_full", emission_mode::inertia, ref);
   const std::size_t n_std = set.standard_names.size();
-  if (!m.home) throw std::invalid_argument(m.source + ": the rank test needs a home pose");
+  if (!m.home) throw input_error(m.source + ": the rank test needs a home pose");
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double pi = 3.14159265358979323846;
