@@ -11,6 +11,10 @@
 //  - the regressor (D chi = lambda, D_b chi_b = lambda, D_KI = D_NOC);
 //  - I_M symmetric positive definite, and I_M qddot_A = lambda(qd = 0) - lambda(qd = 0, qdd = 0).
 //
+// MuJoCo gets the platform state only and completes the leg state itself
+// (reference::mujoco_reference::complete_state), so a wrong leg value, rate or
+// acceleration of the runtime kinematics shows as a torque difference.
+//
 // Errors are "relative" in the sense of interfaces.md section 3: for each of the
 // six columns, max over the samples of |got - ref| over max of |ref|; the figure
 // printed and checked is the worst column.
@@ -420,7 +424,7 @@ TEST_CASE("MEPaM: KI = NOC = NOC dense = MuJoCo along trajectories A and B (comp
       const vec6 ki = call_idm(&fx::idm_ki_full<double>, s);
       const vec6 n = call_idm(&fx::idm_noc_full<double>, s);
       const vec6 nd = call_idm(&fx::idm_noc_full_dense<double>, s);
-      const vec6 ref = to_vec6(mj.inverse_dynamics(s));
+      const vec6 ref = to_vec6(mj.inverse_dynamics(s.platform, s.wrench));
       worst_residual = std::max(worst_residual, mj.residual());
       noc.add(n, ki);
       dense.add(nd, ki);
@@ -453,7 +457,7 @@ TEST_CASE("MEPaM: KI = NOC = NOC dense = MuJoCo on 1000 random states (compiled)
     const vec6 ki = call_idm(&fx::idm_ki_full<double>, s);
     const vec6 n = call_idm(&fx::idm_noc_full<double>, s);
     const vec6 nd = call_idm(&fx::idm_noc_full_dense<double>, s);
-    const vec6 ref = to_vec6(mj.inverse_dynamics(s));
+    const vec6 ref = to_vec6(mj.inverse_dynamics(s.platform, s.wrench));
     noc.add(n, ki);
     dense.add(nd, ki);
     mujoco_ki.add(ki, ref);
@@ -510,7 +514,7 @@ TEST_CASE("MEPaM: an external wrench: KI = NOC = MuJoCo, and its share is -J_M^T
     const vec6 ki = call_idm(&fx::idm_ki_full<double>, s);
     const vec6 n = call_idm(&fx::idm_noc_full<double>, s);
     const vec6 nd = call_idm(&fx::idm_noc_full_dense<double>, s);
-    const vec6 ref = to_vec6(mj.inverse_dynamics(s));
+    const vec6 ref = to_vec6(mj.inverse_dynamics(s.platform, s.wrench));
     noc.add(n, ki);
     dense.add(nd, ki);
     mujoco_ki.add(ki, ref);
@@ -595,7 +599,7 @@ TEST_CASE("perturbed config: KI = NOC = NOC dense = MuJoCo on A, B and random st
       const vec6 ki = ir_lambda(d, "idm_ki_full", gen::emission_mode::inertia, s);
       const vec6 n = ir_lambda(d, "idm_noc_full", gen::emission_mode::inertia, s);
       const vec6 nd = ir_lambda(d, "idm_noc_full_dense", gen::emission_mode::inertia, s);
-      const vec6 ref = to_vec6(mj.inverse_dynamics(s));
+      const vec6 ref = to_vec6(mj.inverse_dynamics(s.platform, s.wrench));
       noc.add(n, ki);
       dense.add(nd, ki);
       mujoco_ki.add(ki, ref);
@@ -614,7 +618,7 @@ TEST_CASE("perturbed config: KI = NOC = NOC dense = MuJoCo on A, B and random st
   }
   // The unperturbed model is not the answer here (the perturbation matters).
   profile_error unperturbed;
-  for (const auto& s : sets[0].states) unperturbed.add(call_idm(&fx::idm_ki_full<double>, s), to_vec6(mj.inverse_dynamics(s)));
+  for (const auto& s : sets[0].states) unperturbed.add(call_idm(&fx::idm_ki_full<double>, s), to_vec6(mj.inverse_dynamics(s.platform, s.wrench)));
   report("perturbed trajectory A: mepam's compiled model vs MuJoCo (must differ)", unperturbed.worst());
   CHECK(unperturbed.worst() > 1e-3);
 }
@@ -1055,7 +1059,7 @@ TEST_CASE("MEPaM: no false parallel singularity and full accuracy where J_M^-1 i
     REQUIRE(mg.jm_condition < 10.0);
     REQUIRE(mg.min_abs_sin_beta_b > 0.5);
     const mechanism_state s = runtime::solve_kinematics(m, ps);
-    const vec6 ref = to_vec6(mj.inverse_dynamics(s));
+    const vec6 ref = to_vec6(mj.inverse_dynamics(s.platform, s.wrench));
     for (const auto& [name, f] : compiled_idm()) {
       const flat_state x = flatten(s);
       vec6 l{};

@@ -4,7 +4,8 @@
 // qpos0 is the assembled home pose, and the loops close (equality rows of
 // efc_pos near zero after mj_forward, each leg tip on its vertex), while they
 // are not vacuous (a perturbed leg violates its loop) and survive simulation.
-// Bad input (no home pose, missing output directory) writes nothing.
+// Without a home pose it is assembled where reference::find_assembly says, and
+// closes there. Bad input (unreachable home, missing output directory) writes nothing.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -209,25 +210,35 @@ TEST_CASE("export-mjcf writes the assembled reference model, and it closes in Mu
   }
 }
 
+TEST_CASE("export-mjcf without a home pose: assembled at a pose it finds, and closed", "[export_mjcf]") {
+  for (const std::string name : {"mepam", "gough-stewart"}) {
+    const std::string config = std::string(PKMDYN_SOURCE_DIR) + "/configs/" + name + ".yaml";
+    scratch_dir dir("export_mjcf_test");
+    std::string yaml = slurp(config);
+    const auto at = yaml.find("\nhome:");
+    REQUIRE(at != std::string::npos);
+    yaml.erase(at + 1, yaml.find('\n', at + 1) - at);
+    const fs::path cfg = dir.path / "nohome.yaml", xml = dir.path / "nohome.xml";
+    std::ofstream(cfg) << yaml;
+    const cli_result r = run_pkmdyn("export-mjcf --config '" + cfg.string() + "' --out '" + xml.string() + "'", dir.path);
+    INFO(name << ": " << r.err);
+    REQUIRE(r.code == 0);
+    const auto mech = pkmdyn::gen::load_mechanism(cfg.string());
+    REQUIRE(!mech.home);
+    CHECK(slurp(xml) == pkmdyn::reference::build_mjcf(mech, pkmdyn::reference::find_assembly(mech)));
+    loaded_model lm(xml);
+    REQUIRE(lm.m->neq == static_cast<int>(mech.legs.size()));
+    mj_resetData(lm.m, lm.d);
+    mj_forward(lm.m, lm.d);
+    CHECK(lm.max_equality_violation() < 1e-9);
+    for (std::size_t i = 0; i < mech.legs.size(); ++i) CHECK(lm.tip_gap(i) < 1e-9);
+  }
+}
+
 TEST_CASE("export-mjcf refuses bad input and writes nothing", "[export_mjcf]") {
   scratch_dir dir("export_mjcf_test");
   const fs::path xml = dir.path / "out.xml";
   cli_result r;
-
-  SECTION("a config without a home pose") {
-    std::string yaml = slurp(config_path);
-    const auto at = yaml.find("\nhome:");
-    REQUIRE(at != std::string::npos);
-    yaml.erase(at + 1, yaml.find('\n', at + 1) - at);
-    const fs::path cfg = dir.path / "nohome.yaml";
-    std::ofstream(cfg) << yaml;
-    r = run_pkmdyn("export-mjcf --config '" + cfg.string() + "' --out '" + xml.string() + "'", dir.path);
-    CHECK(r.code == 2);
-    const std::string& err = r.err;
-    INFO(err);
-    CHECK(err.find("nohome.yaml") != std::string::npos);
-    CHECK(err.find("home: missing") != std::string::npos);
-  }
 
   SECTION("an unreachable home pose") {
     std::string yaml = slurp(config_path);

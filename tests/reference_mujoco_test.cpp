@@ -1,8 +1,13 @@
-// The MuJoCo reference: model construction checks, MuJoCo conventions, the
-// paper's trajectories against tests/data/paper{A,B}.csv, and the power balance.
-// Everything this test needs besides the reference (MEPaM description, KK
-// forward kinematics, closed-form IGM, finite differences) is written here,
-// straight from mepam-model.md, so it shares nothing with the library.
+// The MuJoCo reference: model construction checks, MuJoCo conventions, its own
+// completion of the leg state from the platform state, the paper's trajectories
+// against tests/data/paper{A,B}.csv, the Gough-Stewart platform against
+// tests/data/gough-stewart.csv, and the power balance.
+// What it shares with the library: the numeric description and the trajectory
+// evaluation of common/ (pkmdyn/description.hpp, state.hpp, trajectory.hpp), and
+// where PKMDYN_TEST_HAVE_LOADER is set the YAML loader, to read the shipped
+// configs and the Gough-Stewart trajectory. Everything else it needs (MEPaM's
+// description, KK forward kinematics, the closed-form and Newton IGM, finite
+// differences) is written here, straight from mepam-model.md and general-legs.md.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -26,6 +31,7 @@
 #include "pkmdyn/trajectory.hpp"
 #if __has_include("pkmdyn/generator/mechanism.hpp")
 #include "pkmdyn/generator/mechanism.hpp"
+#include "pkmdyn/generator/trajectory_loader.hpp"
 #define PKMDYN_TEST_HAVE_LOADER 1
 #endif
 
@@ -139,6 +145,11 @@ std::array<Eigen::Matrix4d, 3> leg_frames(const pkmdyn::leg_description& leg, co
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   for (int j = 0; j < 3; ++j) out[j] = T = T * kk(leg.joints[j], q[j]);
   return out;
+}
+
+// The spherical joint's centre: B_T_3 tip.
+Eigen::Vector3d tip_point(const pkmdyn::leg_description& leg, const std::array<Eigen::Matrix4d, 3>& T) {
+  return (T[2] * Eigen::Vector4d(leg.tip[0], leg.tip[1], leg.tip[2], 1.0)).head<3>();
 }
 
 Eigen::Matrix3d rot(const std::array<double, 9>& R) {
@@ -636,7 +647,7 @@ std::vector<std::array<double, 3>> igm_newton(const pkmdyn::mechanism_descriptio
     const Eigen::Vector3d target = vec(ps.p) + rot(ps.R) * vec(mech.vertices[i]);
     for (int it = 0; it < 30; ++it) {
       const auto T = leg_frames(mech.legs[i], q[i]);
-      const Eigen::Vector3d tip = T[2].block<3, 1>(0, 3);
+      const Eigen::Vector3d tip = tip_point(mech.legs[i], T);
       Eigen::Matrix3d J;
       for (int j = 0; j < 3; ++j) {
         const Eigen::Vector3d z = T[j].block<3, 1>(0, 2), o = T[j].block<3, 1>(0, 3);
@@ -646,7 +657,7 @@ std::vector<std::array<double, 3>> igm_newton(const pkmdyn::mechanism_descriptio
       for (int j = 0; j < 3; ++j) q[i][j] += dq[j];
       if (dq.norm() < 1e-15 && it > 2) break;
     }
-    const Eigen::Vector3d tip = leg_frames(mech.legs[i], q[i])[2].block<3, 1>(0, 3);
+    const Eigen::Vector3d tip = tip_point(mech.legs[i], leg_frames(mech.legs[i], q[i]));
     REQUIRE((tip - target).norm() < 1e-14);
   }
   return q;
@@ -760,5 +771,252 @@ TEST_CASE("reference: configs/mepam.yaml gives the torques of the spec's MEPaM",
     worst = std::max(worst, (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff());
   }
   CHECK(worst < 1e-13);
+}
+#endif
+
+namespace {
+
+// Largest |got - want| of leg q, qd, qdd over a set of states, and of |want|.
+struct completion_error {
+  double dq = 0, dqd = 0, dqdd = 0, qd = 0, qdd = 0;
+  void add(const pkmdyn::mechanism_state& got, const pkmdyn::mechanism_state& want) {
+    REQUIRE(got.legs.size() == want.legs.size());
+    for (std::size_t i = 0; i < got.legs.size(); ++i)
+      for (int j = 0; j < 3; ++j) {
+        dq = std::max(dq, std::abs(got.legs[i].q[j] - want.legs[i].q[j]));
+        dqd = std::max(dqd, std::abs(got.legs[i].qd[j] - want.legs[i].qd[j]));
+        dqdd = std::max(dqdd, std::abs(got.legs[i].qdd[j] - want.legs[i].qdd[j]));
+        qd = std::max(qd, std::abs(want.legs[i].qd[j]));
+        qdd = std::max(qdd, std::abs(want.legs[i].qdd[j]));
+      }
+  }
+};
+
+}  // namespace
+
+TEST_CASE("reference: the leg state completed from the platform alone = the closed-form IGM and its differences",
+          "[reference][completion]") {
+  const auto mech = mepam();
+  mujoco_reference ref(mech);
+  // Trajectory A, and random trajectories of the same family about home (a
+  // random state with its own finite differences).
+  std::vector<std::pair<pkmdyn::trajectory_description, double>> cases;
+  const auto a = pkmdyn::paper_trajectory('A');
+  for (int k = 0; k <= 40; ++k) cases.push_back({a, 0.25 * k});
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 200; ++k) {
+    pkmdyn::trajectory_description tr = a;
+    for (int c = 0; c < 6; ++c) {
+      tr.offset[c] = a.offset[c] + 0.3 * a.amplitude[c] * u(rng);
+      tr.amplitude[c] = 0.6 * a.amplitude[c] * u(rng);
+      tr.n[c] = 1 + static_cast<int>(3 * (1 + u(rng)));
+      tr.phase[c] = pi * u(rng);
+    }
+    cases.push_back({tr, 5 + 4 * u(rng)});
+  }
+  completion_error e;
+  for (const auto& [tr, t] : cases) {
+    const auto want = state_at(mech, tr, t);
+    e.add(ref.complete_state(want.platform), want);
+  }
+  std::printf("completion vs closed-form IGM + differences (%zu states): q %.2e, qd %.2e, qdd %.2e (relative)\n",
+              cases.size(), e.dq, e.dqd / e.qd, e.dqdd / e.qdd);
+  // The differences (8th order, h = 0.01 s) are good to about 1e-12 in qd and
+  // 1e-11 in qdd (the tip-on-vertex check above); the completion is exact.
+  CHECK(e.dq < 1e-13);
+  CHECK(e.dqd / e.qd < 1e-10);
+  CHECK(e.dqdd / e.qdd < 1e-9);
+  // Torques from the platform state alone equal those from the full state.
+  double worst = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const auto s = state_at(mech, a, 0.5 * k);
+    const Eigen::Matrix<double, 6, 1> full = ref.inverse_dynamics(s), alone = ref.inverse_dynamics(s.platform);
+    worst = std::max(worst, (full - alone).cwiseAbs().maxCoeff() / full.cwiseAbs().maxCoeff());
+  }
+  CHECK(worst < 1e-9);
+  // An unreachable platform state is refused with the leg named.
+  pkmdyn::pose_coordinates far;
+  far.x = {0, 0, 2.0, 0, 0, 0};
+  try {
+    ref.complete_state(pkmdyn::platform_state_from_coordinates(far));
+    FAIL("an unreachable pose was completed");
+  } catch (const pkmdyn::kinematics_error& err) {
+    CHECK(err.kind == pkmdyn::kinematic_failure::unreachable);
+    CHECK(std::string(err.what()).find("leg 1") != std::string::npos);
+  }
+}
+
+#ifdef PKMDYN_TEST_HAVE_LOADER
+namespace {
+
+const std::string gough_stewart_config = std::string(PKMDYN_SOURCE_DIR) + "/configs/gough-stewart.yaml";
+
+pkmdyn::trajectory_description gough_stewart_trajectory() {
+  return pkmdyn::gen::load_trajectory(data_path("gough-stewart-traj.yaml"));
+}
+
+// Leg joint values of the U-P-S legs at home: both U angles 0 (general-legs.md
+// section 4), the length |p + B_i - A_i|.
+std::vector<std::array<double, 3>> gough_stewart_seed(const pkmdyn::mechanism_description& mech) {
+  std::vector<std::array<double, 3>> q;
+  for (std::size_t i = 0; i < mech.legs.size(); ++i) {
+    const Eigen::Vector3d u0 = leg_frames(mech.legs[i], {0, 0, 0})[2].block<3, 1>(0, 3);
+    const Eigen::Vector3d v = Eigen::Vector3d(0, 0, 0.45) + vec(mech.vertices[i]);
+    q.push_back({0, 0, (v - u0).norm()});
+  }
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE("reference: Gough-Stewart, the massless U cross merged into the cylinder, frames and completion",
+          "[reference][general][gough-stewart]") {
+  const auto mech = pkmdyn::gen::load_mechanism(gough_stewart_config);
+  REQUIRE(mech.legs.size() == 6);
+  REQUIRE(mech.legs[0].bodies[0].massless());
+  mujoco_reference ref(mech);
+  REQUIRE(ref.has_loop_constraints());
+  const mjModel* m = ref.model();
+  // World, two bodies a leg (cylinder, rod), the platform; both U joints in the cylinder.
+  CHECK(m->nbody == 1 + 6 * 2 + 1);
+  CHECK(mj_name2id(m, mjOBJ_BODY, "leg1_link1") == -1);
+  for (std::size_t i = 0; i < 6; ++i) {
+    CHECK(ref.body_id(i, 0) == ref.body_id(i, 1));
+    CHECK(ref.body_id(i, 1) != ref.body_id(i, 2));
+  }
+  // The bodies that exist sit on their KK frames, and the tip site on B_T_3 tip,
+  // at random joint values.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst_frame = 0.0;
+  for (int trial = 0; trial < 30; ++trial) {
+    pkmdyn::mechanism_state s;
+    s.legs.resize(6);
+    for (auto& l : s.legs) l.q = {u(rng), u(rng), 0.45 + 0.1 * u(rng)};
+    s.platform.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    ref.set_state(s);
+    const mjData* d = ref.data();
+    for (std::size_t i = 0; i < 6; ++i) {
+      const auto T = leg_frames(mech.legs[i], s.legs[i].q);
+      for (std::size_t j = 1; j < 3; ++j) {
+        const int b = ref.body_id(i, j);
+        const Eigen::Vector3d x(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+        const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+        worst_frame = std::max(worst_frame, (x - T[j].block<3, 1>(0, 3)).cwiseAbs().maxCoeff());
+        worst_frame = std::max(worst_frame, (R - T[j].block<3, 3>(0, 0)).cwiseAbs().maxCoeff());
+      }
+      const Eigen::Vector3d tip = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * ref.tip_site(i));
+      worst_frame = std::max(worst_frame, (tip - tip_point(mech.legs[i], T)).cwiseAbs().maxCoeff());
+    }
+  }
+  std::printf("gough-stewart: merged body frames vs KK forward kinematics: %.2e\n", worst_frame);
+  CHECK(worst_frame < 1e-14);
+
+  // The completion along the trajectory against the test's Newton IGM and its
+  // differences, on the branch of general-legs.md: U angles in (-pi/2, pi/2),
+  // the spherical joint ahead of U (length > 0).
+  const auto tr = gough_stewart_trajectory();
+  auto seed = gough_stewart_seed(mech);
+  completion_error e;
+  for (int k = 0; k <= 24; ++k) {
+    const double t = 0.25 * k;
+    const auto want = state_newton(mech, tr, t, seed);
+    seed.clear();
+    for (const auto& l : want.legs) seed.push_back(l.q);
+    const auto got = ref.complete_state(want.platform);
+    e.add(got, want);
+    for (const auto& l : got.legs) {
+      CHECK(std::cos(l.q[0]) > 0);
+      CHECK(std::cos(l.q[1]) > 0);
+      CHECK(l.q[2] > 0);
+    }
+  }
+  std::printf("gough-stewart: completion vs Newton IGM + differences: q %.2e, qd %.2e, qdd %.2e (relative)\n", e.dq,
+              e.dqd / e.qd, e.dqdd / e.qdd);
+  CHECK(e.dq < 1e-13);
+  CHECK(e.dqd / e.qd < 1e-10);
+  CHECK(e.dqdd / e.qdd < 1e-9);
+}
+
+TEST_CASE("reference: Gough-Stewart actuator forces match tests/data/gough-stewart.csv, with power balance",
+          "[reference][general][gough-stewart]") {
+  const auto mech = pkmdyn::gen::load_mechanism(gough_stewart_config);
+  mujoco_reference ref(mech);
+  const auto tr = gough_stewart_trajectory();
+  const auto table = read_csv(data_path("gough-stewart.csv"));
+  REQUIRE(table.rows.size() == static_cast<std::size_t>(tr.samples));
+  const std::size_t n = table.rows.size();
+  Eigen::MatrixXd got(n, 6), want(n, 6);
+  for (std::size_t r = 0; r < n; ++r) {
+    const double t = table.rows[r][table.column("t")];
+    CHECK(t == Approx(tr.time(static_cast<int>(r))).margin(1e-12));
+    const auto lambda = ref.inverse_dynamics(pkmdyn::evaluate(tr, t));
+    for (int k = 0; k < 6; ++k) {
+      got(r, k) = lambda[k];
+      want(r, k) = table.rows[r][table.column("lambda" + std::to_string(k + 1) + "_3")];
+    }
+  }
+  double worst = 0.0;
+  for (int k = 0; k < 6; ++k) worst = std::max(worst, max_abs(got.col(k) - want.col(k)) / max_abs(want.col(k)));
+  std::printf("gough-stewart: reference vs gough-stewart.csv, worst lambda column %.2e\n", worst);
+  CHECK(worst < 1e-10);  // the data's own program agrees with a second method to 1.7e-15
+
+  // Power balance from the completed states: sum lambda l-dot = dE/dt.
+  static const double d1[4] = {4.0 / 5, -1.0 / 5, 4.0 / 105, -1.0 / 280};
+  const double h = 0.005;
+  const int samples = 25;
+  Eigen::VectorXd power(samples), dE(samples);
+  for (int k = 0; k < samples; ++k) {
+    const double t = 0.25 * k;
+    const auto s = ref.complete_state(pkmdyn::evaluate(tr, t));
+    power[k] = ref.inverse_dynamics(s).dot(active_rates(mech, s));
+    double de = 0.0;
+    for (int j = 1; j <= 4; ++j)
+      de += d1[j - 1] * (ref.energy(ref.complete_state(pkmdyn::evaluate(tr, t + j * h))) -
+                         ref.energy(ref.complete_state(pkmdyn::evaluate(tr, t - j * h))));
+    dE[k] = de / h;
+  }
+  const double rel = max_abs(power - dE) / max_abs(power);
+  std::printf("gough-stewart: power balance %.2e (max|P| = %.3e W)\n", rel, max_abs(power));
+  CHECK(rel < 1e-9);
+}
+
+TEST_CASE("reference: a tip offset moves the spherical joint, not the robot", "[reference][general][tip]") {
+  // Gough-Stewart with frame 3 moved 0.1 m back along the prismatic axis: the
+  // tip is then (0, 0, 0.1), the rod's parameters are about the new origin,
+  // and the actuator forces are the same (the length variable is offset only).
+  const auto mech = pkmdyn::gen::load_mechanism(gough_stewart_config);
+  auto moved = mech;
+  const double shift = 0.1;
+  for (auto& leg : moved.legs) {
+    leg.tip = {0, 0, shift};
+    auto& rod = leg.bodies[2];
+    const Eigen::Vector3d c = vec(rod.ms) / rod.m;
+    const Eigen::Vector3d c2 = c + Eigen::Vector3d(0, 0, shift);
+    auto about = [&](const Eigen::Vector3d& x) {
+      return Eigen::Matrix3d(rod.m * (x.squaredNorm() * Eigen::Matrix3d::Identity() - x * x.transpose()));
+    };
+    const Eigen::Matrix3d J2 = rot(rod.J) - about(c) + about(c2);
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) rod.J[3 * r + k] = J2(r, k);
+    for (int k = 0; k < 3; ++k) rod.ms[k] = rod.m * c2[k];
+    auto& range = *leg.joints[2].range;
+    range = {range[0] - shift, range[1] - shift};
+  }
+  mujoco_reference a(mech), b(moved);
+  CHECK(b.mjcf().find("<site name=\"leg1_tip\" pos=\"0 0 0.10000000000000001\"/>") != std::string::npos);
+  const auto tr = gough_stewart_trajectory();
+  double worst = 0.0, worst_q = 0.0;
+  for (int k = 0; k <= 12; ++k) {
+    const auto ps = pkmdyn::evaluate(tr, 0.5 * k);
+    const auto sa = a.complete_state(ps), sb = b.complete_state(ps);
+    for (std::size_t i = 0; i < 6; ++i) worst_q = std::max(worst_q, std::abs(sa.legs[i].q[2] - shift - sb.legs[i].q[2]));
+    const Eigen::Matrix<double, 6, 1> la = a.inverse_dynamics(sa), lb = b.inverse_dynamics(sb);
+    worst = std::max(worst, (la - lb).cwiseAbs().maxCoeff() / la.cwiseAbs().maxCoeff());
+  }
+  std::printf("tip offset 0.1 m: lengths differ by the offset to %.2e m, forces by %.2e\n", worst_q, worst);
+  CHECK(worst_q < 1e-13);
+  CHECK(worst < 1e-12);
 }
 #endif

@@ -4,9 +4,10 @@
 //
 // MuJoCo 2.2 derives the leg-side anchor of each `connect` from the pose the
 // model is compiled at (qpos0). The model is therefore emitted assembled at the
-// config's home pose: every body placed there (hinge/slide `ref` = the joint
-// values), and one `connect` per leg with its platform-side anchor (the vertex,
-// in the platform frame) written explicitly. Before anything is written, the
+// config's home pose, or without one at the pose reference::find_assembly
+// chooses: every body placed there (hinge/slide `ref` = the joint values), and
+// one `connect` per leg with its platform-side anchor (the vertex, in the
+// platform frame) written explicitly. Before anything is written, the
 // model is compiled with MuJoCo and every leg tip checked to sit on its vertex.
 #include <cmath>
 #include <cstdio>
@@ -32,17 +33,24 @@ struct export_mjcf_options {
 #ifdef PKMDYN_HAVE_MUJOCO
 std::string export_mjcf(const mechanism_description& m) {
   const std::string where = m.source.empty() ? m.name : m.source;
-  if (!m.home)
-    throw input_error(where + ": home: missing; export-mjcf assembles the model at the home pose "
-                              "(MuJoCo derives the loop anchors from it)");
-  const auto& h = *m.home;
-  std::string pose_text = "[";
-  for (std::size_t k = 0; k < h.size(); ++k) pose_text += (k ? ", " : "") + number_text(h[k]);
-  pose_text += "]";
-  const std::optional<reference::assembled_pose> pose = reference::assemble(m, h);
-  if (!pose)
-    throw kinematics_error(kinematic_failure::unreachable, -1,
-                           where + ": home: " + pose_text + ": some leg cannot reach its vertex within its joint ranges");
+  std::optional<reference::assembled_pose> pose;
+  std::string pose_text = "the pose found without a home";
+  if (m.home) {
+    const auto& h = *m.home;
+    pose_text = "home: [";
+    for (std::size_t k = 0; k < h.size(); ++k) pose_text += (k ? ", " : "") + number_text(h[k]);
+    pose_text += "]";
+    pose = reference::assemble(m, h);
+    if (!pose)
+      throw kinematics_error(kinematic_failure::unreachable, -1,
+                             where + ": " + pose_text + ": some leg cannot reach its vertex within its joint ranges");
+  } else {
+    pose = reference::find_assembly(m);
+    if (!pose)
+      throw kinematics_error(kinematic_failure::unreachable, -1,
+                             where + ": home: missing, and no platform pose R = I on the grid of heights over the legs' base assembles "
+                                     "every leg within its joint ranges; give a home pose");
+  }
 
   // Compile it and check that the loops close at qpos0: each leg tip on its vertex.
   reference::mujoco_reference ref(m, pose);
@@ -62,7 +70,7 @@ std::string export_mjcf(const mechanism_description& m) {
     gap = std::sqrt(gap);
     if (!(gap < 1e-9))
       throw kinematics_error(kinematic_failure::unreachable, static_cast<int>(i),
-                             where + ": home: " + pose_text + ": leg " + n + " misses its vertex by " + number_text(gap) +
+                             where + ": " + pose_text + ": leg " + n + " misses its vertex by " + number_text(gap) +
                                  " m in the assembled model");
   }
   return ref.mjcf();
@@ -73,7 +81,7 @@ std::string export_mjcf(const mechanism_description& m) {
 
 void add_export_mjcf(CLI::App& app) {
   auto opt = std::make_shared<export_mjcf_options>();
-  auto* cmd = app.add_subcommand("export-mjcf", "MuJoCo model (MJCF) of the mechanism, assembled at its home pose");
+  auto* cmd = app.add_subcommand("export-mjcf", "MuJoCo model (MJCF) of the mechanism, assembled at its home pose (or one found without a home)");
   cmd->add_option("--config", opt->config, "mechanism description (YAML)");
   cmd->add_option("--out", opt->out, "output MJCF file (default: stdout)");
   cmd->callback([opt] {

@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <mujoco/mujoco.h>
 
+#include "branch_rules.hpp"
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/trajectory.hpp"
 
@@ -96,6 +97,8 @@ void check_supported(const mechanism_description& mech) {
     const auto& leg = mech.legs[i];
     if (leg.joints.size() != 3) fail("leg " + std::to_string(i + 1) + " does not have exactly three joints");
     if (leg.bodies.size() != 3) fail("leg " + std::to_string(i + 1) + " does not have one body per joint");
+    if (leg.bodies[2].massless())
+      fail("leg " + std::to_string(i + 1) + ": its last body is massless (MuJoCo needs a mass on a moving leaf body)");
     active += leg.active_count();
   }
   if (active != 6) fail(std::to_string(active) + " active joints instead of six");
@@ -153,42 +156,9 @@ Matrix3d row_major(const std::array<double, 9>& R) {
   return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R.data());
 }
 
-// Origin of a leg's last frame and its 3x3 position Jacobian.
-Vector3d leg_tip(const leg_description& leg, const std::array<double, 3>& q, Matrix3d& jac) {
-  frame T;
-  std::array<Vector3d, 3> axis, origin;
-  for (std::size_t j = 0; j < 3; ++j) {
-    T = T * kk_fixed(leg.joints[j]);
-    axis[j] = T.R.col(2);  // joint axis z (Rz, Tz follow)
-    origin[j] = T.t;
-    T = T * kk_joint(leg.joints[j], q[j]);
-  }
-  for (std::size_t j = 0; j < 3; ++j)
-    jac.col(j) = leg.joints[j].type == joint_type::revolute ? Vector3d(axis[j].cross(T.t - origin[j])) : axis[j];
-  return T.t;
-}
-
 double wrap_angle(double a) {
   a = std::remainder(a, 2 * pi);
   return a <= -pi ? a + 2 * pi : a;
-}
-
-// Newton's method on the leg tip from one start; true when it converged.
-bool solve_leg(const leg_description& leg, const Vector3d& target, std::array<double, 3>& q) {
-  const double tol = 1e-13 * std::max(1.0, target.norm());
-  int polish = 2;  // Newton steps past the tolerance, to reach rounding level
-  for (int it = 0; it < 100; ++it) {
-    Matrix3d J;
-    const Vector3d e = target - leg_tip(leg, q, J);
-    if (e.norm() < tol && polish-- == 0) return true;
-    const Eigen::ColPivHouseholderQR<Matrix3d> qr(J);
-    if (qr.rank() < 3) return false;
-    Vector3d dq = qr.solve(e);
-    const double n = dq.norm();
-    if (n > 0.5) dq *= 0.5 / n;  // keep far starts from jumping across the workspace
-    for (int j = 0; j < 3; ++j) q[j] += dq[j];
-  }
-  return false;
 }
 
 std::mutex& mujoco_load_mutex() {
@@ -199,62 +169,62 @@ std::mutex& mujoco_load_mutex() {
 }  // namespace
 
 std::optional<assembled_pose> assemble(const mechanism_description& mech, const std::array<double, 6>& pose) {
-  check_supported(mech);
+  mujoco_reference open(mech, std::nullopt);
   pose_coordinates c;
   for (int k = 0; k < 6; ++k) c.x[k] = pose[k];
   const platform_state ps = platform_state_from_coordinates(c);
+  open.set_platform(ps);
   assembled_pose out;
   out.R = ps.R;
   out.p = ps.p;
-  const Matrix3d R = row_major(ps.R);
-  const Vector3d p(ps.p[0], ps.p[1], ps.p[2]);
   for (std::size_t i = 0; i < mech.legs.size(); ++i) {
-    const auto& leg = mech.legs[i];
-    const Vector3d target = p + R * Vector3d(mech.vertices[i][0], mech.vertices[i][1], mech.vertices[i][2]);
-    const double reach = (target - kk_fixed(leg.joints[0]).t).norm();
-    // Starts: a grid over the revolute angles, and for prismatic joints the
-    // range middle or a few multiples of the distance to the target.
-    std::array<std::vector<double>, 3> starts;
-    for (std::size_t j = 0; j < 3; ++j) {
-      const auto& jd = leg.joints[j];
-      if (jd.type == joint_type::revolute)
-        starts[j] = {0.3, -0.3, 1.5, -1.5, 2.7, -2.7};
-      else if (jd.range)
-        starts[j] = {0.5 * ((*jd.range)[0] + (*jd.range)[1]), (*jd.range)[0], (*jd.range)[1]};
-      else
-        starts[j] = {0.5 * reach, reach, 0.0, -0.5 * reach, -reach};
-    }
-    int second_revolute = -1;
-    for (int j = 0, nr = 0; j < 3; ++j)
-      if (leg.joints[j].type == joint_type::revolute && ++nr == 2) second_revolute = j;
-    std::optional<std::array<double, 3>> best, fallback;
-    for (double s0 : starts[0]) {
-      for (double s1 : starts[1]) {
-        for (double s2 : starts[2]) {
-          std::array<double, 3> q{s0, s1, s2};
-          if (!solve_leg(leg, target, q)) continue;
-          bool in_range = true;
-          for (std::size_t j = 0; j < 3; ++j) {
-            if (leg.joints[j].type == joint_type::revolute) q[j] = wrap_angle(q[j]);
-            const auto& rg = leg.joints[j].range;
-            if (rg && (q[j] < (*rg)[0] - 1e-12 || q[j] > (*rg)[1] + 1e-12)) in_range = false;
-          }
-          if (!in_range) continue;
-          if (!fallback) fallback = q;
-          if (second_revolute < 0 || std::sin(q[second_revolute]) * leg.elbow > 0) {
-            best = q;
-            break;
-          }
-        }
-        if (best) break;
-      }
-      if (best) break;
-    }
-    if (!best) best = fallback;
-    if (!best) return std::nullopt;
-    out.q.push_back(*best);
+    const Vector3d target = Eigen::Map<const Vector3d>(open.data_->site_xpos + 3 * open.vertex_site_[i]);
+    const auto q = open.solve_leg(i, target);
+    if (!q) return std::nullopt;
+    out.q.push_back(*q);
   }
   return out;
+}
+
+std::optional<assembled_pose> find_assembly(const mechanism_description& mech) {
+  check_supported(mech);
+  // The legs' size: every length of the KK tables, the ranges' ends and the tips.
+  Vector3d centre = Vector3d::Zero();
+  double size = 0.0;
+  for (const auto& leg : mech.legs) {
+    centre += kk_fixed(leg.joints[0]).t;
+    double s = Vector3d(leg.tip[0], leg.tip[1], leg.tip[2]).norm();
+    for (const auto& j : leg.joints) {
+      s += std::abs(j.b) + std::abs(j.d) + std::abs(j.r);
+      if (j.range && j.type == joint_type::prismatic) s += std::max(std::abs((*j.range)[0]), std::abs((*j.range)[1]));
+    }
+    size = std::max(size, s);
+  }
+  centre /= static_cast<double>(mech.legs.size());
+  std::optional<assembled_pose> best;
+  double best_condition = 0.0;
+  constexpr int steps = 12;  // heights size k / steps, k = +-1 .. +-steps, from the base
+  for (int k = 1; k <= steps; ++k) {
+    for (int sign : {1, -1}) {
+      const std::array<double, 6> pose{centre[0], centre[1], centre[2] + sign * size * k / steps, 0, 0, 0};
+      auto a = assemble(mech, pose);
+      if (!a) continue;
+      mujoco_reference probe(mech, std::nullopt);
+      double worst = 1.0;
+      for (std::size_t i = 0; i < mech.legs.size(); ++i) {
+        for (std::size_t j = 0; j < 3; ++j) probe.data_->qpos[probe.leg_qpos_[i][j]] = a->q[i][j];
+        mj_kinematics(probe.model_, probe.data_);
+        mj_comPos(probe.model_, probe.data_);
+        const Eigen::JacobiSVD<Matrix3d> svd(probe.tip_jacobian(i));
+        worst = std::min(worst, svd.singularValues()[2] / svd.singularValues()[0]);
+      }
+      if (worst > best_condition) {
+        best_condition = worst;
+        best = a;
+      }
+    }
+  }
+  return best;
 }
 
 std::string build_mjcf(const mechanism_description& mech, const std::optional<assembled_pose>& pose) {
@@ -277,27 +247,51 @@ std::string build_mjcf(const mechanism_description& mech, const std::optional<as
     const auto& leg = mech.legs[i];
     const std::string li = "leg" + std::to_string(i + 1);
     std::string indent = "    ";
+    // KK frames of the leg at the pose (B), the frame of the last body written,
+    // and the joints of massless bodies waiting for the next body.
+    std::array<frame, 3> F;
+    frame parent, T;
+    std::vector<std::size_t> pending;
+    int open_bodies = 0;
     for (std::size_t j = 0; j < 3; ++j) {
-      const auto& jd = leg.joints[j];
       const double q_ref = pose ? pose->q[i][j] : 0.0;
-      const frame f = body_frame(jd, q_ref);
+      F[j] = T = T * body_frame(leg.joints[j], q_ref);
+      pending.push_back(j);
+      if (leg.bodies[j].massless()) continue;
+      const frame local{parent.R.transpose() * F[j].R, parent.R.transpose() * (F[j].t - parent.t)};
       os << indent << "<body name=\"" << li << "_link" << j + 1 << "\" pos=\"";
-      w.vec(f.t);
+      w.vec(local.t);
       os << "\" quat=\"";
-      w.quat(f.R);
+      w.quat(local.R);
       os << "\">\n";
       const std::string inner = indent + "  ";
-      os << inner << "<joint name=\"" << li << "_joint" << j + 1 << "\" type=\""
-         << (jd.type == joint_type::revolute ? "hinge" : "slide")
-         << "\" pos=\"0 0 0\" axis=\"0 0 1\" ref=\"" << q_ref
-         << "\" damping=\"0\" armature=\"0\" frictionloss=\"0\" stiffness=\"0\"";
-      if (jd.range) os << " limited=\"true\" range=\"" << (*jd.range)[0] << ' ' << (*jd.range)[1] << "\"";
-      os << "/>\n";
+      for (std::size_t k : pending) {
+        // Joint k's axis (z of frame k) and a point on it, in this body's frame at the pose.
+        const auto& jd = leg.joints[k];
+        const Vector3d axis = F[j].R.transpose() * F[k].R.col(2);
+        const Vector3d at = F[j].R.transpose() * (F[k].t - F[j].t);
+        os << inner << "<joint name=\"" << li << "_joint" << k + 1 << "\" type=\""
+           << (jd.type == joint_type::revolute ? "hinge" : "slide") << "\" pos=\"";
+        w.vec(k == j ? Vector3d::Zero() : at);
+        os << "\" axis=\"";
+        w.vec(k == j ? Vector3d::UnitZ() : axis);
+        os << "\" ref=\"" << (pose ? pose->q[i][k] : 0.0)
+           << "\" damping=\"0\" armature=\"0\" frictionloss=\"0\" stiffness=\"0\"";
+        if (jd.range) os << " limited=\"true\" range=\"" << (*jd.range)[0] << ' ' << (*jd.range)[1] << "\"";
+        os << "/>\n";
+      }
+      pending.clear();
       write_inertial(w, leg.bodies[j], inner);
-      if (j == 2) os << inner << "<site name=\"" << li << "_tip\" pos=\"0 0 0\"/>\n";
+      if (j == 2) {
+        os << inner << "<site name=\"" << li << "_tip\" pos=\"";
+        w.vec(Vector3d(leg.tip[0], leg.tip[1], leg.tip[2]));
+        os << "\"/>\n";
+      }
       indent = inner;
+      parent = F[j];
+      ++open_bodies;
     }
-    for (std::size_t j = 3; j-- > 0;) {
+    for (; open_bodies > 0; --open_bodies) {
       indent.resize(indent.size() - 2);
       os << indent << "</body>\n";
     }
@@ -389,31 +383,30 @@ void mujoco_reference::compile(const std::optional<assembled_pose>& pose) {
   for (std::size_t i = 0; i < mech_.legs.size(); ++i) {
     for (std::size_t j = 0; j < 3; ++j) {
       const std::string suffix = "leg" + std::to_string(i + 1) + "_";
-      leg_body_[i][j] = find(mjOBJ_BODY, suffix + "link" + std::to_string(j + 1));
       const int jnt = find(mjOBJ_JOINT, suffix + "joint" + std::to_string(j + 1));
+      leg_body_[i][j] = model_->jnt_bodyid[jnt];
       leg_qpos_[i][j] = model_->jnt_qposadr[jnt];
       leg_dof_[i][j] = model_->jnt_dofadr[jnt];
     }
+  }
+  tip_site_.clear();
+  vertex_site_.clear();
+  for (std::size_t i = 0; i < mech_.legs.size(); ++i) {
+    tip_site_.push_back(find(mjOBJ_SITE, "leg" + std::to_string(i + 1) + "_tip"));
+    vertex_site_.push_back(find(mjOBJ_SITE, "vertex" + std::to_string(i + 1)));
   }
   platform_body_ = find(mjOBJ_BODY, "platform");
   const int free = find(mjOBJ_JOINT, "platform_free");
   platform_qpos_ = model_->jnt_qposadr[free];
   platform_dof_ = model_->jnt_dofadr[free];
+  seed_.clear();
+  if (pose) seed_ = pose->q;
+  last_.assign(mech_.legs.size(), std::nullopt);
 }
 
-void mujoco_reference::set_state(const mechanism_state& s) {
-  if (s.legs.size() != mech_.legs.size())
-    throw std::invalid_argument("mujoco_reference: the state has " + std::to_string(s.legs.size()) +
-                                " legs, the mechanism " + std::to_string(mech_.legs.size()));
+// The platform's qpos, qvel and qacc from its state, then MuJoCo's kinematics.
+void mujoco_reference::set_platform(const platform_state& ps) {
   mjData* d = data_;
-  for (std::size_t i = 0; i < s.legs.size(); ++i) {
-    for (std::size_t j = 0; j < 3; ++j) {
-      d->qpos[leg_qpos_[i][j]] = s.legs[i].q[j];
-      d->qvel[leg_dof_[i][j]] = s.legs[i].qd[j];
-      d->qacc[leg_dof_[i][j]] = s.legs[i].qdd[j];
-    }
-  }
-  const auto& ps = s.platform;
   const Matrix3d R = row_major(ps.R);
   Eigen::Quaterniond quat(R);
   quat.normalize();
@@ -434,8 +427,182 @@ void mujoco_reference::set_state(const mechanism_state& s) {
     qacc[3 + k] = omegadot_p[k];
   }
   for (int k = 0; k < 4; ++k) qpos[3 + k] = qv[k];
+  mj_kinematics(model_, d);
+}
+
+void mujoco_reference::set_state(const mechanism_state& s) {
+  if (s.legs.size() != mech_.legs.size())
+    throw std::invalid_argument("mujoco_reference: the state has " + std::to_string(s.legs.size()) +
+                                " legs, the mechanism " + std::to_string(mech_.legs.size()));
+  mjData* d = data_;
+  for (std::size_t i = 0; i < s.legs.size(); ++i) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      d->qpos[leg_qpos_[i][j]] = s.legs[i].q[j];
+      d->qvel[leg_dof_[i][j]] = s.legs[i].qd[j];
+      d->qacc[leg_dof_[i][j]] = s.legs[i].qdd[j];
+    }
+  }
+  set_platform(s.platform);
   mj_fwdPosition(model_, d);
   mj_fwdVelocity(model_, d);
+}
+
+// d(tip site)/d(leg joints) in B, from mj_jacSite (needs mj_kinematics and mj_comPos).
+Matrix3d mujoco_reference::tip_jacobian(std::size_t leg) {
+  const int nv = model_->nv;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac(3, nv);
+  mj_jacSite(model_, data_, jac.data(), nullptr, tip_site_[leg]);
+  Matrix3d J;
+  for (int j = 0; j < 3; ++j) J.col(j) = jac.col(leg_dof_[leg][static_cast<std::size_t>(j)]);
+  return J;
+}
+
+// Newton's method on the tip site from q; true when it converged. Steps are
+// capped so that a far start does not jump across the workspace.
+bool mujoco_reference::newton_leg(std::size_t leg, const Vector3d& target, std::array<double, 3>& q) {
+  mjData* d = data_;
+  const double tol = 1e-13 * std::max(1.0, target.norm());
+  int polish = 2;  // Newton steps past the tolerance, to reach rounding level
+  for (int it = 0; it < 100; ++it) {
+    for (std::size_t j = 0; j < 3; ++j) d->qpos[leg_qpos_[leg][j]] = q[j];
+    mj_kinematics(model_, d);
+    mj_comPos(model_, d);
+    const Vector3d e = target - Eigen::Map<const Vector3d>(d->site_xpos + 3 * tip_site_[leg]);
+    if (!e.allFinite()) return false;
+    if (e.norm() < tol && polish-- == 0) return true;
+    const Eigen::ColPivHouseholderQR<Matrix3d> qr(tip_jacobian(leg));
+    if (qr.rank() < 3) return false;
+    Vector3d dq = qr.solve(e);
+    const double n = dq.norm();
+    if (n > 0.5) dq *= 0.5 / n;
+    for (int j = 0; j < 3; ++j) q[static_cast<std::size_t>(j)] += dq[j];
+  }
+  return false;
+}
+
+// Converged q within the joint ranges (angles wrapped to (-pi, pi]) and on the
+// leg's branch; MuJoCo's data is left at q.
+bool mujoco_reference::acceptable(std::size_t leg, const Vector3d& target, std::array<double, 3>& q) {
+  if (!newton_leg(leg, target, q)) return false;
+  const auto& ld = mech_.legs[leg];
+  for (std::size_t j = 0; j < 3; ++j) {
+    if (ld.joints[j].type == joint_type::revolute) q[j] = wrap_angle(q[j]);
+    const auto& rg = ld.joints[j].range;
+    if (rg && (q[j] < (*rg)[0] - 1e-12 || q[j] > (*rg)[1] + 1e-12)) return false;
+  }
+  return true;
+}
+
+std::optional<std::array<double, 3>> mujoco_reference::solve_leg(std::size_t leg, const Vector3d& target) {
+  const auto& ld = mech_.legs[leg];
+  mjData* d = data_;
+  auto verdict = [&](const std::array<double, 3>& q) {
+    for (std::size_t j = 0; j < 3; ++j) d->qpos[leg_qpos_[leg][j]] = q[j];
+    mj_kinematics(model_, d);
+    std::array<detail::joint_line, 3> axes;
+    for (std::size_t j = 0; j < 3; ++j) {
+      const int jnt = model_->dof_jntid[leg_dof_[leg][j]];
+      axes[j].anchor = Eigen::Map<const Vector3d>(d->xanchor + 3 * jnt);
+      axes[j].axis = Eigen::Map<const Vector3d>(d->xaxis + 3 * jnt);
+    }
+    return detail::check_branch(ld, q, axes, target);
+  };
+  // Seeds: the last solution, the assembled pose; then a grid over the
+  // revolute angles and, for prismatic joints, the range or multiples of the reach.
+  std::vector<std::array<double, 3>> seeds;
+  if (last_[leg]) seeds.push_back(*last_[leg]);
+  if (!seed_.empty()) seeds.push_back(seed_[leg]);
+  for (auto q : seeds)
+    if (acceptable(leg, target, q) && verdict(q).on_branch) return q;
+  const double reach = (target - kk_fixed(ld.joints[0]).t).norm();
+  std::array<std::vector<double>, 3> starts;
+  for (std::size_t j = 0; j < 3; ++j) {
+    const auto& jd = ld.joints[j];
+    if (jd.type == joint_type::revolute)
+      starts[j] = {0.3, -0.3, 1.5, -1.5, 2.7, -2.7};
+    else if (jd.range)
+      starts[j] = {0.5 * ((*jd.range)[0] + (*jd.range)[1]), (*jd.range)[0], (*jd.range)[1]};
+    else
+      starts[j] = {0.5 * reach, reach, 0.0, -0.5 * reach, -reach};
+  }
+  std::optional<std::array<double, 3>> fallback;
+  for (double s0 : starts[0])
+    for (double s1 : starts[1])
+      for (double s2 : starts[2]) {
+        std::array<double, 3> q{s0, s1, s2};
+        if (!acceptable(leg, target, q)) continue;
+        const detail::branch_verdict v = verdict(q);
+        if (v.on_branch) return q;
+        if (!v.typed && !fallback) fallback = q;
+      }
+  return fallback;
+}
+
+mechanism_state mujoco_reference::complete_state(const platform_state& ps, const std::array<double, 6>& wrench) {
+  const mjModel* m = model_;
+  mjData* d = data_;
+  const std::size_t legs = mech_.legs.size();
+  mechanism_state s;
+  s.platform = ps;
+  s.wrench = wrench;
+  s.legs.resize(legs);
+  set_platform(ps);
+  std::vector<Vector3d> target(legs);
+  for (std::size_t i = 0; i < legs; ++i) {
+    target[i] = Eigen::Map<const Vector3d>(d->site_xpos + 3 * vertex_site_[i]);
+    const auto q = solve_leg(i, target[i]);
+    if (!q)
+      throw kinematics_error(kinematic_failure::unreachable, static_cast<int>(i),
+                             "MuJoCo reference: leg " + std::to_string(i + 1) +
+                                 " cannot reach its vertex on its branch within its joint ranges");
+    s.legs[i].q = *q;
+    last_[i] = *q;
+  }
+  for (std::size_t i = 0; i < legs; ++i)
+    for (std::size_t j = 0; j < 3; ++j) {
+      d->qpos[leg_qpos_[i][j]] = s.legs[i].q[j];
+      d->qvel[leg_dof_[i][j]] = 0.0;
+      d->qacc[leg_dof_[i][j]] = 0.0;
+    }
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  // Rates: J_tip qd = velocity of the vertex site (the platform's columns of its Jacobian).
+  const int nv = m->nv;
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jv(3, nv);
+  const Eigen::Map<const Eigen::VectorXd> qvel(d->qvel, nv);
+  std::vector<Eigen::PartialPivLU<Matrix3d>> lu(legs);
+  for (std::size_t i = 0; i < legs; ++i) {
+    const Matrix3d J = tip_jacobian(i);
+    const Eigen::JacobiSVD<Matrix3d> svd(J);
+    if (!(svd.singularValues()[2] > 1e-10 * svd.singularValues()[0]))
+      throw kinematics_error(kinematic_failure::leg_singular, static_cast<int>(i),
+                             "MuJoCo reference: leg " + std::to_string(i + 1) + " is singular (tip Jacobian)");
+    lu[i].compute(J);
+    mj_jacSite(m, d, jv.data(), nullptr, vertex_site_[i]);
+    const Vector3d qd = lu[i].solve(Vector3d(jv * qvel));
+    for (std::size_t j = 0; j < 3; ++j) {
+      s.legs[i].qd[j] = qd[static_cast<Eigen::Index>(j)];
+      d->qvel[leg_dof_[i][j]] = s.legs[i].qd[j];
+    }
+  }
+  // Accelerations: with the legs' qacc zero, MuJoCo's tip acceleration is the
+  // velocity-product term, so J_tip qdd = a_vertex - a_tip. Both carry the same
+  // -g of MuJoCo's world acceleration, which cancels.
+  mj_comVel(m, d);
+  mj_rnePostConstraint(m, d);
+  for (std::size_t i = 0; i < legs; ++i) {
+    mjtNum a_tip[6], a_vertex[6];
+    mj_objectAcceleration(m, d, mjOBJ_SITE, tip_site_[i], a_tip, 0);
+    mj_objectAcceleration(m, d, mjOBJ_SITE, vertex_site_[i], a_vertex, 0);
+    const Vector3d qdd = lu[i].solve(Vector3d(a_vertex[3] - a_tip[3], a_vertex[4] - a_tip[4], a_vertex[5] - a_tip[5]));
+    for (std::size_t j = 0; j < 3; ++j) s.legs[i].qdd[j] = qdd[static_cast<Eigen::Index>(j)];
+  }
+  return s;
+}
+
+Eigen::Matrix<double, 6, 1> mujoco_reference::inverse_dynamics(const platform_state& ps,
+                                                               const std::array<double, 6>& wrench) {
+  return inverse_dynamics(complete_state(ps, wrench));
 }
 
 Eigen::Matrix<double, 6, 1> mujoco_reference::inverse_dynamics(const mechanism_state& s) {
@@ -472,7 +639,7 @@ Eigen::Matrix<double, 6, 1> mujoco_reference::inverse_dynamics(const mechanism_s
   for (std::size_t i = 0; i < legs; ++i) {
     const int tip_body = leg_body_[i][2];
     mjtNum tip[3], vertex[3];
-    mju_copy3(tip, d->xpos + 3 * tip_body);
+    mju_copy3(tip, d->site_xpos + 3 * tip_site_[i]);
     const Vector3d pv = pp + Rp * Vector3d(mech_.vertices[i][0], mech_.vertices[i][1], mech_.vertices[i][2]);
     for (int k = 0; k < 3; ++k) vertex[k] = pv[k];
     mj_jac(m, d, jt.data(), nullptr, tip, tip_body);
