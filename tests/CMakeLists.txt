@@ -47,9 +47,11 @@ add_test(NAME export_mjcf_cli COMMAND pkmdyn export-mjcf --out ${PROJECT_BINARY_
 if(TARGET export_mjcf_test)
   add_dependencies(export_mjcf_test pkmdyn)  # it runs the binary
 endif()
-if(TARGET cli_test)
-  add_dependencies(cli_test pkmdyn)  # it runs the binary
-endif()
+foreach(runs_binary cli_test shipped_configs_test)
+  if(TARGET ${runs_binary})
+    add_dependencies(${runs_binary} pkmdyn)  # it runs the binary
+  endif()
+endforeach()
 
 # Packaging: the installed tree serves a find_package / pkg-config consumer
 # (tests/packaging/consumer), and the generated code compiles freestanding.
