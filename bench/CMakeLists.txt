@@ -5,7 +5,7 @@ if(NOT TARGET generated_mepam OR NOT TARGET reference)
   return()
 endif()
 
-add_executable(pkmdyn_bench pkmdyn_bench.cpp)
+add_executable(pkmdyn_bench pkmdyn_bench.cpp mujoco_baseline.hpp)
 # generator: only for the YAML loader (configs/mepam.yaml), outside the timed loops.
 target_link_libraries(pkmdyn_bench PRIVATE generated_mepam reference runtime generator benchmark::benchmark
                       pkmdyn_warnings)

@@ -5,11 +5,16 @@
 //   BM_pipeline_{ki,noc}_{full,base}   platform state -> q, lambda, tau (fused IGM,
 //                                      kinematics and dynamics)
 //   BM_idm_{ki}_{full,base}            full state (leg q, qd, qdd and platform) -> lambda
-//   BM_reference_mujoco                full state -> lambda: MuJoCo position and velocity
-//                                      stages, mj_rne, loop Jacobians (mj_jac), dense
-//                                      15x15 LU solve (mujoco_reference::inverse_dynamics);
-//                                      the model is compiled once, outside the loop
-//   BM_reference_mujoco_from_platform  runtime::solve_kinematics + the above
+//   BM_mujoco_mepam/stages:k           the fair MuJoCo baseline (bench/mujoco_baseline.hpp):
+//   BM_mujoco_gough_stewart/stages:k   full state -> lambda by MuJoCo's own stages 1..k
+//                                      (k = 6: all of it, the baseline), fixed-size
+//                                      matrices, no allocation; a stage's share is the
+//                                      difference of consecutive k
+//   BM_mujoco_through_reference_wrapper  full state -> lambda through
+//                                      mujoco_reference::inverse_dynamics (position and
+//                                      velocity stages, mj_rne, mj_jac, MatrixXd
+//                                      allocated per call, 15x15 FullPivLU): not a baseline
+//   BM_mujoco_through_reference_wrapper_from_platform  runtime::solve_kinematics + the above
 //   BM_pipeline_ki_base_batch1024      1024 samples per iteration (items_per_second), SoA
 //                                      on lanes<double, 4> (pkmdyn/batch.hpp)
 //   BM_pipeline_ki_base_batch1024_libmvec  the same on lanes<double, 4, libmvec_avx2>,
@@ -32,7 +37,9 @@
 #ifdef PKMDYN_BENCH_LIBMVEC
 #include "batch_libmvec.hpp"
 #endif
+#include "mujoco_baseline.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
+#include "pkmdyn/generator/trajectory_loader.hpp"
 #include "pkmdyn/kinematics.hpp"
 #include "pkmdyn/reference_mujoco.hpp"
 #include "pkmdyn/state.hpp"
@@ -200,7 +207,7 @@ void BM_pipeline_ki_base_float(benchmark::State& st) {
 void BM_idm_ki_base(benchmark::State& st) { run_idm<&fx::idm_ki_base<double>>(st); }
 void BM_idm_ki_full(benchmark::State& st) { run_idm<&fx::idm_ki_full<double>>(st); }
 
-void BM_reference_mujoco(benchmark::State& st) {
+void BM_mujoco_through_reference_wrapper(benchmark::State& st) {
   auto& d = data();
   std::size_t i = 0;
   for (auto _ : st) {
@@ -212,7 +219,7 @@ void BM_reference_mujoco(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 
-void BM_reference_mujoco_from_platform(benchmark::State& st) {
+void BM_mujoco_through_reference_wrapper_from_platform(benchmark::State& st) {
   auto& d = data();
   std::size_t i = 0;
   for (auto _ : st) {
@@ -288,8 +295,8 @@ BENCHMARK(BM_pipeline_ki_base);
 BENCHMARK(BM_pipeline_noc_base);
 BENCHMARK(BM_idm_ki_base);
 BENCHMARK(BM_idm_ki_full);
-BENCHMARK(BM_reference_mujoco);
-BENCHMARK(BM_reference_mujoco_from_platform);
+BENCHMARK(BM_mujoco_through_reference_wrapper);
+BENCHMARK(BM_mujoco_through_reference_wrapper_from_platform);
 BENCHMARK(BM_pipeline_ki_base_batch1024);
 #ifdef PKMDYN_BENCH_LIBMVEC
 BENCHMARK(BM_pipeline_ki_base_batch1024_libmvec);
@@ -497,5 +504,77 @@ void BM_pipeline_transcendentals(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_pipeline_transcendentals);
+
+// --- The fair MuJoCo baseline (bench/mujoco_baseline.hpp) for MEPaM, on the
+// states of trajectory A above, and for the Gough-Stewart platform
+// (configs/gough-stewart.yaml) along configs/trajectories/gough-stewart.yaml,
+// its states completed by the reference from the platform state. Each checks
+// once, outside the timing, that its lambda is the reference's.
+namespace {
+
+template <int Legs>
+struct baseline_case {
+  pkmdyn::mechanism_description mech;
+  std::unique_ptr<pkmdyn::reference::mujoco_reference> ref;
+  std::unique_ptr<pkmdyn::bench::mujoco_baseline<Legs>> baseline;
+
+  baseline_case(const pkmdyn::mechanism_description& m, const std::vector<pkmdyn::mechanism_state>& states,
+                const char* name)
+      : mech(m), ref(std::make_unique<pkmdyn::reference::mujoco_reference>(mech)) {
+    baseline = std::make_unique<pkmdyn::bench::mujoco_baseline<Legs>>(*ref, mech, states);
+    double num = 0.0, den = 0.0;
+    for (std::size_t s = 0; s < states.size(); ++s) {
+      Eigen::Matrix<double, 6, 1> lambda;
+      baseline->run(s, 6, lambda);
+      const Eigen::Matrix<double, 6, 1> want = ref->inverse_dynamics(states[s]);
+      num = std::max(num, (lambda - want).cwiseAbs().maxCoeff());
+      den = std::max(den, want.cwiseAbs().maxCoeff());
+    }
+    if (!(num <= 1e-12 * den)) {
+      std::fprintf(stderr, "pkmdyn_bench: the %s MuJoCo baseline and the reference disagree (%.3e relative)\n", name,
+                   num / den);
+      std::exit(1);
+    }
+  }
+};
+
+baseline_case<3>& mepam_baseline() {
+  static baseline_case<3> c(data().mech, data().state, "MEPaM");
+  return c;
+}
+
+baseline_case<6>& gough_stewart_baseline() {
+  static baseline_case<6> c = [] {
+    const auto mech = pkmdyn::gen::load_mechanism(PKMDYN_SOURCE_DIR "/configs/gough-stewart.yaml");
+    const auto tr = pkmdyn::gen::load_trajectory(PKMDYN_SOURCE_DIR "/configs/trajectories/gough-stewart.yaml");
+    pkmdyn::reference::mujoco_reference completer(mech);
+    std::vector<pkmdyn::mechanism_state> states;
+    for (int s = 0; s < tr.samples; ++s) states.push_back(completer.complete_state(pkmdyn::evaluate(tr, tr.time(s))));
+    return baseline_case<6>(mech, states, "Gough-Stewart");
+  }();
+  return c;
+}
+
+template <int Legs>
+void run_baseline(benchmark::State& st, pkmdyn::bench::mujoco_baseline<Legs>& b) {
+  const int last = static_cast<int>(st.range(0));
+  Eigen::Matrix<double, 6, 1> lambda = Eigen::Matrix<double, 6, 1>::Zero();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    b.run(i, last, lambda);
+    benchmark::DoNotOptimize(lambda.data());
+    benchmark::ClobberMemory();
+    if (++i == b.samples()) i = 0;
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
+void BM_mujoco_mepam(benchmark::State& st) { run_baseline(st, *mepam_baseline().baseline); }
+void BM_mujoco_gough_stewart(benchmark::State& st) { run_baseline(st, *gough_stewart_baseline().baseline); }
+
+}  // namespace
+
+BENCHMARK(BM_mujoco_mepam)->ArgName("stages")->DenseRange(1, 6);
+BENCHMARK(BM_mujoco_gough_stewart)->ArgName("stages")->DenseRange(1, 6);
 
 BENCHMARK_MAIN();
