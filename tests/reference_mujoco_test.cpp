@@ -658,6 +658,8 @@ std::vector<std::array<double, 3>> igm_newton(const pkmdyn::mechanism_descriptio
       if (dq.norm() < 1e-15 && it > 2) break;
     }
     const Eigen::Vector3d tip = tip_point(mech.legs[i], leg_frames(mech.legs[i], q[i]));
+    INFO("leg " << i + 1 << ": seed " << seed[i][0] << ' ' << seed[i][1] << ' ' << seed[i][2] << ", q " << q[i][0]
+                << ' ' << q[i][1] << ' ' << q[i][2]);
     REQUIRE((tip - target).norm() < 1e-14);
   }
   return q;
@@ -1018,5 +1020,89 @@ TEST_CASE("reference: a tip offset moves the spherical joint, not the robot", "[
   std::printf("tip offset 0.1 m: lengths differ by the offset to %.2e m, forces by %.2e\n", worst_q, worst);
   CHECK(worst_q < 1e-13);
   CHECK(worst < 1e-12);
+}
+#endif
+
+#ifdef PKMDYN_TEST_HAVE_LOADER
+TEST_CASE("reference: Hexa (6-RUS, tip on the rod, massless cross): frames, branch, completion, power balance",
+          "[reference][general][hexa]") {
+  const auto mech = pkmdyn::gen::load_mechanism(std::string(PKMDYN_SOURCE_DIR) + "/configs/hexa.yaml");
+  const auto tr = pkmdyn::gen::load_trajectory(std::string(PKMDYN_SOURCE_DIR) + "/configs/trajectories/hexa.yaml");
+  mujoco_reference ref(mech);
+  REQUIRE(ref.has_loop_constraints());
+  const mjModel* m = ref.model();
+  CHECK(m->nbody == 1 + 6 * 2 + 1);  // crank, rod (carrying both U joints), platform
+  for (std::size_t i = 0; i < 6; ++i) CHECK(ref.body_id(i, 1) == ref.body_id(i, 2));
+  // Frames at random joint values: crank and rod bodies on KK frames 1 and 3,
+  // the tip site on B_T_3 tip.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  double worst_frame = 0.0;
+  for (int trial = 0; trial < 30; ++trial) {
+    pkmdyn::mechanism_state s;
+    s.legs.resize(6);
+    for (auto& l : s.legs) l.q = {u(rng), u(rng), u(rng)};
+    s.platform.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    ref.set_state(s);
+    const mjData* d = ref.data();
+    for (std::size_t i = 0; i < 6; ++i) {
+      const auto T = leg_frames(mech.legs[i], s.legs[i].q);
+      for (std::size_t j : {std::size_t{0}, std::size_t{2}}) {
+        const int b = ref.body_id(i, j);
+        const Eigen::Vector3d x(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+        const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+        worst_frame = std::max(worst_frame, (x - T[j].block<3, 1>(0, 3)).cwiseAbs().maxCoeff());
+        worst_frame = std::max(worst_frame, (R - T[j].block<3, 3>(0, 0)).cwiseAbs().maxCoeff());
+      }
+      const Eigen::Vector3d tip = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * ref.tip_site(i));
+      worst_frame = std::max(worst_frame, (tip - tip_point(mech.legs[i], T)).cwiseAbs().maxCoeff());
+    }
+  }
+  CHECK(worst_frame < 1e-14);
+
+  // Along the trajectory: the completion against the test's Newton IGM (seeded
+  // with the reference's assembled home, then with the last solution) and its
+  // differences, on the R-U branch (elbow 1: the knee z1 . ((C - O1) x (v - C)) > 0,
+  // U's second angle in (-pi/2, pi/2)), cranks inside their range.
+  std::vector<std::array<double, 3>> seed;
+  for (const auto& l : ref.complete_state(pkmdyn::evaluate(tr, 0.0)).legs) seed.push_back(l.q);
+  completion_error e;
+  double crank_lo = 10, crank_hi = -10;
+  static const double d1[4] = {4.0 / 5, -1.0 / 5, 4.0 / 105, -1.0 / 280};
+  const double h = 0.005;
+  const int samples = 21;
+  Eigen::VectorXd power(samples), dE(samples);
+  for (int k = 0; k < samples; ++k) {
+    const double t = 0.5 * k;
+    const auto want = state_newton(mech, tr, t, seed, h);
+    seed.clear();
+    for (const auto& l : want.legs) seed.push_back(l.q);
+    const auto got = ref.complete_state(want.platform);
+    e.add(got, want);
+    for (std::size_t i = 0; i < 6; ++i) {
+      const auto T = leg_frames(mech.legs[i], got.legs[i].q);
+      const Eigen::Vector3d z1 = T[0].block<3, 1>(0, 2), o1 = T[0].block<3, 1>(0, 3), c = T[1].block<3, 1>(0, 3);
+      const Eigen::Vector3d v = tip_point(mech.legs[i], T);
+      CHECK(z1.dot((c - o1).cross(v - c)) > 0);
+      CHECK(std::cos(got.legs[i].q[2]) > 0);
+      crank_lo = std::min(crank_lo, got.legs[i].q[0]);
+      crank_hi = std::max(crank_hi, got.legs[i].q[0]);
+    }
+    power[k] = ref.inverse_dynamics(got).dot(active_rates(mech, got));
+    double de = 0.0;
+    for (int j = 1; j <= 4; ++j)
+      de += d1[j - 1] * (ref.energy(ref.complete_state(pkmdyn::evaluate(tr, t + j * h))) -
+                         ref.energy(ref.complete_state(pkmdyn::evaluate(tr, t - j * h))));
+    dE[k] = de / h;
+  }
+  const double rel = max_abs(power - dE) / max_abs(power);
+  std::printf("hexa: frames %.2e; completion q %.2e, qd %.2e, qdd %.2e; cranks in [%.3f, %.3f] rad; power %.2e\n",
+              worst_frame, e.dq, e.dqd / e.qd, e.dqdd / e.qdd, crank_lo, crank_hi, rel);
+  CHECK(e.dq < 1e-13);
+  CHECK(e.dqd / e.qd < 1e-10);
+  CHECK(e.dqdd / e.qdd < 1e-9);
+  CHECK(crank_lo > -pi / 2);
+  CHECK(crank_hi < pi / 2);
+  CHECK(rel < 1e-9);
 }
 #endif
