@@ -28,10 +28,12 @@ endforeach()
 if(TARGET lanes_libmvec_test)
   target_link_libraries(lanes_libmvec_test PRIVATE mvec)
 endif()
-if(TARGET pkmdyn_identify AND TARGET identify_test)
-  target_link_libraries(identify_test PRIVATE pkmdyn_identify)  # tools/pkmdyn/identify.{hpp,cpp}
-  target_include_directories(identify_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/pkmdyn)
-endif()
+foreach(identifies identify_test identify_reference_test)
+  if(TARGET pkmdyn_identify AND TARGET ${identifies})
+    target_link_libraries(${identifies} PRIVATE pkmdyn_identify)  # tools/pkmdyn/identify.{hpp,cpp}
+    target_include_directories(${identifies} PRIVATE ${PROJECT_SOURCE_DIR}/tools/pkmdyn)
+  endif()
+endforeach()
 
 # generated/ equals what `pkmdyn generate` writes for configs/mepam.yaml (tests/golden.cmake).
 add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)

@@ -1,0 +1,159 @@
+// Identification against the independent oracle: the synthetic motor torques
+// come from the MuJoCo reference (reference/) with the config's full standard
+// parameters, its own leg states completed from the platform state, so the fit
+// (tools/pkmdyn/identify.hpp, the generator's base regressor) must recover
+// K chi, the base parameters the grouping rules make of them. A wrong grouping
+// rule, a base parameter that is not a combination the torques see, or a
+// regressor column of the wrong sign fails it; the generator's own idm_ki_base
+// (identify_test.cpp) cannot see those.
+//  - noise-free: every base parameter equals K chi (to 1e-6 of itself or 1e-6);
+//  - 1% seeded Gaussian noise on each motor: every well-excited parameter
+//    (relative standard deviation below 10%) lies within 3 sigma of K chi.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "identify.hpp"
+#include "pkmdyn/generator/base_params.hpp"
+#include "pkmdyn/generator/mechanism.hpp"
+#include "pkmdyn/generator/trajectory_loader.hpp"
+#include "pkmdyn/reference_mujoco.hpp"
+
+using namespace pkmdyn;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct fixture {
+  mechanism_description m;
+  trajectory_description tr;
+  ident::regressor_model regressor;
+  std::vector<double> k_chi;  // K chi: the base values of the config's standard parameters
+  fs::path dir;
+
+  fixture() {
+    m = gen::load_mechanism(std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml");
+    tr = gen::load_trajectory(std::string(PKMDYN_SOURCE_DIR) + "/configs/trajectories/excitation.yaml");
+    tr.samples = 401;
+    regressor = ident::build_regressor_model(m);
+    const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
+    k_chi = set.base_values(m.standard_parameters());
+    dir = fs::temp_directory_path() / ("pkmdyn_identify_reference_test_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+  }
+  ~fixture() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+fixture& fx() {
+  static fixture f;
+  return f;
+}
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// The `pkmdyn torques` CSV of the MuJoCo reference along the trajectory, tau =
+// A^-T lambda per leg (MEPaM: tau_a = lambda_a - lambda_b, tau_b = lambda_b),
+// with Gaussian noise of `noise` x each motor's RMS torque (seeded).
+std::string mujoco_torques(double noise, unsigned seed) {
+  fixture& f = fx();
+  reference::mujoco_reference mj(f.m);
+  std::vector<std::vector<double>> rows;
+  std::vector<double> ss(6, 0.0);
+  for (int s = 0; s < f.tr.samples; ++s) {
+    const double t = f.tr.time(s);
+    const pose_coordinates pc = evaluate_coordinates(f.tr, t);
+    const mechanism_state st = mj.complete_state(platform_state_from_coordinates(pc));
+    const Eigen::Matrix<double, 6, 1> lambda = mj.inverse_dynamics(st);
+    std::vector<double> row = {t};
+    row.insert(row.end(), pc.x.begin(), pc.x.end());
+    for (const auto& leg : st.legs) row.insert(row.end(), leg.q.begin(), leg.q.end());
+    for (int k = 0; k < 6; ++k) row.push_back(lambda[k]);
+    for (int i = 0; i < 3; ++i) {
+      row.push_back(lambda[2 * i] - lambda[2 * i + 1]);
+      row.push_back(lambda[2 * i + 1]);
+    }
+    for (int j = 0; j < 6; ++j) ss[j] += row[row.size() - 6 + j] * row[row.size() - 6 + j];
+    rows.push_back(row);
+  }
+  std::mt19937 gen(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (auto& row : rows)
+    for (int j = 0; j < 6; ++j) row[row.size() - 6 + j] += noise * std::sqrt(ss[j] / f.tr.samples) * normal(gen);
+  const auto columns = ident::torque_csv_columns(f.m);
+  std::string csv;
+  for (std::size_t k = 0; k < columns.size(); ++k) csv += (k ? "," : "") + columns[k];
+  csv += "\n";
+  for (const auto& row : rows) {
+    REQUIRE(row.size() == columns.size());
+    for (std::size_t k = 0; k < row.size(); ++k) csv += (k ? "," : "") + number(row[k]);
+    csv += "\n";
+  }
+  return csv;
+}
+
+ident::identification_result identify(const std::string& name, const std::string& csv) {
+  const fs::path data = fx().dir / name;
+  std::ofstream(data, std::ios::binary) << csv;
+  ident::run_options o;
+  o.data = data.string();
+  ident::identification_result r;
+  ident::run(fx().m, fx().tr, o, [](const std::string&, const std::string&) {}, &fx().regressor, &r);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("identification from the MuJoCo reference's noise-free torques gives K chi", "[identify][reference]") {
+  const auto r = identify("exact.csv", mujoco_torques(0.0, 1u));
+  const auto& k_chi = fx().k_chi;
+  REQUIRE(r.parameters.size() == k_chi.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < k_chi.size(); ++k) {
+    const auto& p = r.parameters[k];
+    INFO(p.name << ": estimate " << p.estimate << ", K chi " << k_chi[k]);
+    // Zero base values (MY1_i): relative to 1e-6 (kg m, kg m^2, kg) instead.
+    worst = std::max(worst, std::fabs(p.estimate - k_chi[k]) / std::max(std::fabs(k_chi[k]), 1e-6));
+  }
+  std::printf("identify from MuJoCo, noise-free: worst relative error %.2e, relative residual %.2e\n", worst,
+              r.relative_residual);
+  // The torques agree with the generated model to ~1e-15 relative, so the fit is
+  // exact but for the conditioning of the regressor (condition number ~30).
+  CHECK(worst < 1e-6);
+  CHECK(r.relative_residual < 1e-10);
+}
+
+TEST_CASE("identification from the MuJoCo reference's noisy torques: K chi within 3 sigma", "[identify][reference]") {
+  const auto r = identify("noisy.csv", mujoco_torques(0.01, 20261217u));
+  const auto& k_chi = fx().k_chi;
+  REQUIRE(r.parameters.size() == k_chi.size());
+  int well = 0;
+  for (std::size_t k = 0; k < k_chi.size(); ++k) {
+    const auto& p = r.parameters[k];
+    INFO(p.name << ": estimate " << p.estimate << " +- " << p.std_dev << ", K chi " << k_chi[k]);
+    CHECK(p.config_value == Approx(k_chi[k]).epsilon(1e-12));
+    if (p.relative_std < 0.10) {
+      ++well;
+      CHECK(std::fabs(p.estimate - k_chi[k]) <= 3 * p.std_dev);
+    }
+  }
+  std::printf("identify from MuJoCo, 1%% noise: %d of %zu parameters well excited (relative std < 10%%)\n", well,
+              k_chi.size());
+  // The test is vacuous if nothing is well excited: at least half the set must be.
+  CHECK(well >= static_cast<int>(k_chi.size()) / 2);
+}
