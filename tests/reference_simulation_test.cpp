@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -128,28 +129,45 @@ TEST_CASE("simulation: the generated inverse model drives MuJoCo along trajector
   //   RK4   h=5e-5 tc=1e-4: 5.2e-7 m, 4.5e-5 rad, loops 2.1e-9 m   <- chosen
   //   RK4   h=2e-5 tc=4e-5: 8.4e-8 m, 7.1e-6 rad, loops 3.3e-10 m (3.6 s)
   //   Euler h=1e-4 tc=2e-3: 9.9e-3 m, 0.60 rad;  Euler h=1e-5 tc=2e-4: 1.0e-3 m, 5.6e-2 rad
-  // The drift falls as tc^2: it is the constraints' softness, not a model mismatch.
+  // The drift falls as tc^2: it is the constraints' softness, not a model
+  // mismatch. So the test compares the chosen setting with one of twice the
+  // step and twice the time constant (RK4's h^4 error is far below either):
+  // drift = C tc^2 + E, E what does not fall with the softness (a model
+  // mismatch), gives ratio = (4 C tc^2 + E) / (C tc^2 + E). The ratio lies in
+  // [3.25, 4.75] exactly when |E| < C tc^2 / 4 (Richardson): the generated
+  // model's share of the drift is below a quarter of the softness's. The bounds
+  // follow from that law, not from this machine's figures.
   const simulation_options chosen;
   REQUIRE(chosen.timestep == 5e-5);
   REQUIRE(chosen.solref[0] == 1e-4);
   const drift d = simulate(chosen, 1.0, true);
   print("chosen (RK4 h=5e-5 tc=1e-4)", d);
-  CHECK(d.position < 1.6e-6);     // 3x the measured 5.2e-7 m
-  CHECK(d.orientation < 1.4e-4);  // 3x the measured 4.5e-5 rad
-  CHECK(d.loop < 6e-9);           // 3x the measured 2.1e-9 m
-
-  // Twice as soft constraints drift about 4 times more: the simulation converges
-  // on the trajectory as the loops stiffen.
-  const drift soft = simulate(setting(1e-4, integrator_kind::rk4, 2e-4), 1.0, true);
+  const drift soft = simulate(setting(2 * chosen.timestep, integrator_kind::rk4, 2 * chosen.solref[0]), 1.0, true);
   print("softer (RK4 h=1e-4 tc=2e-4)", soft);
-  CHECK(soft.orientation > 2.5 * d.orientation);
-  CHECK(soft.position > 2.5 * d.position);
+  for (const auto& [what, fine, coarse] : {std::tuple<const char*, double, double>{"position", d.position, soft.position},
+                                           {"orientation", d.orientation, soft.orientation},
+                                           {"loop violation", d.loop, soft.loop}}) {
+    INFO(what << ": " << coarse << " at 2 tc, " << fine << " at tc, ratio " << coarse / fine);
+    CHECK(coarse / fine > 3.25);
+    CHECK(coarse / fine < 4.75);
+  }
+  // Absolute, against a gross failure: MuJoCo's soft constraint (solref tc,
+  // damping ratio 1) relaxes a violation like a critically damped spring of
+  // period ~tc, so the violation is about a tc^2 for a loop acceleration demand
+  // a; a < 100 m/s^2 (light legs, 0.1 N m torques) and tc = 1e-4 s give 1e-6 m.
+  // The position and orientation bounds (1e-5 m, 1e-3 rad) are 1e-4 of the
+  // trajectory's amplitudes (5 cm, pi/4), far above the softness's drift and
+  // far below a wrong model's (lambda = 0 moves it 0.14 m, below).
+  CHECK(d.loop < 1e-6);
+  CHECK(d.position < 1e-5);
+  CHECK(d.orientation < 1e-3);
 }
 
 TEST_CASE("simulation: without torques the platform falls", "[simulation]") {
   const drift d = simulate(simulation_options{}, 0.3, false);
   print("lambda = 0 for 0.3 s", d);
-  // Measured: 0.136 m and 3.1 rad after 0.3 s (the driven run stays within 1.6e-6 m).
+  // Free fall alone moves it g t^2 / 2 = 0.44 m in 0.3 s; the legs' dynamics
+  // slow it, but a hundredth of that is far above any drift of the driven run.
   CHECK(d.position > 1e-2);
 }
 
