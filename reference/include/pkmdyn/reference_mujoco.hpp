@@ -42,10 +42,10 @@ std::optional<assembled_pose> assemble(const mechanism_description& mech,
                                        const std::array<double, 6>& pose);
 
 // An assembled configuration for a mechanism without a `home`: of the poses
-// R = I, p = (x, y, z) above the mean of the legs' first-joint origins at
-// heights on a grid of the legs' size, the one that assembles with the best
-// worst leg conditioning (sigma_min / sigma_max of the tip Jacobian). nullopt
-// when none assembles.
+// R = I, p = c + (0, 0, +-k s / 12), k = 1..12 (c the mean of the legs'
+// first-joint origins, s the largest sum of a leg's lengths, prismatic ranges
+// and tip), the one that assembles with the best worst leg conditioning
+// (sigma_min / sigma_max of the tip Jacobian). nullopt when none assembles.
 std::optional<assembled_pose> find_assembly(const mechanism_description& mech);
 
 // The MJCF text of the mechanism. Bodies "leg<i>_link<j>" (i, j from 1) with
@@ -55,10 +55,10 @@ std::optional<assembled_pose> find_assembly(const mechanism_description& mech);
 // "vertex<i>". A massless body (a universal joint's cross) is not written: its
 // joint goes into the next body, placed and oriented there as it is at the pose
 // (MuJoCo applies a body's joints in order, so this is the same chain exactly);
-// the last body of a leg must have a mass (MuJoCo needs one on a moving leaf). With a pose, the bodies
-// are placed in it (hinge/slide `ref` = its joint values) and one `connect`
-// equality per leg ("loop<i>", body1 = platform, anchor = vertex) closes the
-// loops; without one, the joint zero pose is used and no `connect` is written.
+// the last body of a leg must have a mass (MuJoCo needs one on a moving leaf).
+// With a pose, the bodies are placed in it (hinge/slide `ref` = its joint
+// values) and one `connect` equality per leg ("loop<i>", body1 = platform,
+// anchor = vertex) closes the loops; without one, the joint zero pose is used and no `connect` is written.
 std::string build_mjcf(const mechanism_description& mech,
                        const std::optional<assembled_pose>& pose = std::nullopt);
 
