@@ -42,6 +42,7 @@ if(generated_sources)
   install(DIRECTORY generated/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pkmdyn/generated
           FILES_MATCHING PATTERN "*.hpp" PATTERN "*.cpp")
 endif()
+add_subdirectory(legs)
 add_subdirectory(runtime)
 if(PKMDYN_BUILD_GENERATOR)
   find_package(PkgConfig REQUIRED)

@@ -21,5 +21,5 @@ add_library(generator STATIC
   regressor.cpp
 )
 target_include_directories(generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(generator PUBLIC pkmdyn::common PkgConfig::GINAC yaml-cpp fmt::fmt Eigen3::Eigen
+target_link_libraries(generator PUBLIC pkmdyn::common pkmdyn::legs PkgConfig::GINAC yaml-cpp fmt::fmt Eigen3::Eigen
                                 PRIVATE pkmdyn_warnings)

@@ -141,42 +141,49 @@ std::vector<ex> inverse_manipulator_jacobian(program& p, const sym_mechanism& m,
   return A;
 }
 
-bool has_closed_form_igm(const sym_leg& leg) {
-  if (leg.joints.size() != 3) return false;
-  const auto& j1 = leg.joints[0];
-  const auto& j2 = leg.joints[1];
-  const auto& j3 = leg.joints[2];
-  auto zero = [](const ex& e) { return e.is_zero(); };
-  const bool axis3_parallel = zero(j3.alpha) || (j3.alpha - Pi).is_zero();
-  return j1.type == joint_type::revolute && j2.type == joint_type::revolute && j3.type == joint_type::prismatic &&
-         zero(j2.gamma) && zero(j2.b) && zero(j2.alpha) && zero(j3.gamma) && zero(j3.b) && axis3_parallel;
-}
+namespace {
+
+// The leg types' formulas (legs/) on the program's expressions: each step a
+// temporary, the checks guards of the generated code.
+struct symbolic_ops {
+  using scalar = ex;
+  program& p;
+  ex name(const ex& e) { return p.name(e); }
+  vec3 name(const vec3& v) { return p.name(v); }
+  ex cos(const ex& a) { return GiNaC::cos(a); }
+  ex sin(const ex& a) { return GiNaC::sin(a); }
+  ex sqrt(const ex& x) { return GiNaC::sqrt(x); }
+  ex acos(const ex& x) { return GiNaC::acos(x); }
+  ex atan2(const ex& y, const ex& x) { return GiNaC::atan2(y, x); }
+  ex inverse(const ex& x) { return pow(x, -1); }
+  // Revolute ranges are left to the runtime, which knows how angles wrap.
+  void check_range(const ex& value, const std::optional<std::array<double, 2>>& range, int leg, int joint) {
+    if (!range) return;
+    const std::string why = "leg " + std::to_string(leg + 1) + ": joint " + std::to_string(joint + 1) +
+                            " is outside its range";
+    p.guard(value, true, (*range)[0], status_out_of_range, why, false);
+    p.guard(value, false, (*range)[1], status_out_of_range, why, false);
+  }
+  ex check_cosine(const ex& c, int leg) {
+    p.guard(c, false, 1.0, status_unreachable, "leg " + std::to_string(leg + 1) + " cannot reach the vertex");
+    return c;
+  }
+};
+
+}  // namespace
+
+bool has_closed_form_igm(const sym_leg& leg) { return leg.type.has_value(); }
 
 joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& vertex_B, int leg_index) {
-  if (!has_closed_form_igm(leg))
-    throw std::logic_error("leg " + std::to_string(leg_index + 1) + " is not a 2R-P leg: no closed-form inverse geometry");
-  const auto& j1 = leg.joints[0];
-  const ex cg = cos(j1.gamma), sg = sin(j1.gamma), ca = cos(j1.alpha), sa = sin(j1.alpha);
-  // Frame 1 with its joint at zero: F = Rz(gamma) Tz(b) Rx(alpha) Tx(d) Tz(r).
-  const mat3 R_F = mul(mat3{cg, -sg, 0, sg, cg, 0, 0, 0, 1}, mat3{1, 0, 0, 0, ca, -sa, 0, sa, ca});
-  const vec3 o_F = mul(mat3{cg, -sg, 0, sg, cg, 0, 0, 0, 1}, vec3{j1.d, -sa * j1.r, j1.b + ca * j1.r});
-  const vec3 x = p.name(mul_t(R_F, p.name(vertex_B - o_F)));
-  const ex d2 = leg.joints[1].d, d3 = leg.joints[2].d, r2 = leg.joints[1].r;
-  const ex c_a3 = cos(leg.joints[2].alpha);  // +1 or -1
-  const ex l = p.name(c_a3 * (x[2] - r2));
-  if (const auto& range = leg.joints[2].range) {
-    // Revolute ranges are left to the runtime, which knows how angles wrap.
-    const std::string why = "leg " + std::to_string(leg_index + 1) + ": joint 3 is outside its range";
-    p.guard(l, true, (*range)[0], status_out_of_range, why, false);
-    p.guard(l, false, (*range)[1], status_out_of_range, why, false);
+  if (!leg.type)
+    throw std::logic_error("leg " + std::to_string(leg_index + 1) +
+                           " has no leg type: the loader refuses such legs, so this is a caller's error");
+  symbolic_ops o{p};
+  switch (*leg.type) {
+    case legs::leg_type::planar_2rp: return legs::planar_2rp::inverse_geometry(o, leg, vertex_B, leg_index);
+    case legs::leg_type::u_p: return legs::u_p::inverse_geometry(o, leg, vertex_B, leg_index);
   }
-  const ex rr = p.name(x[0] * x[0] + x[1] * x[1]);
-  const ex cb = p.name((rr - d2 * d2 - d3 * d3) * pow(2 * d2 * d3, -1));
-  p.guard(cb, false, 1.0, status_unreachable, "leg " + std::to_string(leg_index + 1) + " cannot reach the vertex");
-  const ex sb = p.name(leg.elbow * sqrt(p.name(1 - cb * cb)));
-  const ex beta_b = p.name(leg.elbow * acos(cb));
-  const ex beta_a = p.name(atan2(x[1], x[0]) - atan2(p.name(d3 * sb), p.name(d2 + d3 * cb)));
-  return {beta_a, beta_b, l};
+  throw std::logic_error("leg_inverse_geometry: unhandled leg type");
 }
 
 lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& order, bool guard) {

@@ -75,6 +75,7 @@ sym_mechanism make_symbolic(const mechanism_description& m, emission_mode mode, 
     const auto& leg = m.legs[i];
     sym_leg sl;
     sl.elbow = leg.elbow;
+    sl.type = legs::type_of(leg);
     for (const auto& jd : leg.joints) {
       sym_joint sj;
       sj.type = jd.type;

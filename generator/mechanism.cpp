@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "pkmdyn/legs/leg_type.hpp"
 #include "yaml_fields.hpp"
 
 namespace pkmdyn::gen {
@@ -335,6 +336,14 @@ class mechanism_parser {
     if (const YAML::Node t = n["tip"]; t.IsDefined()) {
       leg.tip = rd_.vector<3>(t, child(path, "tip"), constants_);
       for (double& c : leg.tip) c = snap_length(c);
+    }
+
+    const pkmdyn::legs::recognition kind = pkmdyn::legs::recognise(leg);
+    if (!kind.type) rd_.fail(n, path, "leg " + leg.name + " is of no known leg type: " + kind.reason);
+    if (const YAML::Node e = n["elbow"]; e.IsDefined() && !pkmdyn::legs::takes_elbow(*kind.type)) {
+      rd_.fail(e, child(path, "elbow"),
+               "leg " + leg.name + " is a " + pkmdyn::legs::type_name(*kind.type) +
+                   " leg, whose inverse geometry has one root: it takes no elbow");
     }
 
     const std::size_t na = leg.active_count();

@@ -8,7 +8,7 @@ add_library(pkmdyn::runtime ALIAS runtime)
 target_include_directories(runtime PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(runtime PUBLIC pkmdyn::common Eigen3::Eigen PRIVATE pkmdyn_warnings)
+target_link_libraries(runtime PUBLIC pkmdyn::common pkmdyn::legs Eigen3::Eigen PRIVATE pkmdyn_warnings)
 set_target_properties(runtime PROPERTIES OUTPUT_NAME pkmdyn_runtime)
 install(TARGETS runtime EXPORT pkmdynTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # reference_*.hpp stay behind: the MuJoCo reference is a test oracle, not installed.

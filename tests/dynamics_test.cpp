@@ -591,7 +591,7 @@ TEST_CASE("perturbed config: KI = NOC = NOC dense = MuJoCo on A, B and random st
     for (const auto& s : set.states) {
       const runtime::kinematic_margins mg = runtime::margins(m, s.platform);
       max_cond = std::max(max_cond, mg.jm_condition);
-      min_sin = std::min(min_sin, mg.min_abs_sin_beta_b);
+      min_sin = std::min(min_sin, mg.branch_margin);
       const vec6 ki = ir_lambda(d, "idm_ki_full", gen::emission_mode::inertia, s);
       const vec6 n = ir_lambda(d, "idm_noc_full", gen::emission_mode::inertia, s);
       const vec6 nd = ir_lambda(d, "idm_noc_full_dense", gen::emission_mode::inertia, s);
@@ -1048,12 +1048,12 @@ TEST_CASE("MEPaM: no false parallel singularity and full accuracy where J_M^-1 i
     const platform_state ps = platform_state_from_coordinates(c);
     const runtime::kinematic_margins mg = runtime::margins(m, ps);
     INFO("pose " << pose.what << ": cond(J_M^-1) " << mg.jm_condition << ", min |sin beta_b| "
-                 << mg.min_abs_sin_beta_b);
+                 << mg.branch_margin);
     // The premise: the pose is inside the paper's box and far from any singularity.
     const std::array<double, 6> amp = {0.05, 0.04, 0.07, pi / 4, pi / 6, pi / 5};
     for (int k = 0; k < 6; ++k) REQUIRE(std::abs(pose.x[k] - (*m.home)[k]) <= amp[k]);
     REQUIRE(mg.jm_condition < 10.0);
-    REQUIRE(mg.min_abs_sin_beta_b > 0.5);
+    REQUIRE(mg.branch_margin > 0.5);
     const mechanism_state s = runtime::solve_kinematics(m, ps);
     const vec6 ref = to_vec6(mj.inverse_dynamics(s));
     for (const auto& [name, f] : compiled_idm()) {

@@ -593,9 +593,11 @@ TEST_CASE("massless leg bodies and the tip offset", "[mechanism]") {
   }
   SECTION("tip: default zero, expressions allowed, shape checked") {
     CHECK(parse_mechanism(mepam_text(), "ok.yaml").legs[0].tip == std::array<double, 3>{});
-    const auto m = parse_mechanism(mutate("    elbow: 1\n", "    elbow: 1\n    tip: [0, 0.5*wz, 1e-17]\n"), "ok.yaml");
-    CHECK(m.legs[0].tip[1] == Approx(0.055));
-    CHECK(m.legs[0].tip[2] == 0.0);  // snapped like every length
+    const auto m = parse_mechanism(mutate("    elbow: 1\n", "    elbow: 1\n    tip: [0, 0*wz, 1e-17]\n"), "ok.yaml");
+    CHECK(m.legs[0].tip == std::array<double, 3>{});  // 1e-17 snapped like every length
+    // A 2R-P leg's vertex is frame 3's origin: it cannot carry a tip.
+    check_refused("    elbow: 1\n", "    elbow: 1\n    tip: [0, 0.5*wz, 0]\n", "  - name: \"1\"", "legs[0]",
+                  "leg 1 is of no known leg type: not 2R-P: its vertex is frame 3's origin (tip must be [0, 0, 0])");
     check_refused("    elbow: 1\n", "    elbow: 1\n    tip: [0, 1]\n", "tip: [0, 1]", "legs[0].tip", "expected");
   }
 }

@@ -431,7 +431,7 @@ TEST_CASE("unreachable, leg-singular, out-of-range poses are errors that name th
       CHECK(e.leg == 0);
       CHECK_THAT(e.what(), Contains("leg 1") && Contains("singular"));
       const auto k = margins(m, pose_state(I, p));
-      CHECK(k.min_abs_sin_beta_b < 1e-6);
+      CHECK(k.branch_margin < 1e-6);
       CHECK(k.min_leg_sigma_ratio < m.limits.leg_condition);
       // Slightly beyond the stretched arm: unreachable, not NaN.
       const Eigen::Vector3d out = vertex + 1e-6 * (vertex - leg_frames(m, 0, Eigen::Vector3d(ba, 0, 0.115))[0].translation()).normalized();
@@ -555,13 +555,13 @@ TEST_CASE("margins along the paper's trajectories A and B", "[kinematics][report
       const double t = tr.time(s);
       const auto k = margins(m, evaluate(tr, t));
       if (k.reach_margin < worst.reach_margin) worst.reach_margin = k.reach_margin, t_reach = t;
-      if (k.min_abs_sin_beta_b < worst.min_abs_sin_beta_b) worst.min_abs_sin_beta_b = k.min_abs_sin_beta_b, t_sin = t;
+      if (k.branch_margin < worst.branch_margin) worst.branch_margin = k.branch_margin, t_sin = t;
       worst.min_leg_sigma_ratio = std::min(worst.min_leg_sigma_ratio, k.min_leg_sigma_ratio);
       if (k.jm_condition > worst.jm_condition) worst.jm_condition = k.jm_condition, t_cond = t;
       REQUIRE_NOTHROW(solve_kinematics(m, evaluate(tr, t)));
     }
     std::cout << std::setprecision(6) << "trajectory " << which << " (" << tr.samples << " samples): min reach margin "
-              << worst.reach_margin << " (t = " << t_reach << "), min |sin beta_ib| " << worst.min_abs_sin_beta_b
+              << worst.reach_margin << " (t = " << t_reach << "), min |sin beta_ib| " << worst.branch_margin
               << " (t = " << t_sin << "), min sigma ratio of J_3i " << worst.min_leg_sigma_ratio
               << ", max cond of scaled J_M^-1 " << worst.jm_condition << " (t = " << t_cond
               << ", length scale " << m.length_scale() << " m)\n";

@@ -1,6 +1,8 @@
 // Direct geometric model by Newton iterations on the loop closure; see forward_geometry.hpp.
 #include "pkmdyn/forward_geometry.hpp"
 
+#include "pkmdyn/legs/leg_type.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -51,9 +53,11 @@ mechanism_description on_seed_branches(const mechanism_description& m, const std
                                 " legs, the mechanism " + std::to_string(m.legs.size()));
   }
   for (std::size_t i = 0; i < m.legs.size(); ++i) {
-    if (!has_closed_form(m.legs[i])) continue;
-    const double s = std::sin(q_seed[i][1]);
-    if (s != 0) b.legs[i].elbow = s > 0 ? 1 : -1;  // sin beta_b = 0 is leg singular: the IGM refuses it anyway
+    const auto type = legs::type_of(m.legs[i]);
+    if (!type || !legs::takes_elbow(*type)) continue;
+    const std::array<double, 3> q{q_seed[i][0], q_seed[i][1], q_seed[i][2]};
+    // Where the branches meet the leg is singular: the IGM refuses it anyway.
+    if (legs::margins(*type, q).branch != 0) b.legs[i].elbow = legs::branch_of(*type, q);
   }
   return b;
 }
@@ -92,7 +96,7 @@ closure close_loops(const mechanism_description& m, const vector6& target, const
 std::vector<int> elbows(const mechanism_description& m, const std::vector<Eigen::Vector3d>& q) {
   std::vector<int> e(m.legs.size(), 0);
   for (std::size_t i = 0; i < m.legs.size(); ++i)
-    if (has_closed_form(m.legs[i])) e[i] = std::sin(q[i][1]) > 0 ? 1 : -1;
+    if (const auto type = legs::type_of(m.legs[i])) e[i] = legs::branch_of(*type, {q[i][0], q[i][1], q[i][2]});
   return e;
 }
 

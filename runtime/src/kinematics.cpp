@@ -1,6 +1,8 @@
 // Numeric kinematics of the supported mechanism class; see kinematics.hpp.
 #include "pkmdyn/kinematics.hpp"
 
+#include "pkmdyn/legs/leg_type.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -22,7 +24,6 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr double reach_rounding = 1e-12;
 // Structural zero / multiple of pi/2 of a KK angle, as the loader snaps them.
 constexpr double angle_snap = 1e-12;
-constexpr double length_zero = 1e-15;
 
 std::string num(double x) {
   char buf[32];
@@ -71,8 +72,6 @@ void sin_cos(double a, double& s, double& c) {
   c = std::cos(a);
 }
 
-bool is_zero_angle(const angle& a) { return std::abs(a.value) < angle_snap; }
-bool is_zero_length(double x) { return std::abs(x) < length_zero; }
 
 double wrap_angle(double a) { return std::remainder(a, 2 * pi); }
 
@@ -97,26 +96,50 @@ double sigma_ratio(const Eigen::Matrix3d& J) {
   return s(0) > 0 ? s(2) / s(0) : 0.0;
 }
 
-Eigen::Vector3d closed_form(const mechanism_description& m, int leg, const Eigen::Vector3d& vertex) {
-  const leg_description& l = m.legs[static_cast<std::size_t>(leg)];
-  // Frame 1 at beta_a = 0; T(0,1)(beta_a) = F Rz(beta_a) since Rz and Tz commute.
-  const Eigen::Vector3d loc = kk_transform(l.joints[0], 0.0).inverse() * vertex;
-  const double d2 = l.joints[1].d, d3 = l.joints[2].d, r2 = l.joints[1].r;
-  double s3, c3;
-  sin_cos(l.joints[2].alpha.value, s3, c3);  // c3 = +-1
-  const double x = loc.x(), y = loc.y();
-  const double c = (x * x + y * y - d2 * d2 - d3 * d3) / (2 * d2 * d3);
-  if (!(std::abs(c) <= 1 + reach_rounding)) {
-    throw kinematics_error(kinematic_failure::unreachable, leg,
-                           leg_label(m, leg) + ": pose unreachable: the vertex is " + num(std::hypot(x, y)) +
-                               " m from the first joint's axis, outside the arm's reach [" +
-                               num(std::abs(std::abs(d2) - std::abs(d3))) + ", " +
-                               num(std::abs(d2) + std::abs(d3)) + "] m (cos beta_b = " + num(c) + ").");
+// The leg types' formulas (legs/) on doubles: the checks throw.
+struct numeric_ops {
+  using scalar = double;
+  const mechanism_description& m;
+  double name(double x) { return x; }
+  legs::vec<double> name(const legs::vec<double>& v) { return v; }
+  double cos(const angle& a) {
+    double s, c;
+    sin_cos(a.value, s, c);
+    return c;
   }
-  const double cb = std::max(-1.0, std::min(1.0, c));
-  const double bb = (l.elbow < 0 ? -1.0 : 1.0) * std::acos(cb);
-  const double ba = wrap_angle(std::atan2(y, x) - std::atan2(d3 * std::sin(bb), d2 + d3 * cb));
-  return {ba, bb, c3 * (loc.z() - r2)};
+  double sin(const angle& a) {
+    double s, c;
+    sin_cos(a.value, s, c);
+    return s;
+  }
+  double sqrt(double x) { return std::sqrt(x); }
+  double acos(double x) { return std::acos(x); }
+  double atan2(double y, double x) { return std::atan2(y, x); }
+  double inverse(double x) { return 1 / x; }
+  // Ranges are fitted after the solve (fit_ranges), where angles may wrap.
+  void check_range(double, const std::optional<std::array<double, 2>>&, int, int) {}
+  double check_cosine(double c, int leg) {
+    if (!(std::abs(c) <= 1 + reach_rounding)) {
+      throw kinematics_error(kinematic_failure::unreachable, leg,
+                             leg_label(m, leg) + ": pose unreachable: the vertex is out of the " +
+                                 legs::type_name(*legs::type_of(m.legs[static_cast<std::size_t>(leg)])) +
+                                 " leg's reach (a cosine of " + num(c) + " would be needed).");
+    }
+    return std::max(-1.0, std::min(1.0, c));
+  }
+};
+
+Eigen::Vector3d closed_form(const mechanism_description& m, int leg, legs::leg_type type, const Eigen::Vector3d& vertex) {
+  const leg_description& l = m.legs[static_cast<std::size_t>(leg)];
+  numeric_ops o{m};
+  std::array<double, 3> q{};
+  switch (type) {
+    case legs::leg_type::planar_2rp: q = legs::planar_2rp::inverse_geometry(o, l, to_array(vertex), leg); break;
+    case legs::leg_type::u_p: q = legs::u_p::inverse_geometry(o, l, to_array(vertex), leg); break;
+  }
+  for (int k = 0; k < 3; ++k)
+    if (l.joints[k].type == joint_type::revolute) q[k] = wrap_angle(q[k]);
+  return {q[0], q[1], q[2]};
 }
 
 // Bring revolute values into their range by 2 pi if that helps; else out_of_range.
@@ -151,7 +174,8 @@ void check_leg_singular(const mechanism_description& m, int leg, const Eigen::Ve
   const double ratio = leg_sigma_ratio(m, leg, q);
   if (ratio >= m.limits.leg_condition) return;
   std::string detail;
-  if (has_closed_form(m.legs[static_cast<std::size_t>(leg)])) detail = " (sin beta_b = " + num(std::sin(q[1])) + ")";
+  if (const auto type = legs::type_of(m.legs[static_cast<std::size_t>(leg)]))
+    detail = std::string(" (") + legs::branch_text(*type) + " = " + num(legs::margins(*type, {q[0], q[1], q[2]}).branch) + ")";
   throw kinematics_error(kinematic_failure::leg_singular, leg,
                          leg_label(m, leg) + ": leg singular: sigma_min/sigma_max of J_3i = " + num(ratio) +
                              " is below the limit " + num(m.limits.leg_condition) + detail + ".");
@@ -232,17 +256,7 @@ Eigen::Vector3d leg_vertex(const mechanism_description& m, int leg, const Eigen:
   return vertex_of(leg_frames(m, leg, q));
 }
 
-bool has_closed_form(const leg_description& l) {
-  if (l.joints.size() != 3) return false;
-  const joint_description &j1 = l.joints[0], &j2 = l.joints[1], &j3 = l.joints[2];
-  if (j1.type != joint_type::revolute || j2.type != joint_type::revolute || j3.type != joint_type::prismatic)
-    return false;
-  if (!is_zero_angle(j2.gamma) || !is_zero_length(j2.b) || !is_zero_angle(j2.alpha)) return false;
-  if (!is_zero_angle(j3.gamma) || !is_zero_length(j3.b)) return false;
-  const double a3 = std::abs(wrap_angle(j3.alpha.value));
-  if (!(a3 < angle_snap || std::abs(a3 - pi) < angle_snap)) return false;
-  return !is_zero_length(j2.d) && !is_zero_length(j3.d);
-}
+bool has_closed_form(const leg_description& l) { return legs::type_of(l).has_value(); }
 
 Eigen::Vector3d leg_inverse_geometry_newton(const mechanism_description& m, int leg, const Eigen::Vector3d& vertex,
                                             const Eigen::Vector3d& seed) {
@@ -293,7 +307,7 @@ Eigen::Vector3d leg_inverse_geometry_newton(const mechanism_description& m, int 
 Eigen::Vector3d leg_inverse_geometry(const mechanism_description& m, int leg, const Eigen::Vector3d& vertex,
                                      const Eigen::Vector3d* seed) {
   const leg_description& l = leg_at(m, leg);
-  if (has_closed_form(l)) return closed_form(m, leg, vertex);
+  if (const auto type = legs::type_of(l)) return closed_form(m, leg, *type, vertex);
   return leg_inverse_geometry_newton(m, leg, vertex, seed ? *seed : Eigen::Vector3d::Zero());
 }
 
@@ -441,9 +455,10 @@ kinematic_margins margins(const mechanism_description& m, const platform_state& 
   for (std::size_t i = 0; i < m.legs.size(); ++i) {
     const int leg = static_cast<int>(i);
     q[i] = leg_inverse_geometry(m, leg, vertex_target(m, leg, R, p), seed_of(seed, i));
-    if (has_closed_form(m.legs[i])) {
-      k.reach_margin = std::min(k.reach_margin, 1 - std::abs(std::cos(q[i][1])));
-      k.min_abs_sin_beta_b = std::min(k.min_abs_sin_beta_b, std::abs(std::sin(q[i][1])));
+    if (const auto type = legs::type_of(m.legs[i])) {
+      const legs::leg_margins g = legs::margins(*type, {q[i][0], q[i][1], q[i][2]});
+      k.reach_margin = std::min(k.reach_margin, g.reach);
+      k.branch_margin = std::min(k.branch_margin, g.branch);
     }
     const double ratio = leg_sigma_ratio(m, leg, q[i]);
     singular_leg = singular_leg || !(ratio > 0);

@@ -1,5 +1,7 @@
 #include "pkmdyn/simulation.hpp"
 
+#include "pkmdyn/legs/leg_type.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -42,8 +44,11 @@ initial_state state_of(const mechanism_description& m, const platform_state& ps,
     r.s.pose.q.emplace_back(leg.q[0], leg.q[1], leg.q[2]);
     qd.emplace_back(leg.qd[0], leg.qd[1], leg.qd[2]);
   }
-  for (std::size_t i = 0; i < m.legs.size(); ++i)
-    r.s.pose.elbow.push_back(has_closed_form(m.legs[i]) ? (std::sin(r.s.pose.q[i][1]) >= 0 ? 1 : -1) : 0);
+  for (std::size_t i = 0; i < m.legs.size(); ++i) {
+    const auto type = legs::type_of(m.legs[i]);
+    const Eigen::Vector3d& q = r.s.pose.q[i];
+    r.s.pose.elbow.push_back(type ? legs::branch_of(*type, {q[0], q[1], q[2]}) : 0);
+  }
   r.x.q = active_joints(m, r.s.pose.q);
   r.x.qd = active_joints(m, qd);
   r.s.twist << to_vector(ps.v), to_vector(ps.omega);

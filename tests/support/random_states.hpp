@@ -49,7 +49,7 @@ inline random_set random_states(const mechanism_description& m, int count, unsig
     const platform_state ps = platform_state_from_coordinates(c);
     try {
       const runtime::kinematic_margins mg = runtime::margins(m, ps);
-      if (mg.min_abs_sin_beta_b < 0.1 || mg.jm_condition > 1e3) {
+      if (mg.branch_margin < 0.1 || mg.jm_condition > 1e3) {
         ++r.rejected;
         continue;
       }

@@ -1,5 +1,6 @@
 // pkmdyn kinematics: inverse geometry, Jacobians and condition numbers at the
 // home pose, and the margins to the workspace limits along a trajectory.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <limits>
@@ -7,6 +8,7 @@
 #include "cli_common.hpp"
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/kinematics.hpp"
+#include "pkmdyn/legs/leg_type.hpp"
 
 namespace pkmdyn::cli {
 
@@ -59,13 +61,17 @@ void add_kinematics(CLI::App& app) {
         throw kinematics_error(e.kind, e.leg, "t = " + std::to_string(t) + " s: " + e.what());
       }
       if (g.reach_margin < reach) reach = g.reach_margin, t_reach = t;
-      if (g.min_abs_sin_beta_b < sinb) sinb = g.min_abs_sin_beta_b, t_sin = t;
+      if (g.branch_margin < sinb) sinb = g.branch_margin, t_sin = t;
       sigma = std::min(sigma, g.min_leg_sigma_ratio);
       if (g.jm_condition > cond) cond = g.jm_condition, t_cond = t;
     }
     std::printf("along the trajectory (%d samples over %g s):\n", tr.samples, tr.duration);
-    std::printf("  min reach margin 1 - |cos beta_b| = %.6g (t = %g s)\n", reach, t_reach);
-    std::printf("  min |sin beta_b|                  = %.6g (t = %g s)\n", sinb, t_sin);
+    // A margin no leg type has is left out rather than printed as inf.
+    const auto texts = legs::margin_texts(m);
+    if (std::isfinite(reach))
+      std::printf("  %-33s = %.6g (t = %g s)\n", ("min reach " + texts[0]).c_str(), reach, t_reach);
+    if (std::isfinite(sinb))
+      std::printf("  %-33s = %.6g (t = %g s)\n", ("min branch " + texts[1]).c_str(), sinb, t_sin);
     std::printf("  min sigma_min/sigma_max of J_3i   = %.6g (limit %g)\n", sigma, m.limits.leg_condition);
     std::printf("  max cond of scaled J_M^-1         = %.6g (t = %g s, limit %g)\n", cond, t_cond,
                 m.limits.parallel_condition);

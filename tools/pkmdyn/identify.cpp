@@ -14,6 +14,7 @@
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/base_params.hpp"
 #include "pkmdyn/kinematics.hpp"
+#include "pkmdyn/legs/leg_type.hpp"
 
 namespace pkmdyn::ident {
 
@@ -21,17 +22,6 @@ namespace {
 
 constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
 constexpr double two_pi = 6.283185307179586476925286766559;
-
-bool mepam_like(const mechanism_description& m) {
-  for (const auto& leg : m.legs) {
-    const auto& j = leg.joints;
-    if (j.size() != 3) return false;
-    if (!(j[0].type == joint_type::revolute && j[0].active && j[1].type == joint_type::revolute && j[1].active &&
-          j[2].type == joint_type::prismatic && !j[2].active))
-      return false;
-  }
-  return true;
-}
 
 std::string num(double v, const char* format = "%.6g") {
   if (std::isnan(v)) return "-";
@@ -96,21 +86,14 @@ Eigen::MatrixXd motors_matrix(const leg_description& leg) {
 std::vector<std::string> torque_csv_columns(const mechanism_description& m) {
   // The layout of `pkmdyn torques` (interfaces.md section 3).
   std::vector<std::string> c = {"t", "px", "py", "pz", "phi1", "phi2", "phi3"};
-  const bool named = mepam_like(m);
   for (std::size_t i = 0; i < m.legs.size(); ++i) {
-    const std::string leg = std::to_string(i + 1);
-    for (std::size_t j = 0; j < 3; ++j)
-      c.push_back(named ? (j == 0 ? "beta_" + leg + "a" : j == 1 ? "beta_" + leg + "b" : "l_" + leg)
-                        : "q" + leg + "_" + std::to_string(j + 1));
+    const auto q = legs::joint_columns(m, i);
+    c.insert(c.end(), q.begin(), q.end());
   }
   for (const char* kind : {"lambda", "tau"})
     for (std::size_t i = 0; i < m.legs.size(); ++i) {
-      const std::string leg = std::to_string(i + 1);
-      for (std::size_t j = 0; j < m.legs[i].joints.size(); ++j) {
-        if (!m.legs[i].joints[j].active) continue;
-        c.push_back(named ? std::string(kind) + "_" + leg + (j == 0 ? "a" : "b")
-                          : std::string(kind) + leg + "_" + std::to_string(j + 1));
-      }
+      const auto a = legs::active_columns(m, i, kind);
+      c.insert(c.end(), a.begin(), a.end());
     }
   return c;
 }

@@ -56,15 +56,14 @@ std::array<Eigen::Isometry3d, 3> leg_frames(const mechanism_description& m, int 
 // Vertex of leg `leg` (origin of its frame 3), in B, m.
 Eigen::Vector3d leg_vertex(const mechanism_description& m, int leg, const Eigen::Vector3d& q);
 
-// True for MEPaM-type legs, which have a closed-form inverse geometry: R, R, P with
-// joint 2 gamma = b = alpha = 0 and joint 3 gamma = b = 0, alpha in {0, pi}
-// (a planar 2R arm, the prismatic axis parallel to the two revolute axes) and
-// nonzero d of joints 2 and 3. Other legs are solved by Newton iterations.
+// True for legs of a known type (pkmdyn/legs/leg_type.hpp), which have a
+// closed-form inverse geometry. Other legs (built in code; the loader refuses
+// them) are solved by Newton iterations.
 bool has_closed_form(const leg_description& leg);
 
 // Joint values of one leg whose vertex is at `vertex` (in B, m), without the range
 // and singularity checks of inverse_geometry. Closed form for has_closed_form legs
-// (branch = the leg's elbow: sign of sin beta_b; beta_a wrapped to [-pi, pi]);
+// (the leg type's branch rule; revolute values wrapped to [-pi, pi]);
 // otherwise damped Newton iterations on vertex(q) - vertex = 0 from `seed` (zeros if
 // null). Throws kinematics_error: unreachable (|cos beta_b| > 1 beyond 1e-12,
 // never NaN) or no_convergence (Newton).
@@ -135,9 +134,9 @@ mechanism_state solve_kinematics(const mechanism_description& m, const platform_
                                  const std::vector<Eigen::Vector3d>& seed = {});
 
 // How far a pose is from the checks' limits (pose only; twist unused).
-// reach_margin: min over closed-form legs of 1 - |cos beta_b| (< 0: unreachable);
+// reach_margin, branch_margin: min over legs of a known type of that type's
+// margins (pkmdyn/legs/: 2R-P 1 - |cos beta_b| and |sin beta_b|);
 // min_leg_sigma_ratio: min over legs of sigma_min / sigma_max of J_3i;
-// min_abs_sin_beta_b: min over closed-form legs of |sin beta_b|;
 // jm_condition: cond of the scaled J_M^-1 (parallel_condition_number).
 // Quantities with no leg to take the minimum over are +infinity. Ranges are not
 // checked. Throws kinematics_error only when some leg is unreachable (reach_margin
@@ -145,7 +144,7 @@ mechanism_state solve_kinematics(const mechanism_description& m, const platform_
 struct kinematic_margins {
   double reach_margin;
   double min_leg_sigma_ratio;
-  double min_abs_sin_beta_b;
+  double branch_margin;
   double jm_condition;
 };
 kinematic_margins margins(const mechanism_description& m, const platform_state& s,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pkmdyn/description.hpp"
+#include "pkmdyn/legs/leg_type.hpp"
 #include "pkmdyn/generator/slp.hpp"
 
 namespace pkmdyn::gen {
@@ -30,6 +31,7 @@ struct sym_leg {
   std::vector<chi_vector> chi;  // one per body
   vec3 vertex;                  // b_i in P
   int elbow = 1;
+  std::optional<legs::leg_type> type;  // none: no closed-form inverse geometry
 };
 
 struct sym_mechanism {

@@ -1,0 +1,201 @@
+// Leg types (legs/): recognition and refusal at load time, the closed forms
+// (written once, instantiated on double here and on the generator's program)
+// against the forward kinematics, the generated igm against the runtime, and a
+// Gough–Stewart platform of U-P legs against independent actuator forces.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "pkmdyn/errors.hpp"
+#include "pkmdyn/generator/mechanism.hpp"
+#include "pkmdyn/generator/models.hpp"
+#include "pkmdyn/generator/trajectory_loader.hpp"
+#include "pkmdyn/kinematics.hpp"
+#include "pkmdyn/legs/leg_type.hpp"
+#include "pkmdyn/trajectory.hpp"
+#include "support/reference_csv.hpp"
+
+using namespace pkmdyn;
+using Catch::Contains;
+
+namespace {
+
+const std::string gough_stewart = "tests/data/legs/gough_stewart.yaml";
+const std::string reference_dir = "/work/shared/data/reference/";
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `text` with the first `from` replaced by `to`.
+std::string mutate(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  REQUIRE(pos != std::string::npos);
+  return text.replace(pos, from.size(), to);
+}
+
+std::string refusal(const std::string& text) {
+  try {
+    gen::parse_mechanism(text, "bad.yaml");
+  } catch (const input_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+int line_of(const std::string& text, const std::string& needle) {
+  const auto pos = text.find(needle);
+  REQUIRE(pos != std::string::npos);
+  int line = 1;
+  for (std::size_t i = 0; i < pos; ++i) line += text[i] == '\n';
+  return line;
+}
+
+platform_state pose(const std::array<double, 6>& x) {
+  pose_coordinates c;
+  c.x = x;
+  return platform_state_from_coordinates(c);
+}
+
+}  // namespace
+
+TEST_CASE("legs are recognised from the KK table", "[legs]") {
+  for (const auto& leg : gen::load_mechanism("configs/mepam.yaml").legs)
+    CHECK(legs::type_of(leg) == legs::leg_type::planar_2rp);
+  for (const auto& leg : gen::load_mechanism(gough_stewart).legs) CHECK(legs::type_of(leg) == legs::leg_type::u_p);
+}
+
+TEST_CASE("legs of no known type, an elbow on a one-root leg, a tip a leg cannot carry: refused", "[legs]") {
+  const std::string mepam = slurp("configs/mepam.yaml");
+  const std::string gs = slurp(gough_stewart);
+  SECTION("a fifth type: R, R, R") {
+    const std::string text = mutate(mepam, "type: P, active: false", "type: R, active: false");
+    const std::string msg = refusal(text);
+    INFO(msg);
+    CHECK_THAT(msg, Contains("bad.yaml:" + std::to_string(line_of(text, "  - name: \"1\"")) + ": legs[0]: leg 1 is of "
+                             "no known leg type: not 2R-P (its joints are not R, R, P), not U-P (its joints are not R, "
+                             "R, P); the leg types are 2R-P, U-P, R-U, P-U"));
+  }
+  SECTION("a U-P leg whose prismatic axis misses the U") {
+    const std::string text = mutate(gs, "{type: P, active: true, gamma: pi/2", "{type: P, active: true, d: 0.01, gamma: pi/2");
+    CHECK_THAT(refusal(text), Contains("legs[0]: leg 1 is of no known leg type") &&
+                                  Contains("not U-P (the prismatic axis does not pass through the U"));
+  }
+  SECTION("elbow on a U-P leg") {
+    const std::string text = mutate(gs, "  - name: \"2\"\n", "  - name: \"2\"\n    elbow: -1\n");
+    CHECK_THAT(refusal(text), Contains("bad.yaml:" + std::to_string(line_of(text, "elbow: -1")) +
+                                       ": legs[1].elbow: leg 2 is a U-P leg, whose inverse geometry has one root: it "
+                                       "takes no elbow"));
+  }
+  SECTION("a tip on a U-P leg") {
+    const std::string text = mutate(gs, "  - name: \"3\"\n", "  - name: \"3\"\n    tip: [0, 0, 0.01]\n");
+    CHECK_THAT(refusal(text), Contains("bad.yaml:" + std::to_string(line_of(text, "  - name: \"3\"")) +
+                                       ": legs[2]: leg 3 is of no known leg type") &&
+                                  Contains("not U-P (its vertex is frame 3's origin (tip must be [0, 0, 0]))"));
+  }
+}
+
+TEST_CASE("closed forms put the vertex where it was asked (DGM of the leg after its IGM)", "[legs]") {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const std::string path : {std::string("configs/mepam.yaml"), gough_stewart}) {
+    const auto m = gen::load_mechanism(path);
+    double worst = 0;
+    int solved = 0;
+    for (int k = 0; k < 200; ++k) {
+      const std::array<double, 6> x = {(*m.home)[0] + 0.03 * u(rng), (*m.home)[1] + 0.03 * u(rng),
+                                       (*m.home)[2] + 0.03 * u(rng), 0.15 * u(rng), 0.15 * u(rng), 0.15 * u(rng)};
+      const platform_state s = pose(x);
+      const Eigen::Matrix3d R = runtime::rotation_matrix(s.R);
+      for (int i = 0; i < static_cast<int>(m.legs.size()); ++i) {
+        const Eigen::Vector3d v =
+            runtime::to_vector(s.p) + R * runtime::to_vector(m.vertices[static_cast<std::size_t>(i)]);
+        const Eigen::Vector3d q = runtime::leg_inverse_geometry(m, i, v);
+        worst = std::max(worst, (runtime::leg_vertex(m, i, q) - v).norm());
+        ++solved;
+      }
+    }
+    INFO(path << ": " << solved << " legs solved, worst vertex error " << worst << " m");
+    CHECK(worst < 1e-14);
+  }
+}
+
+TEST_CASE("U-P branch rule: both U angles 0 at the Gough–Stewart home, l > 0, cos q2 > 0", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  const auto q = runtime::inverse_geometry(m, pose(*m.home));
+  for (const auto& qi : q) {
+    CHECK(std::abs(qi[0]) < 1e-12);
+    CHECK(std::abs(qi[1]) < 1e-12);
+    CHECK(qi[2] > 0.3);
+  }
+}
+
+TEST_CASE("the generated igm (interpreted) equals the runtime's", "[legs]") {
+  for (const std::string path : {std::string("configs/mepam.yaml"), gough_stewart}) {
+    const auto m = gen::load_mechanism(path);
+    const auto ref = gen::compute_reference_values(m);
+    const auto f = gen::build_function(m, "igm", gen::emission_mode::fixed, ref);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double worst = 0;
+    for (int k = 0; k < 50; ++k) {
+      const std::array<double, 6> x = {(*m.home)[0] + 0.02 * u(rng), (*m.home)[1] + 0.02 * u(rng),
+                                       (*m.home)[2] + 0.02 * u(rng), 0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)};
+      const platform_state s = pose(x);
+      const auto q = runtime::inverse_geometry(m, s);
+      std::vector<std::vector<double>> out;
+      REQUIRE(f.ir.evaluate({std::vector<double>(s.R.begin(), s.R.end()), std::vector<double>(s.p.begin(), s.p.end())},
+                            out) == 0);
+      for (std::size_t i = 0; i < q.size(); ++i)
+        for (int j = 0; j < 3; ++j) worst = std::max(worst, std::abs(std::remainder(out[0][3 * i + j] - q[i][j], 2 * 3.14159265358979323846)));
+    }
+    INFO(path << ": worst |q_generated - q_runtime| " << worst);
+    CHECK(worst < 1e-13);
+  }
+}
+
+TEST_CASE("Gough–Stewart: pipelines reproduce independent actuator forces", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  const auto ref = gen::compute_reference_values(m);
+  const auto table = test::read_csv(reference_dir + "gough-stewart.csv");
+  const auto traj = gen::load_trajectory(reference_dir + "gough-stewart-traj.yaml");
+  const int lam0 = table.column("lambda1_3"), q0 = table.column("q1_1");
+  for (const char* name : {"pipeline_ki_full", "pipeline_noc_full"}) {
+    const auto f = gen::build_function(m, name, gen::emission_mode::fixed, ref);
+    std::vector<std::vector<double>> got(6), want(6), gotq(18), wantq(18);
+    for (const auto& row : table.rows) {
+      const platform_state s = evaluate(traj, row[0]);
+      std::vector<std::vector<double>> in = {std::vector<double>(s.R.begin(), s.R.end()),
+                                             std::vector<double>(s.p.begin(), s.p.end()),
+                                             std::vector<double>(s.v.begin(), s.v.end()),
+                                             std::vector<double>(s.omega.begin(), s.omega.end()),
+                                             std::vector<double>(s.vdot.begin(), s.vdot.end()),
+                                             std::vector<double>(s.omegadot.begin(), s.omegadot.end()),
+                                             std::vector<double>(6, 0.0)};
+      std::vector<std::vector<double>> out;
+      REQUIRE(f.ir.evaluate(in, out) == 0);
+      for (int k = 0; k < 6; ++k) {
+        got[k].push_back(out[1][k]);
+        want[k].push_back(row[lam0 + k]);
+      }
+      for (int k = 0; k < 18; ++k) {
+        gotq[k].push_back(out[0][k]);
+        wantq[k].push_back(row[q0 + k]);
+      }
+    }
+    double worst_q = 0, worst_lambda = 0;
+    for (int k = 0; k < 18; ++k) worst_q = std::max(worst_q, test::relative_column_error(gotq[k], wantq[k]));
+    for (int k = 0; k < 6; ++k) worst_lambda = std::max(worst_lambda, test::relative_column_error(got[k], want[k]));
+    std::printf("[legs] Gough-Stewart %s vs the reference: joint values %.2g, lambda %.2g (relative)\n", name, worst_q,
+                worst_lambda);
+    CHECK(worst_q < 1e-10);
+    CHECK(worst_lambda < 1e-10);
+  }
+}
