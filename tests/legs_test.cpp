@@ -13,6 +13,7 @@
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/generator/models.hpp"
+#include "pkmdyn/generator/regressor.hpp"
 #include "pkmdyn/generator/trajectory_loader.hpp"
 #include "pkmdyn/kinematics.hpp"
 #include "pkmdyn/legs/leg_type.hpp"
@@ -198,4 +199,18 @@ TEST_CASE("Gough–Stewart: pipelines reproduce independent actuator forces", "[
     CHECK(worst_q < 1e-10);
     CHECK(worst_lambda < 1e-10);
   }
+}
+
+TEST_CASE("Gough–Stewart: base parameters, rules against the numeric rank", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  gen::grouping_options rules_only;
+  rules_only.numeric_completion = false;
+  const auto by_rules = gen::base_parameters_by_rules(m, rules_only);
+  const auto set = gen::base_parameters_by_rules(m);
+  const auto rank = gen::check_minimality(m, set);
+  std::printf("[legs] Gough-Stewart base parameters: %zu from the rules alone, %zu with numeric completion, numeric "
+              "rank %d, base regressor reproduces the full one to %.2g\n",
+              by_rules.parameters.size(), set.parameters.size(), rank.numeric_rank, rank.reconstruction_error);
+  CHECK(static_cast<int>(set.parameters.size()) == rank.numeric_rank);
+  CHECK(rank.reconstruction_error < 1e-10);
 }

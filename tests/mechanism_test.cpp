@@ -191,8 +191,9 @@ TEST_CASE("angles snap to exact multiples of pi", "[mechanism]") {
     CHECK(a.pi_den == 1);
   }
   SECTION("a numeric angle far from pi/2 multiples stays inexact") {
-    const auto m = parse_mechanism(mutate("alpha: pi, d: d2", "alpha: 3.14159, d: d2"), "x.yaml");
-    const auto& a = m.legs[0].joints[2].alpha;
+    // Joint 1's alpha: the leg stays 2R-P whatever it is.
+    const auto m = parse_mechanism(mutate("alpha: pi/2, d: wx", "alpha: 3.14159, d: wx"), "x.yaml");
+    const auto& a = m.legs[0].joints[0].alpha;
     CHECK_FALSE(a.exact);
     CHECK(a.value == 3.14159);
   }
@@ -597,7 +598,7 @@ TEST_CASE("massless leg bodies and the tip offset", "[mechanism]") {
     CHECK(m.legs[0].tip == std::array<double, 3>{});  // 1e-17 snapped like every length
     // A 2R-P leg's vertex is frame 3's origin: it cannot carry a tip.
     check_refused("    elbow: 1\n", "    elbow: 1\n    tip: [0, 0.5*wz, 0]\n", "  - name: \"1\"", "legs[0]",
-                  "leg 1 is of no known leg type: not 2R-P: its vertex is frame 3's origin (tip must be [0, 0, 0])");
+                  "leg 1 is of no known leg type: not 2R-P (its vertex is frame 3's origin (tip must be [0, 0, 0]))");
     check_refused("    elbow: 1\n", "    elbow: 1\n    tip: [0, 1]\n", "tip: [0, 1]", "legs[0].tip", "expected");
   }
 }
