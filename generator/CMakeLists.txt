@@ -16,6 +16,7 @@ add_library(generator STATIC
   base_params.cpp
   ir.cpp
   emit_cpp.cpp
+  function_spec.cpp
   models.cpp
   generate.cpp
   regressor.cpp

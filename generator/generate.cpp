@@ -1,4 +1,5 @@
 #include "pkmdyn/generator/generate.hpp"
+#include "pkmdyn/generator/mechanism.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -14,12 +15,7 @@ namespace pkmdyn::gen {
 
 namespace fs = std::filesystem;
 
-std::string mechanism_identifier(const mechanism_description& m) {
-  std::string id;
-  for (char c : m.name) id += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
-  if (id.empty() || std::isdigit(static_cast<unsigned char>(id[0]))) id = "m_" + id;
-  return id;
-}
+std::string mechanism_identifier(const mechanism_description& m) { return cpp_identifier(m.name); }
 
 std::optional<paper_figure> paper_figure_for(const model_function& f) {
   if (f.mode != emission_mode::inertia) return std::nullopt;
@@ -99,6 +95,9 @@ std::string opcounts_json(const std::vector<model_function>& functions) {
 
 std::string report_markdown(const mechanism_description& m, const std::vector<model_function>& functions) {
   std::string s = "# Operation counts: " + m.name + "\n\n";
+  if (mechanism_identifier(m) != m.name)
+    s += "The generated code names this mechanism `" + mechanism_identifier(m) + "` (a C++ identifier made from `" +
+         m.name + "`).\n\n";
   s += "Counted on the emitted code by the rules of interfaces.md section 4 (mul: multiplications, div: divisions, "
        "add: additions and subtractions, standalone negations included; calls per function). The paper's figures "
        "(Abeywardena & Chen 2016, Sect. 6.2) stand beside the `inertia`-mode models, the mode comparable with them; "

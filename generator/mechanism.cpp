@@ -177,6 +177,26 @@ bool is_cpp_keyword(const std::string& s) {
   return words.count(s) != 0;
 }
 
+}  // namespace
+
+std::string cpp_identifier(const std::string& name) {
+  std::string id;
+  for (char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) && u < 128)
+      id += static_cast<char>(std::tolower(u));
+    else if (!id.empty() && id.back() != '_')
+      id += '_';  // one underscore for a run: "__" is reserved in C++
+  }
+  while (!id.empty() && id.back() == '_') id.pop_back();
+  if (id.empty()) return id;
+  if (std::isdigit(static_cast<unsigned char>(id[0]))) id = "m_" + id;
+  if (is_cpp_keyword(id)) id += "_m";
+  return id;
+}
+
+namespace {
+
 class mechanism_parser {
  public:
   explicit mechanism_parser(const std::string& source) : rd_(source) {}
@@ -193,11 +213,10 @@ class mechanism_parser {
     const YAML::Node name = rd_.require(root, "", "name");
     if (!name.IsScalar()) rd_.fail(name, "name", "expected a name, got " + kind_of(name));
     m.name = name.Scalar();
-    // The name becomes a C++ namespace of the generated code.
-    if (!is_identifier(m.name) || is_cpp_keyword(m.name)) {
+    // Any name will do; the generated code uses the identifier made from it.
+    if (cpp_identifier(m.name).empty())
       rd_.fail(name, "name",
-               "'" + m.name + "' is not usable as a C++ namespace name (letters, digits, _; not a keyword)");
-    }
+               "'" + m.name + "' has no letter or digit to make the C++ identifier of the generated code from");
 
     if (const YAML::Node c = root["constants"]; c.IsDefined()) parse_constants(c);
     if (const YAML::Node g = root["gravity"]; g.IsDefined()) m.gravity = rd_.vector<3>(g, "gravity", constants_);

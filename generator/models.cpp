@@ -219,18 +219,26 @@ base_placement placement_of(const base_parameter_set& set) {
 
 model_function build_function(const mechanism_description& m, const std::string& name, emission_mode mode,
                               const reference_values& ref, const base_placement* base) {
+  return build_function(m, function_spec::from_name(name, mode), ref, base);
+}
+
+model_function build_function(const mechanism_description& m, const function_spec& spec, const reference_values& ref,
+                              const base_placement* base) {
+  using fs = function_scope;
   model_function f;
+  const std::string name = spec.name();
+  const emission_mode mode = spec.mode;
   f.name = name;
   f.mode = mode;
-  const bool is_base = name.find("_base") != std::string::npos;
+  f.method = method_name(spec.method);
+  f.params = params_name(spec.params);
+  const bool is_base = spec.params == parameter_set::base;
   if (is_base && !base) throw std::logic_error(name + ": needs the base-parameter placement");
-  f.params = name == "igm" || name == "kinematics" || name == "jm_lu" ? "" : (is_base ? "base" : "full");
-  f.method = name.find("_ki") != std::string::npos ? "ki" : (name.find("noc") != std::string::npos ? "noc" : "");
   program p;
   std::string doc;
-  const bool pipeline = name.rfind("pipeline_", 0) == 0;
-  const bool idm = name.rfind("idm_", 0) == 0 || name.rfind("inertia_", 0) == 0;
-  if (name == "igm") {
+  const bool pipeline = spec.scope == fs::pipeline;
+  const bool ki = spec.method == function_method::ki;
+  if (spec.scope == fs::igm) {
     const platform_motion x = declare_platform_inputs(p, platform_inputs::pose, nullptr);
     sym_mechanism s = make_symbolic(m, mode, p, false);
     std::vector<ex> q;
@@ -241,7 +249,7 @@ model_function build_function(const mechanism_description& m, const std::string&
     }
     p.output("q", q, "joint positions, leg by leg in KK order (rad for R, m for P)");
     doc = "Inverse geometric model: joint positions of every leg for the platform pose.";
-  } else if (name == "kinematics" || pipeline) {
+  } else if (spec.scope == fs::kinematics || pipeline) {
     std::array<ex, 6> wrench;
     const platform_motion x = declare_platform_inputs(p, platform_inputs::pose_twist_acceleration, pipeline ? &wrench : nullptr);
     sym_mechanism s = make_symbolic(m, mode, p, pipeline && !is_base);
@@ -253,13 +261,13 @@ model_function build_function(const mechanism_description& m, const std::string&
       p.output("qdd", flatten(k.motion.qdd), "joint accelerations, same order (rad/s^2, m/s^2)");
       doc = "Kinematics: joint positions, rates and accelerations imposed by the platform motion.";
     } else {
-      const std::vector<ex> lambda = f.method == "ki" ? ki_lambda(p, s, k.motion, ref) : noc_lambda(p, s, k.motion, ref);
+      const std::vector<ex> lambda = ki ? ki_lambda(p, s, k.motion, ref) : noc_lambda(p, s, k.motion, ref);
       p.output("lambda", lambda, lambda_doc);
       p.output("tau", motor_torques(m, lambda), "motor torques tau = A^-T lambda, leg by leg (N m)");
-      doc = "Fused pipeline: inverse geometry, kinematics and the " + std::string(f.method == "ki" ? "Khalil-Ibrahim" : "NOC projection") +
+      doc = "Fused pipeline: inverse geometry, kinematics and the " + std::string(ki ? "Khalil-Ibrahim" : "NOC projection") +
             " inverse dynamics from the platform motion.";
     }
-  } else if (name.rfind("ddm_", 0) == 0) {
+  } else if (spec.scope == fs::ddm) {
     const platform_motion x = declare_platform_inputs(p, platform_inputs::pose_twist, nullptr);
     const auto lambda_in = p.input("lambda", 6, lambda_doc);
     std::array<ex, 6> lambda;
@@ -280,8 +288,8 @@ model_function build_function(const mechanism_description& m, const std::string&
              "rad/s^2)");
     doc = std::string("Direct dynamic model: qddot_A = I_M^-1 (lambda - C_M qdot_A + lambda_g + J_M^T w_ext) from the "
                       "platform pose and twist, I_M and the velocity terms by ") +
-          (f.method == "ki" ? "Khalil-Ibrahim" : "the NOC") + ", I_M solved by a straight-line LDL^T.";
-  } else if (name == "jm_lu") {
+          (ki ? "Khalil-Ibrahim" : "the NOC") + ", I_M solved by a straight-line LDL^T.";
+  } else if (spec.scope == fs::jm_lu) {
     const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), false);
     sym_mechanism s = make_symbolic(m, mode, p, false);
     const leg_jacobians jac = jacobians_from_joints(p, s, x, ref);
@@ -290,9 +298,8 @@ model_function build_function(const mechanism_description& m, const std::string&
              "inverse pivots 1/d_k");
     doc = "J_M^-1 and the LDL^T factorisation of its Gram matrix from the joint positions and the platform pose: the "
           "solve the idm_ki_*_lu functions take as an input.";
-  } else if (name.rfind("regressor_", 0) == 0) {
+  } else if (spec.scope == fs::regressor) {
     // lambda is linear in the parameters: column k is the model at chi = e_k.
-    f.method = "ki";
     const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), true, false);
     sym_mechanism s = make_symbolic(m, mode == emission_mode::geometry ? mode : emission_mode::fixed, p, false);
     std::vector<int> slots;
@@ -317,27 +324,27 @@ model_function build_function(const mechanism_description& m, const std::string&
                  (is_base ? "_base (base parameters in the order of `pkmdyn baseparams`)" : " (standard order)"));
     doc = std::string("Regressor form (Eq. 43) of the inverse dynamics in the ") + (is_base ? "base" : "standard") +
           " inertial parameters.";
-  } else if (idm) {
-    const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), name.rfind("inertia_", 0) != 0);
+  } else {
+    const bool inertia = spec.scope == fs::inertia;
+    const mechanism_motion x = declare_motion_inputs(p, m.legs.size(), !inertia);
     sym_mechanism s = make_symbolic(m, mode, p, !is_base);
     if (is_base) use_base_parameters(p, s, *base, mode);
-    if (name.rfind("inertia_", 0) == 0) {
-      const bool ki = f.method == "ki";
+    if (inertia) {
       p.output("inertia", ki ? ki_inertia(p, s, x, ref) : noc_inertia(p, s, x, ref),
                "generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major");
       doc = ki ? "Generalised inertia matrix I_M by Khalil-Ibrahim with unit active accelerations, at rest, without gravity."
                : "Generalised inertia matrix I_M = S^T M S (NOC).";
     } else {
       std::vector<ex> lambda;
-      if (f.method == "ki" && name.size() > 3 && name.compare(name.size() - 3, 3, "_lu") == 0) {
+      if (spec.scope == fs::idm_lu) {
         const lu_factors given = declare_lu_input(p, ref);
         lambda = ki_lambda(p, s, x, ref, &given);
         doc = "Inverse dynamics by Khalil-Ibrahim (Eq. 40) with the factorisation of (J_M^-1)^T given (jm_lu): the "
               "scope without the Jacobian solve.";
-      } else if (f.method == "ki") {
+      } else if (ki) {
         lambda = ki_lambda(p, s, x, ref);
         doc = "Inverse dynamics by Khalil-Ibrahim (Eq. 40): free legs by recursive Newton-Euler, the platform wrench, J_M^T.";
-      } else if (name.find("_dense") != std::string::npos) {
+      } else if (spec.scope == fs::idm_dense) {
         lambda = noc_dense_lambda(p, s, x, ref);
         doc = "Inverse dynamics by the NOC, dense form: I_M qddot_A + C_M qdot_A - lambda_g, the paper's way.";
       } else {
@@ -346,8 +353,6 @@ model_function build_function(const mechanism_description& m, const std::string&
       }
       p.output("lambda", lambda, lambda_doc);
     }
-  } else {
-    throw std::invalid_argument("unknown function " + name);
   }
   f.ir = lower(p, name, doc);
   return f;

@@ -1,4 +1,4 @@
-// Dynamic identification (issue 4, item 6; tools/pkmdyn/identify.{hpp,cpp}):
+// Dynamic identification (issue 4, item 6; identification/, through api::identify):
 //  - synthetic motor torques from the generator's own base model (idm_ki_base,
 //    inertia mode, chi_base = the config's base values; tau = A^-T lambda) along
 //    a trajectory designed for excitation, plus seeded Gaussian noise of 1% of
@@ -25,7 +25,7 @@
 
 #include <unistd.h>
 
-#include "identify.hpp"
+#include "pkmdyn/api.hpp"
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/base_params.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
@@ -47,8 +47,9 @@ struct fixture {
   fs::path dir;
 
   fixture() {
-    m = gen::load_mechanism(std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml");
-    regressor = ident::build_regressor_model(m);
+    const api::mechanism mech = api::mechanism::load(std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml");
+    m = mech.description();
+    regressor = api::interpreted_regressor(mech);
     const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
     const gen::base_placement placement = gen::placement_of(set);
     chi_base = set.base_values(set.standard_values);
@@ -97,7 +98,7 @@ struct friction {
 std::string synthesize(const trajectory_description& tr, double noise, unsigned seed, const friction* fr = nullptr) {
   fixture& f = fx();
   const auto& m = f.m;
-  const auto columns = ident::torque_csv_columns(m);
+  const auto columns = io::torque_columns(m);
   std::vector<std::vector<double>> rows;
   std::vector<double> ss(6, 0.0);
   std::vector<std::vector<double>> in(f.idm.ir.inputs.size()), out;
@@ -169,23 +170,20 @@ std::string write_file(const std::string& name, const std::string& text) {
   return p.string();
 }
 
-ident::writer plain_writer() {
-  return [](const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; };
-}
-
 struct outcome {
   std::string report;
   ident::identification_result result;
 };
 
+// What `pkmdyn identify` does: read, identify, report, and write the YAML only on success.
 outcome identify(const std::string& data, const trajectory_description& tr, const std::string& out = "",
                  bool motor_model = false) {
-  ident::run_options o;
-  o.data = data;
-  o.out = out;
+  api::identify_options o;
   o.stack.motor_model = motor_model;
   outcome r;
-  r.report = ident::run(fx().m, tr, o, plain_writer(), &fx().regressor, &r.result);
+  r.result = api::identify(api::mechanism(fx().m), tr, io::read_samples(data, fx().m), o, &fx().regressor);
+  r.report = ident::format_report(r.result, fx().m.name, data, o.solve);
+  if (!out.empty()) std::ofstream(out, std::ios::binary) << ident::format_yaml(r.result, fx().m.name, data);
   return r;
 }
 
@@ -199,6 +197,26 @@ std::string error_of(const std::string& data, const trajectory_description& tr, 
 }
 
 // The data of the excitation trajectory, made once.
+// Relative standard deviation of each base parameter that Gaussian noise of
+// `noise` x each motor's RMS torque gives: sqrt(diag (W^T S^-1 W)^-1) / |truth|,
+// W the stacked noise-free regressor, S the noise variance of each row.
+std::vector<double> predicted_relative_std(const trajectory_description& tr, double noise) {
+  const mechanism_description& m = fx().m;
+  const io::sample_table data = io::parse_samples(synthesize(tr, 0.0, 1u), "noise-free", m);
+  const ident::linear_system sys = ident::stack_regressor(m, fx().regressor, tr, data);
+  std::vector<double> rms(6, 0.0);
+  for (Eigen::Index i = 0; i < sys.y.size(); ++i) rms[sys.motor_of_row[i]] += sys.y(i) * sys.y(i);
+  for (double& v : rms) v = std::sqrt(v / static_cast<double>(sys.samples));
+  Eigen::VectorXd w(sys.y.size());
+  for (Eigen::Index i = 0; i < w.size(); ++i) w(i) = 1.0 / (noise * rms[sys.motor_of_row[i]]);
+  const Eigen::MatrixXd Ww = w.asDiagonal() * sys.W;
+  const Eigen::MatrixXd cov = (Ww.transpose() * Ww).inverse();
+  std::vector<double> r;
+  for (Eigen::Index k = 0; k < cov.rows(); ++k)
+    r.push_back(std::sqrt(cov(k, k)) / std::fabs(fx().chi_base[static_cast<std::size_t>(k)]));
+  return r;
+}
+
 const std::string& excitation_csv() {
   static const std::string csv = synthesize(excitation_trajectory(), 0.01, 20240611u);
   return csv;
@@ -245,12 +263,34 @@ TEST_CASE("identification from noisy synthetic torques", "[identify]") {
       CHECK(o.report.find(p.name + " |") != std::string::npos);
     }
   }
-  // Most of the set is identified, and the large rod motion resolves MEPaM's
-  // three weak directions (compare trajectory A below).
-  CHECK(well >= 17);
+  // Which parameters are well identified follows from the data, not from a
+  // count read off a run: the Cramer-Rao bound of the noise put in (1% of each
+  // motor's RMS torque) on the noise-free regressor predicts each relative
+  // standard deviation; the estimated one differs from it by the noise level's
+  // own estimation error (a few % at 4806 equations) and by |estimate| vs
+  // |truth| (within 3 std), so a factor 1.5 either side of the 10% line decides.
+  const std::vector<double> predicted = predicted_relative_std(excitation_trajectory(), 0.01);
+  int decided = 0;
+  for (std::size_t k = 0; k < r.parameters.size(); ++k) {
+    INFO(r.parameters[k].name << ": predicted relative std " << predicted[k] << ", estimated "
+                              << r.parameters[k].relative_std);
+    if (predicted[k] < 0.10 / 1.5) {
+      CHECK_FALSE(r.parameters[k].poorly_excited);
+      ++decided;
+    }
+    if (predicted[k] > 0.10 * 1.5) {
+      CHECK(r.parameters[k].poorly_excited);
+      ++decided;
+    }
+  }
+  CHECK(well > 0);
+  CHECK(2 * decided >= static_cast<int>(r.parameters.size()));  // at least half decided: not vacuous
+  // The large rod motion resolves MEPaM's three weak directions (compare
+  // trajectory A below): no singular value below weak_ratio sigma_max, which
+  // is the condition number at most 1 / weak_ratio.
   CHECK(r.weak_directions.empty());
   CHECK(r.rank == 28);
-  CHECK(r.condition_number < 50);
+  CHECK(r.condition_number <= 1 / ident::solve_options{}.weak_ratio);
   // The noise level per motor is the 1% put in (within 15%).
   CHECK(r.motor_sigma.size() == 6u);
   CHECK(r.relative_residual > 0.005);
@@ -287,7 +327,8 @@ TEST_CASE("trajectory A leaves MEPaM's three weak directions", "[identify]") {
     CHECK(platform);
     CHECK(leg);
   }
-  CHECK(r.condition_number > 100);
+  // A weak direction has sigma_i < weak_ratio sigma_max, so sigma_max / sigma_min > 1 / weak_ratio.
+  CHECK(r.condition_number > 1 / ident::solve_options{}.weak_ratio);
   CHECK(o.report.find("Directions the data barely excite") != std::string::npos);
   const auto& truth = fx().chi_base;
   for (std::size_t k = 0; k < r.parameters.size(); ++k) {
@@ -329,7 +370,7 @@ TEST_CASE("the motor model recovers friction and groups the rotor inertias", "[i
   for (const auto& n : r.notes)
     if (n.rfind("IA_", 0) == 0 && n.find("ZZR") != std::string::npos) ++grouped;
   CHECK(grouped == 6);
-  const auto motors = ident::motor_names(fx().m);
+  const auto motors = io::motor_names(fx().m);
   for (std::size_t j = 0; j < 6; ++j) {
     for (const auto& p : r.parameters) {
       const double truth = p.name == "FV_" + motors[j] ? fr.viscous[j] : p.name == "FC_" + motors[j] ? fr.coulomb[j] : NAN;

@@ -1,8 +1,5 @@
-# The pkmdyn command line: one executable, one file per subcommand.
-# Identification math in a library the tests link too.
-add_library(pkmdyn_identify STATIC pkmdyn/identify.cpp)
-target_include_directories(pkmdyn_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pkmdyn)
-target_link_libraries(pkmdyn_identify PUBLIC generator runtime PRIVATE pkmdyn_warnings)
+# The pkmdyn command line: argument handling and printing over pkmdyn::api,
+# one file per subcommand.
 add_executable(pkmdyn
   pkmdyn/main.cpp
   pkmdyn/cli_common.cpp
@@ -15,7 +12,7 @@ add_executable(pkmdyn
   pkmdyn/cmd_export_mjcf.cpp
   pkmdyn/cmd_simulate.cpp
 )
-target_link_libraries(pkmdyn PRIVATE pkmdyn_identify generator runtime CLI11::CLI11 fmt::fmt pkmdyn_warnings)
+target_link_libraries(pkmdyn PRIVATE pkmdyn_api CLI11::CLI11 fmt::fmt pkmdyn_warnings)
 target_compile_definitions(pkmdyn PRIVATE
   PKMDYN_SOURCE_CONFIG="${PROJECT_SOURCE_DIR}/configs/mepam.yaml"
   PKMDYN_INSTALLED_CONFIG="${CMAKE_INSTALL_FULL_DATADIR}/pkmdyn/configs/mepam.yaml")

@@ -54,6 +54,14 @@ std::vector<simulation_sample> simulate(const mechanism_description& m, double t
                                         const forward_geometry_result& seed, double dt, int steps,
                                         const direct_model& f, const force_law& u) {
   std::vector<simulation_sample> out;
+  simulate_into(out, m, t0, x0, seed, dt, steps, f, u);
+  return out;
+}
+
+void simulate_into(std::vector<simulation_sample>& out, const mechanism_description& m, double t0,
+                   const active_state& x0, const forward_geometry_result& seed, double dt, int steps,
+                   const direct_model& f, const force_law& u) {
+  out.clear();
   out.reserve(static_cast<std::size_t>(steps) + 1);
   forward_geometry_result last = seed;
   double t = t0;
@@ -96,7 +104,6 @@ std::vector<simulation_sample> simulate(const mechanism_description& m, double t
     x.qd += dt / 6 * (k1.qdd + 2 * k2.qdd + 2 * k3.qdd + k4.qdd);
     t = t0 + (k + 1) * dt;
   }
-  return out;
 }
 
 std::array<double, 6> pose_coordinates_of(const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {

@@ -51,21 +51,28 @@ struct cli_result {
   std::string out, err;
 };
 
-// Runs build/bin/pkmdyn with `args` (shell syntax) from the source tree.
-inline cli_result run_pkmdyn(const std::string& args, const fs::path& scratch) {
+// Runs build/bin/pkmdyn with `args` (shell syntax) from directory `cwd`;
+// stdout and stderr go to files beside `scratch`, not into it. A command the
+// shell reports killed by a signal (exit status above 128) gets code -1.
+inline cli_result run_pkmdyn_from(const std::string& args, const fs::path& scratch, const fs::path& cwd) {
   const fs::path out = scratch.parent_path() / (scratch.filename().string() + ".stdout");
   const fs::path err = scratch.parent_path() / (scratch.filename().string() + ".stderr");
-  const std::string cmd = "cd '" + std::string(PKMDYN_SOURCE_DIR) + "' && '" + std::string(PKMDYN_BINARY_DIR) +
-                          "/bin/pkmdyn' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd = "cd '" + cwd.string() + "' && '" + std::string(PKMDYN_BINARY_DIR) + "/bin/pkmdyn' " + args +
+                          " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   cli_result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.code = WIFEXITED(status) && WEXITSTATUS(status) <= 128 ? WEXITSTATUS(status) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
   std::error_code ec;
   fs::remove(out, ec);
   fs::remove(err, ec);
   return r;
+}
+
+// The same from the source tree.
+inline cli_result run_pkmdyn(const std::string& args, const fs::path& scratch) {
+  return run_pkmdyn_from(args, scratch, PKMDYN_SOURCE_DIR);
 }
 
 }  // namespace pkmdyn::test

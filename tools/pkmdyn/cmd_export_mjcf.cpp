@@ -78,7 +78,7 @@ void add_export_mjcf(CLI::App& app) {
   cmd->add_option("--out", opt->out, "output MJCF file (default: stdout)");
   cmd->callback([opt] {
 #ifdef PKMDYN_HAVE_MUJOCO
-    const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
+    const mechanism_description m = load_config(opt->config).description();
     const std::string xml = export_mjcf(m);
     if (opt->out.empty())
       std::cout << xml;

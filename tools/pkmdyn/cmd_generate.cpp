@@ -11,16 +11,6 @@ namespace {
 struct generate_options {
   std::string config, out = "generated";
 };
-
-// The base placement when the grouping rules apply to this mechanism.
-std::optional<gen::base_placement> try_base(const mechanism_description& m) {
-  try {
-    return base_placement_for(m);
-  } catch (const std::exception& e) {
-    std::cerr << "pkmdyn generate: no base-parameter models: " << e.what() << "\n";
-    return std::nullopt;
-  }
-}
 }  // namespace
 
 void add_generate(CLI::App& app) {
@@ -30,11 +20,10 @@ void add_generate(CLI::App& app) {
   cmd->add_option("--out", opt->out, "output directory")->capture_default_str();
   cmd->callback([opt] {
     const auto start = std::chrono::steady_clock::now();
-    auto progress = [](const std::string& line) { std::cerr << "  " << line << "\n"; };
-    const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
-    const auto base = try_base(m);
-    std::cerr << "pkmdyn generate: " << m.name << " (" << m.source << ")\n";
-    const gen::generation g = gen::generate(m, base ? &*base : nullptr, progress);
+    const api::mechanism m = load_config(opt->config);
+    std::cerr << "pkmdyn generate: " << m.name() << " (" << m.description().source << "), C++ identifier "
+              << m.identifier() << "\n";
+    const gen::generation g = api::generate(m, [](const std::string& line) { std::cerr << "  " << line << "\n"; });
     gen::write_files(opt->out, g.files);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cerr << "pkmdyn generate: " << g.functions.size() << " functions, " << g.files.size() << " files in "

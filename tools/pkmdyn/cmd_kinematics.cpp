@@ -31,7 +31,7 @@ void add_kinematics(CLI::App& app) {
   cmd->add_option("--paper", opt->paper, "a trajectory of the paper: A or B");
   cmd->add_option("--samples", opt->samples, "number of samples (overrides the trajectory's)");
   cmd->callback([opt] {
-    const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
+    const mechanism_description m = load_config(opt->config).description();
     Eigen::IOFormat fmt(6, 0, "  ", "\n", "    [", "]");
     if (m.home) {
       const platform_state s = pose_state(*m.home);
@@ -47,7 +47,7 @@ void add_kinematics(CLI::App& app) {
                 << " m) = " << runtime::parallel_condition_number(m, jm) << "\n";
     }
     if (opt->trajectory.empty() && opt->paper.empty()) return;
-    const trajectory_description tr = load_motion(opt->trajectory, opt->paper, opt->samples);
+    const trajectory_description tr = api::motion(opt->trajectory, opt->paper, opt->samples);
     double reach = std::numeric_limits<double>::infinity(), sinb = reach, sigma = reach, cond = 0, t_reach = 0,
            t_sin = 0, t_cond = 0;
     for (int k = 0; k < tr.samples; ++k) {

@@ -2,7 +2,6 @@
 #include <iostream>
 
 #include "cli_common.hpp"
-#include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/generate.hpp"
 
 namespace pkmdyn::cli {
@@ -19,14 +18,7 @@ void add_report(CLI::App& app) {
   cmd->add_option("--config", opt->config, "mechanism description (YAML)");
   cmd->add_option("--format", opt->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
   cmd->callback([opt] {
-    const mechanism_description m = load_config(opt->config.empty() ? default_config() : opt->config);
-    std::optional<gen::base_placement> base;
-    try {
-      base = base_placement_for(m);
-    } catch (const std::exception&) {
-      base.reset();
-    }
-    const gen::generation g = gen::generate(m, base ? &*base : nullptr, nullptr);
+    const gen::generation g = api::generate(load_config(opt->config));
     std::cout << (opt->format == "json" ? g.files.at("opcounts.json") : g.files.at("report.md"));
   });
 }

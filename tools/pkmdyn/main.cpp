@@ -41,10 +41,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help is a success; every misuse of the flags is bad input (2).
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const pkmdyn::input_error& e) {
     std::cerr << "pkmdyn: " << e.what() << "\n";
     return 2;
+  } catch (const pkmdyn::api::stopped_early& e) {
+    std::cerr << "pkmdyn: " << e.what() << "\n";
+    return 4;
   } catch (const pkmdyn::kinematics_error& e) {
     std::cerr << "pkmdyn: " << e.what() << "\n";
     return 3;

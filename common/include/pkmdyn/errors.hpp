@@ -13,7 +13,15 @@ struct input_error : std::runtime_error {
 };
 
 // A pose the mechanism cannot take or must not be driven through.
-enum class kinematic_failure { unreachable, out_of_range, leg_singular, parallel_singular, no_convergence };
+enum class kinematic_failure {
+  unreachable,
+  out_of_range,
+  leg_singular,
+  parallel_singular,
+  no_convergence,
+  inertia_singular,  // I_M not positive definite
+  non_finite_input,  // NaN or infinity in an input
+};
 
 struct kinematics_error : std::runtime_error {
   kinematics_error(kinematic_failure kind_, int leg_, const std::string& what)

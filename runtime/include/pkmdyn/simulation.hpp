@@ -71,6 +71,11 @@ initial_state state_of(const mechanism_description& m, const platform_state& ps,
 std::vector<simulation_sample> simulate(const mechanism_description& m, double t0, const active_state& x0,
                                         const forward_geometry_result& seed, double dt, int steps,
                                         const direct_model& f, const force_law& u);
+// The same, each sample appended to `out` as it is made: after a throw, `out`
+// holds the samples before the stop (what `pkmdyn simulate` writes then).
+void simulate_into(std::vector<simulation_sample>& out, const mechanism_description& m, double t0,
+                   const active_state& x0, const forward_geometry_result& seed, double dt, int steps,
+                   const direct_model& f, const force_law& u);
 
 // Pose coordinates [px py pz phi1 phi2 phi3] (m, rad; ZYX Euler angles, R =
 // Rz(phi1) Ry(phi2) Rx(phi3), as the trajectories define them) of a pose.

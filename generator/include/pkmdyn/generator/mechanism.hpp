@@ -16,6 +16,12 @@ pkmdyn::mechanism_description load_mechanism(const std::string& path);
 // Same from YAML text; `source_name` is what messages and description.source name.
 pkmdyn::mechanism_description parse_mechanism(const std::string& yaml_text, const std::string& source_name);
 
+// The C++ identifier the generated code uses for a mechanism named `name`:
+// lowercase ASCII letters and digits, every other run of characters one
+// underscore (none at the ends), "m_" before a leading digit, "_m" after a
+// keyword. Empty when the name has no letter or digit (the loader refuses it).
+std::string cpp_identifier(const std::string& name);
+
 // Reads a whole file; throws input_error "<path>: cannot read file: <reason>".
 // Shared with the trajectory loader.
 std::string read_text_file(const std::string& path);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pkmdyn/description.hpp"
+#include "pkmdyn/generator/function_spec.hpp"
 #include "pkmdyn/generator/ir.hpp"
 #include "pkmdyn/generator/kinematics.hpp"
 
@@ -40,6 +41,9 @@ reference_values compute_reference_values(const mechanism_description& m);
 std::vector<std::string> function_names(const mechanism_description& m, bool with_base);
 
 // Derives one function. `base` is needed for *_base functions.
+model_function build_function(const mechanism_description& m, const function_spec& spec, const reference_values& ref,
+                              const base_placement* base = nullptr);
+// The same by name (function_spec::from_name).
 model_function build_function(const mechanism_description& m, const std::string& name, emission_mode mode,
                               const reference_values& ref, const base_placement* base = nullptr);
 

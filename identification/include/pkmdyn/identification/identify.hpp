@@ -1,32 +1,28 @@
 // Dynamic identification of the base inertial parameters from measured motor
-// torques (issue 4, item 6; interfaces.md section 3, `pkmdyn identify`).
+// torques (interfaces.md section 3, `pkmdyn identify`), independent of how the
+// regressor is computed: the generator's interpreter or the compiled
+// regressor_base<double> serve alike, so no GiNaC is needed at run time.
 //
-// The pipeline, each step testable on its own:
-//  1. read_samples: samples in the `pkmdyn torques` CSV layout (header required,
-//     columns found by name: t, px..phi3, the joint values, tau_*; lambda_* may be
-//     absent, unknown columns are ignored), validated strictly: every error is a
-//     pkmdyn::input_error "file:line: column NAME: reason".
-//  2. stack_regressor: at each sample, the platform rates and accelerations come
-//     from the trajectory definition at the sample's t (the file's pose must equal
-//     the trajectory's there to 1e-6), the leg states from
+//  1. stack_regressor: at each sample, the platform rates and accelerations come
+//     from the trajectory definition at the sample's t (the sample's pose must
+//     equal the trajectory's there to 1e-6), the leg states from
 //     runtime::solve_kinematics, and the base regressor D_b (6 x n_base, rows the
-//     active joints) from the generator's regressor_base; the motor-torque rows
-//     are A^-T D_b per leg (A = the leg's motors matrix). With the optional motor
-//     model, per motor: rotor inertia (column thetaddot = A betaddot), viscous
-//     friction (thetadot) and Coulomb friction (sign thetadot). A motor-model
-//     column that is a combination of the base columns (MEPaM's rotor inertias
-//     are: they group into ZZR1 and ZZR2) is left out and reported.
-//  3. solve: weighted least squares after Gautier: an unweighted fit gives the
+//     active joints) from the callable; the motor-torque rows are A^-T D_b per
+//     leg (A = the leg's motors matrix). With the optional motor model, per
+//     motor: rotor inertia (column thetaddot = A betaddot), viscous friction
+//     (thetadot) and Coulomb friction (sign thetadot). A motor-model column that
+//     is a combination of the base columns (MEPaM's rotor inertias are: they
+//     group into ZZR1 and ZZR2) is left out and reported.
+//  2. solve: weighted least squares after Gautier: an unweighted fit gives the
 //     noise level sigma_j of each motor from its residuals; rows are weighted by
 //     1/sigma_j; the covariance of the estimate is sigma_w^2 (W^T W)^-1. Everything
 //     goes through the SVD of the column-scaled weighted regressor, which also
 //     gives its condition number and the directions the data barely excite.
 //     Data that excite too little (rank below half the parameters, or condition
 //     number above 1e12: e.g. the platform at rest) are refused.
-//  4. format_report / format_yaml.
+//  3. format_report / format_yaml.
 #pragma once
 
-#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -34,32 +30,24 @@
 #include <Eigen/Dense>
 
 #include "pkmdyn/description.hpp"
-#include "pkmdyn/generator/models.hpp"
+#include "pkmdyn/io/csv.hpp"
+#include "pkmdyn/state.hpp"
 #include "pkmdyn/trajectory.hpp"
 
 namespace pkmdyn::ident {
 
-// Column names of the `pkmdyn torques` CSV for this mechanism, in its order.
-std::vector<std::string> torque_csv_columns(const mechanism_description& m);
-// The names of the motors (of the tau columns without "tau_"/"tau"), e.g. "1a".
-std::vector<std::string> motor_names(const mechanism_description& m);
+// Writes the base regressor D (6 x n_base, row-major, rows the active joints
+// legs in order, lambda = D chi_base) at a mechanism state (joint values,
+// rates, accelerations; platform pose, twist, acceleration in B; zero wrench).
+// Returns the generated code's status (0 ok; docs/conventions.md).
+using regressor_function = std::function<int(const mechanism_state& state, double* D)>;
 
-struct sample_table {
-  std::string source;                  // file name, for messages
-  std::vector<int> line;               // 1-based line of each sample in the file
-  std::vector<double> t;               // s
-  std::vector<std::array<double, 6>> pose;  // px py pz phi1 phi2 phi3
-  std::vector<std::vector<double>> q;  // joint values, leg by leg in KK order (3 per leg)
-  std::vector<std::vector<double>> tau;  // measured motor torques, one per motor
-  std::size_t size() const { return t.size(); }
+// A base regressor with its parameters' names and config values (K chi).
+struct regressor_model {
+  regressor_function evaluate;
+  std::vector<std::string> names;
+  std::vector<double> values;
 };
-
-// Parses `text` (the contents of `source`). Throws pkmdyn::input_error naming
-// source, line and column: empty file, no header, a missing or duplicated
-// column, a short or long row, a cell that is not a number, NaN or infinity.
-sample_table parse_samples(const std::string& text, const std::string& source, const mechanism_description& m);
-// Reads and parses a file.
-sample_table read_samples(const std::string& path, const mechanism_description& m);
 
 // The identification model y = W x stacked over the samples.
 struct linear_system {
@@ -80,21 +68,12 @@ struct stack_options {
   double joint_tolerance = 1e-6;     // |joint values in file - IGM's| (rad, m; revolute mod 2 pi)
 };
 
-// The generator's base regressor (regressor_base, inertia mode) with the base
-// parameters' names and config values. Deriving it takes a moment: build it once.
-struct regressor_model {
-  gen::model_function function;
-  std::vector<std::string> names;
-  std::vector<double> values;
-};
-regressor_model build_regressor_model(const mechanism_description& m);
-
 // Evaluates the regressor at every sample. Throws input_error when a sample's
 // pose or joint values disagree with the trajectory / the config's inverse
 // geometry, or when there are fewer equations than parameters; kinematics_error
 // (prefixed with file:line and t) when a sample is unreachable or singular.
 linear_system stack_regressor(const mechanism_description& m, const regressor_model& model,
-                              const trajectory_description& tr, const sample_table& data,
+                              const trajectory_description& tr, const io::sample_table& data,
                               const stack_options& options = {});
 
 struct parameter_estimate {
@@ -151,17 +130,5 @@ identification_result solve(const linear_system& sys, const solve_options& optio
 std::string format_report(const identification_result& r, const std::string& mechanism, const std::string& source,
                           const solve_options& options = {});
 std::string format_yaml(const identification_result& r, const std::string& mechanism, const std::string& source);
-
-// The whole command: read, stack, solve; writes the YAML through `write` when
-// out_path is not empty (nothing is written when any step fails); returns the report.
-struct run_options {
-  std::string data, out;
-  stack_options stack;
-  solve_options solve;
-};
-using writer = std::function<void(const std::string& path, const std::string& text)>;
-// `model` may be null (it is then built here).
-std::string run(const mechanism_description& m, const trajectory_description& tr, const run_options& options,
-                const writer& write, const regressor_model* model = nullptr, identification_result* result = nullptr);
 
 }  // namespace pkmdyn::ident

@@ -1,19 +1,14 @@
-#include "identify.hpp"
+#include "pkmdyn/identification/identify.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <limits>
-#include <map>
 #include <numeric>
-#include <sstream>
 
 #include "pkmdyn/errors.hpp"
-#include "pkmdyn/generator/base_params.hpp"
 #include "pkmdyn/kinematics.hpp"
+#include "pkmdyn/status.hpp"
 
 namespace pkmdyn::ident {
 
@@ -21,17 +16,6 @@ namespace {
 
 constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
 constexpr double two_pi = 6.283185307179586476925286766559;
-
-bool mepam_like(const mechanism_description& m) {
-  for (const auto& leg : m.legs) {
-    const auto& j = leg.joints;
-    if (j.size() != 3) return false;
-    if (!(j[0].type == joint_type::revolute && j[0].active && j[1].type == joint_type::revolute && j[1].active &&
-          j[2].type == joint_type::prismatic && !j[2].active))
-      return false;
-  }
-  return true;
-}
 
 std::string num(double v, const char* format = "%.6g") {
   if (std::isnan(v)) return "-";
@@ -44,37 +28,7 @@ std::string num(double v, const char* format = "%.6g") {
 std::string yaml_num(double v) {
   if (std::isnan(v)) return "null";
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-// Parses a whole cell as a number; false when it is not one.
-bool parse_number(const std::string& cell, double& value) {
-  if (cell.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  value = std::strtod(cell.c_str(), &end);
-  return end == cell.c_str() + cell.size();
+  return io::number_text(v);
 }
 
 std::string at(const std::string& source, int line) { return source + ":" + std::to_string(line) + ": "; }
@@ -90,162 +44,17 @@ Eigen::MatrixXd motors_matrix(const leg_description& leg) {
 
 }  // namespace
 
-// ---------------------------------------------------------------------------
-// Columns
-
-std::vector<std::string> torque_csv_columns(const mechanism_description& m) {
-  // The layout of `pkmdyn torques` (interfaces.md section 3).
-  std::vector<std::string> c = {"t", "px", "py", "pz", "phi1", "phi2", "phi3"};
-  const bool named = mepam_like(m);
-  for (std::size_t i = 0; i < m.legs.size(); ++i) {
-    const std::string leg = std::to_string(i + 1);
-    for (std::size_t j = 0; j < 3; ++j)
-      c.push_back(named ? (j == 0 ? "beta_" + leg + "a" : j == 1 ? "beta_" + leg + "b" : "l_" + leg)
-                        : "q" + leg + "_" + std::to_string(j + 1));
-  }
-  for (const char* kind : {"lambda", "tau"})
-    for (std::size_t i = 0; i < m.legs.size(); ++i) {
-      const std::string leg = std::to_string(i + 1);
-      for (std::size_t j = 0; j < m.legs[i].joints.size(); ++j) {
-        if (!m.legs[i].joints[j].active) continue;
-        c.push_back(named ? std::string(kind) + "_" + leg + (j == 0 ? "a" : "b")
-                          : std::string(kind) + leg + "_" + std::to_string(j + 1));
-      }
-    }
-  return c;
-}
-
-std::vector<std::string> motor_names(const mechanism_description& m) {
-  std::vector<std::string> names;
-  for (const auto& c : torque_csv_columns(m))
-    if (c.rfind("tau", 0) == 0) names.push_back(c.substr(c[3] == '_' ? 4 : 3));
-  return names;
-}
-
-// ---------------------------------------------------------------------------
-// Reading
-
-sample_table parse_samples(const std::string& text, const std::string& source, const mechanism_description& m) {
-  std::vector<std::string> lines;
-  {
-    std::size_t start = 0;
-    while (start <= text.size()) {
-      const auto nl = text.find('\n', start);
-      std::string l = text.substr(start, nl == std::string::npos ? std::string::npos : nl - start);
-      if (!l.empty() && l.back() == '\r') l.pop_back();
-      lines.push_back(l);
-      if (nl == std::string::npos) break;
-      start = nl + 1;
-    }
-  }
-  // Trailing blank lines are no rows.
-  while (!lines.empty() && trim(lines.back()).empty()) lines.pop_back();
-  const std::vector<std::string> all = torque_csv_columns(m);
-  std::string expected;
-  for (const auto& c : all) expected += (expected.empty() ? "" : ",") + c;
-  if (lines.empty())
-    throw input_error(at(source, 1) + "empty file: expected a header line (" + expected + ") and samples");
-
-  const std::vector<std::string> header = split_commas(lines[0]);
-  {
-    double dummy;
-    if (parse_number(header[0], dummy))
-      throw input_error(at(source, 1) + "no header line: the first line must name the columns (" + expected + ")");
-  }
-  std::map<std::string, std::size_t> index;
-  for (std::size_t k = 0; k < header.size(); ++k) {
-    if (header[k].empty()) continue;
-    if (!index.emplace(header[k], k).second)
-      throw input_error(at(source, 1) + "column " + header[k] + ": appears twice in the header");
-  }
-  // Required: everything but lambda.
-  std::vector<std::string> required;
-  for (const auto& c : all)
-    if (c.rfind("lambda", 0) != 0) required.push_back(c);
-  std::vector<std::size_t> where;
-  for (const auto& c : required) {
-    const auto it = index.find(c);
-    if (it == index.end())
-      throw input_error(at(source, 1) + "column " + c + ": missing from the header (the `pkmdyn torques` layout: " +
-                        expected + "; lambda columns are optional)");
-    where.push_back(it->second);
-  }
-  const std::size_t n_legs = m.legs.size();
-  const std::size_t n_joint = 3 * n_legs;
-  const std::size_t n_tau = required.size() - 7 - n_joint;
-
-  sample_table s;
-  s.source = source;
-  for (std::size_t li = 1; li < lines.size(); ++li) {
-    const int line = static_cast<int>(li + 1);
-    if (trim(lines[li]).empty()) throw input_error(at(source, line) + "empty line among the samples");
-    const std::vector<std::string> cells = split_commas(lines[li]);
-    if (cells.size() != header.size()) {
-      const std::string kind = cells.size() < header.size() ? "short row" : "long row";
-      // Name the first column a short row lacks.
-      std::string col;
-      if (cells.size() < header.size())
-        col = "column " + (header[cells.size()].empty() ? std::to_string(cells.size() + 1) : header[cells.size()]) +
-              ": ";
-      throw input_error(at(source, line) + col + kind + ": " + std::to_string(cells.size()) +
-                        " cells, the header has " + std::to_string(header.size()));
-    }
-    std::vector<double> v(required.size());
-    for (std::size_t k = 0; k < required.size(); ++k) {
-      const std::string& cell = cells[where[k]];
-      if (cell.empty()) throw input_error(at(source, line) + "column " + required[k] + ": empty cell");
-      if (!parse_number(cell, v[k]))
-        throw input_error(at(source, line) + "column " + required[k] + ": '" + cell + "' is not a number");
-      if (!std::isfinite(v[k]))
-        throw input_error(at(source, line) + "column " + required[k] + ": '" + cell +
-                          "' is not finite (NaN or infinity)");
-    }
-    s.line.push_back(line);
-    s.t.push_back(v[0]);
-    std::array<double, 6> pose{};
-    std::copy(v.begin() + 1, v.begin() + 7, pose.begin());
-    s.pose.push_back(pose);
-    s.q.emplace_back(v.begin() + 7, v.begin() + 7 + static_cast<long>(n_joint));
-    s.tau.emplace_back(v.begin() + 7 + static_cast<long>(n_joint),
-                       v.begin() + 7 + static_cast<long>(n_joint + n_tau));
-  }
-  if (s.size() == 0) throw input_error(at(source, 2) + "no samples after the header");
-  return s;
-}
-
-sample_table read_samples(const std::string& path, const mechanism_description& m) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(path + ": cannot open the data file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_samples(ss.str(), path, m);
-}
-
-// ---------------------------------------------------------------------------
-// Stacking
-
-regressor_model build_regressor_model(const mechanism_description& m) {
-  const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
-  const gen::base_placement placement = gen::placement_of(set);
-  regressor_model r;
-  const gen::reference_values ref = gen::compute_reference_values(m);
-  r.function = gen::build_function(m, "regressor_base", gen::emission_mode::inertia, ref, &placement);
-  r.names = placement.names;
-  r.values = set.base_values(set.standard_values);
-  return r;
-}
-
 linear_system stack_regressor(const mechanism_description& m, const regressor_model& model,
-                              const trajectory_description& tr, const sample_table& data,
+                              const trajectory_description& tr, const io::sample_table& data,
                               const stack_options& options) {
   const std::size_t n_legs = m.legs.size();
-  const std::vector<std::string> motors = motor_names(m);
+  const std::vector<std::string> motors = io::motor_names(m);
   const std::size_t n_motor = motors.size();
   const std::size_t n_base = model.names.size();
   const std::size_t n_extra = options.motor_model ? 3 * n_motor : 0;
   const std::size_t n_col = n_base + n_extra;
   const std::size_t n_s = data.size();
-  const std::vector<std::string> columns = torque_csv_columns(m);
+  const std::vector<std::string> columns = io::torque_columns(m);
   const std::string& src = data.source;
 
   if (n_s * n_motor <= n_col) {
@@ -281,13 +90,7 @@ linear_system stack_regressor(const mechanism_description& m, const regressor_mo
   sys.W.resize(static_cast<Eigen::Index>(n_s * n_motor), static_cast<Eigen::Index>(n_col));
   sys.y.resize(static_cast<Eigen::Index>(n_s * n_motor));
 
-  const gen::ir_function& f = model.function.ir;
-  std::vector<std::vector<double>> in(f.inputs.size());
-  std::vector<std::vector<double>> out;
-  std::size_t d_index = f.outputs.size();
-  for (std::size_t k = 0; k < f.outputs.size(); ++k)
-    if (f.outputs[k].name == "D") d_index = k;
-  if (d_index == f.outputs.size()) throw std::logic_error("regressor_base has no output D");
+  std::vector<double> D(6 * n_base);  // 6 x n_base row-major, rows = active joints
 
   for (std::size_t s = 0; s < n_s; ++s) {
     const int line = data.line[s];
@@ -312,7 +115,6 @@ linear_system stack_regressor(const mechanism_description& m, const regressor_mo
     } catch (const kinematics_error& e) {
       throw kinematics_error(e.kind, e.leg, where + e.what());
     }
-    std::vector<double> q, qd, qdd;
     for (std::size_t i = 0; i < n_legs; ++i) {
       const auto& leg = st.legs[i];
       for (std::size_t j = 0; j < 3; ++j) {
@@ -323,30 +125,10 @@ linear_system stack_regressor(const mechanism_description& m, const regressor_mo
                             " differs from the config's inverse geometry " + num(leg.q[j], "%.10g") +
                             " (another config or assembly mode?)");
       }
-      q.insert(q.end(), leg.q.begin(), leg.q.end());
-      qd.insert(qd.end(), leg.qd.begin(), leg.qd.end());
-      qdd.insert(qdd.end(), leg.qdd.begin(), leg.qdd.end());
     }
-    auto vec = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
-    for (std::size_t k = 0; k < f.inputs.size(); ++k) {
-      const std::string& name = f.inputs[k].name;
-      if (name == "q") in[k] = q;
-      else if (name == "qd") in[k] = qd;
-      else if (name == "qdd") in[k] = qdd;
-      else if (name == "R") in[k] = std::vector<double>(ps.R.begin(), ps.R.end());
-      else if (name == "p") in[k] = vec(ps.p);
-      else if (name == "v") in[k] = vec(ps.v);
-      else if (name == "omega") in[k] = vec(ps.omega);
-      else if (name == "vdot") in[k] = vec(ps.vdot);
-      else if (name == "omegadot") in[k] = vec(ps.omegadot);
-      else if (name == "wrench") in[k] = std::vector<double>(6, 0.0);
-      else throw std::logic_error("regressor_base: unexpected input " + name);
-    }
-    const int status = f.evaluate(in, out);
+    const int status = model.evaluate(st, D.data());
     if (status != 0)
-      throw kinematics_error(kinematic_failure::parallel_singular, -1,
-                             where + "the regressor cannot be evaluated (status " + std::to_string(status) + ")");
-    const std::vector<double>& D = out[d_index];  // 6 x n_base row-major, rows = active joints
+      throw kinematics_error(failure_of(status), -1, where + "regressor: " + status_message(status));
     // Motor-torque rows A^-T D per leg; motor rates thetadot = A betadot.
     std::size_t offset = 0;
     for (std::size_t i = 0; i < n_legs; ++i) {
@@ -732,22 +514,6 @@ std::string format_yaml(const identification_result& r, const std::string& mecha
     for (const auto& n : r.notes) s += "  - \"" + n + "\"\n";
   }
   return s;
-}
-
-std::string run(const mechanism_description& m, const trajectory_description& tr, const run_options& options,
-                const writer& write, const regressor_model* model, identification_result* result) {
-  const sample_table data = read_samples(options.data, m);
-  regressor_model own;
-  if (!model) {
-    own = build_regressor_model(m);
-    model = &own;
-  }
-  const linear_system sys = stack_regressor(m, *model, tr, data, options.stack);
-  identification_result r = solve(sys, options.solve, options.data);
-  const std::string report = format_report(r, m.name, options.data, options.solve);
-  if (!options.out.empty()) write(options.out, format_yaml(r, m.name, options.data));
-  if (result) *result = std::move(r);
-  return report;
 }
 
 }  // namespace pkmdyn::ident
