@@ -62,7 +62,7 @@ std::size_t rows_of(const array& a, const api::argument& arg, const std::string&
 }
 
 // Evaluates a model over arrays by input name; outputs and `status` by name.
-py::dict evaluate(const api::model& f, const py::kwargs& kwargs) {
+py::dict evaluate_arrays(const api::model& f, const py::kwargs& kwargs) {
   std::vector<array> in;
   std::size_t n = 0;
   bool batch = false;
@@ -260,7 +260,7 @@ PYBIND11_MODULE(pkmdyn, mod) {
                                return d;
                              },
                              "operation counts of the emitted code: mul, div, add, calls")
-      .def("evaluate", &evaluate,
+      .def("evaluate", &evaluate_arrays,
            "evaluate(**inputs) -> dict: each input by name, shape (k,) for one state or (N, k) for N states (a (k,) "
            "input broadcasts); returns each output, shape (m,) or (N, m), and 'status' (int, or (N,) ints; 0 ok, "
            "negative codes of docs/conventions.md)");

@@ -220,8 +220,11 @@ def test_bad_config_raises_the_cli_message_and_writes_nothing(tmp_path):
 
 
 def test_bad_inputs_raise_input_error(mepam, tmp_path):
-    with pytest.raises(pkmdyn.InputError, match="cannot open|does not exist|no such"):
-        pkmdyn.load(str(tmp_path / "missing.yaml"))
+    missing = str(tmp_path / "missing.yaml")
+    with pytest.raises(pkmdyn.InputError) as e:
+        pkmdyn.load(missing)
+    assert str(e.value) == missing + ": cannot read file: No such file or directory"
+    assert cli("baseparams", "--config", missing).stderr == "pkmdyn: " + str(e.value) + "\n"
     with pytest.raises(pkmdyn.InputError, match="expected 'A' or 'B'"):
         pkmdyn.paper_trajectory("C")
     with pytest.raises(pkmdyn.InputError, match="--method: expected ki or noc"):

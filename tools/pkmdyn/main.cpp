@@ -1,33 +1,10 @@
 // pkmdyn: symbolic inverse dynamics of parallel robots, and the tools around it.
 #include <iostream>
 
-#ifdef __linux__
-#include <sys/personality.h>
-#include <unistd.h>
-#endif
-
 #include "cli_common.hpp"
 #include "pkmdyn/errors.hpp"
 
-namespace {
-// GiNaC seeds the hashes of its classes with addresses (of type_info names), so
-// its term order, and with it the form of some sums and products, follows the
-// address-space layout. Generation is byte-identical only without
-// randomisation: re-execute once with it off.
-void fix_address_space_layout(char** argv) {
-#ifdef __linux__
-  const int current = personality(0xffffffff);
-  if (current == -1 || (current & ADDR_NO_RANDOMIZE)) return;
-  if (personality(static_cast<unsigned long>(current | ADDR_NO_RANDOMIZE)) == -1) return;
-  execv("/proc/self/exe", argv);  // returns only on failure: go on as we are
-#else
-  (void)argv;
-#endif
-}
-}  // namespace
-
 int main(int argc, char** argv) {
-  fix_address_space_layout(argv);
   CLI::App app{"pkmdyn: closed-form inverse dynamics of parallel robots, generated as flattened C++"};
   app.require_subcommand(1);
   pkmdyn::cli::add_generate(app);
