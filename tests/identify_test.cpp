@@ -197,10 +197,10 @@ std::string error_of(const std::string& data, const trajectory_description& tr, 
 }
 
 // The data of the excitation trajectory, made once.
-// Relative standard deviation of each base parameter that Gaussian noise of
-// `noise` x each motor's RMS torque gives: sqrt(diag (W^T S^-1 W)^-1) / |truth|,
-// W the stacked noise-free regressor, S the noise variance of each row.
-std::vector<double> predicted_relative_std(const trajectory_description& tr, double noise) {
+// Standard deviation of each base parameter that Gaussian noise of `noise` x
+// each motor's RMS torque gives: sqrt(diag (W^T S^-1 W)^-1), W the stacked
+// noise-free regressor, S the noise variance of each row.
+std::vector<double> predicted_std(const trajectory_description& tr, double noise) {
   const mechanism_description& m = fx().m;
   const io::sample_table data = io::parse_samples(synthesize(tr, 0.0, 1u), "noise-free", m);
   const ident::linear_system sys = ident::stack_regressor(m, fx().regressor, tr, data);
@@ -213,7 +213,7 @@ std::vector<double> predicted_relative_std(const trajectory_description& tr, dou
   const Eigen::MatrixXd cov = (Ww.transpose() * Ww).inverse();
   std::vector<double> r;
   for (Eigen::Index k = 0; k < cov.rows(); ++k)
-    r.push_back(std::sqrt(cov(k, k)) / std::fabs(fx().chi_base[static_cast<std::size_t>(k)]));
+    r.push_back(std::sqrt(cov(k, k)));
   return r;
 }
 
@@ -269,17 +269,21 @@ TEST_CASE("identification from noisy synthetic torques", "[identify]") {
   // standard deviation; the estimated one differs from it by the noise level's
   // own estimation error (a few % at 4806 equations) and by |estimate| vs
   // |truth| (within 3 std), so a factor 1.5 either side of the 10% line decides.
-  const std::vector<double> predicted = predicted_relative_std(excitation_trajectory(), 0.01);
+  const std::vector<double> predicted = predicted_std(excitation_trajectory(), 0.01);
   int decided = 0;
   for (std::size_t k = 0; k < r.parameters.size(); ++k) {
-    INFO(r.parameters[k].name << ": predicted relative std " << predicted[k] << ", estimated "
-                              << r.parameters[k].relative_std);
-    if (predicted[k] < 0.10 / 1.5) {
-      CHECK_FALSE(r.parameters[k].poorly_excited);
+    const auto& p = r.parameters[k];
+    const double relative = predicted[k] / std::fabs(truth[k]);
+    INFO(p.name << ": predicted std " << predicted[k] << " (relative " << relative << "), estimated " << p.std_dev);
+    // The estimate's own std comes from the residuals: within 10% of the bound
+    // (the per-motor noise levels are estimated from 801 samples each, ~2.5%).
+    CHECK(std::fabs(p.std_dev / predicted[k] - 1) < 0.10);
+    if (relative < 0.10 / 1.5) {
+      CHECK_FALSE(p.poorly_excited);
       ++decided;
     }
-    if (predicted[k] > 0.10 * 1.5) {
-      CHECK(r.parameters[k].poorly_excited);
+    if (relative > 0.10 * 1.5) {
+      CHECK(p.poorly_excited);
       ++decided;
     }
   }
