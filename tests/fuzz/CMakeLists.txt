@@ -34,7 +34,7 @@ add_library(pkmdyn_fuzz_parsers STATIC
   ${PKMDYN_ROOT}/generator/mechanism.cpp
   ${PKMDYN_ROOT}/generator/trajectory_loader.cpp)
 target_include_directories(pkmdyn_fuzz_parsers PUBLIC
-  ${PKMDYN_ROOT}/generator/include ${PKMDYN_ROOT}/common/include)
+  ${PKMDYN_ROOT}/generator/include ${PKMDYN_ROOT}/common/include ${PKMDYN_ROOT}/legs/include)
 target_compile_options(pkmdyn_fuzz_parsers PUBLIC ${sanitize_flags} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(pkmdyn_fuzz_parsers PUBLIC PkgConfig::GINAC yaml-cpp fmt::fmt)
 
