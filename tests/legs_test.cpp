@@ -214,3 +214,43 @@ TEST_CASE("Gough–Stewart: base parameters, rules against the numeric rank", "[
   CHECK(static_cast<int>(set.parameters.size()) == rank.numeric_rank);
   CHECK(rank.reconstruction_error < 1e-10);
 }
+
+TEST_CASE("Gough–Stewart: KI = NOC (projection and dense), base = full, along the reference trajectory", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  const auto ref = gen::compute_reference_values(m);
+  const auto set = gen::base_parameters_by_rules(m);
+  const auto placement = gen::placement_of(set);
+  const std::vector<double> chi = m.standard_parameters(), chi_base = set.base_values(chi);
+  const auto traj = gen::load_trajectory(reference_dir + "gough-stewart-traj.yaml");
+  const std::vector<std::string> names = {"idm_ki_full", "idm_noc_full", "idm_noc_full_dense", "idm_ki_base",
+                                          "idm_noc_base"};
+  std::vector<gen::model_function> f;
+  for (const auto& n : names) f.push_back(gen::build_function(m, n, gen::emission_mode::inertia, ref, &placement));
+  std::vector<std::vector<std::vector<double>>> lambda(names.size(), std::vector<std::vector<double>>(6));
+  for (int s = 0; s < traj.samples; s += 4) {
+    const platform_state ps = evaluate(traj, traj.time(s));
+    const mechanism_state st = runtime::solve_kinematics(m, ps);
+    std::vector<double> q, qd, qdd;
+    for (const auto& leg : st.legs) {
+      q.insert(q.end(), leg.q.begin(), leg.q.end());
+      qd.insert(qd.end(), leg.qd.begin(), leg.qd.end());
+      qdd.insert(qdd.end(), leg.qdd.begin(), leg.qdd.end());
+    }
+    auto v = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const bool base = names[k].find("_base") != std::string::npos;
+      std::vector<std::vector<double>> in = {q, qd, qdd, std::vector<double>(ps.R.begin(), ps.R.end()),
+                                             v(ps.p), v(ps.v), v(ps.omega), v(ps.vdot), v(ps.omegadot),
+                                             std::vector<double>(6, 0.0), base ? chi_base : chi};
+      std::vector<std::vector<double>> out;
+      REQUIRE(f[k].ir.evaluate(in, out) == 0);
+      for (int j = 0; j < 6; ++j) lambda[k][static_cast<std::size_t>(j)].push_back(out[0][static_cast<std::size_t>(j)]);
+    }
+  }
+  for (std::size_t k = 1; k < names.size(); ++k) {
+    double worst = 0;
+    for (std::size_t j = 0; j < 6; ++j) worst = std::max(worst, test::relative_column_error(lambda[k][j], lambda[0][j]));
+    INFO(names[k] << " against idm_ki_full: " << worst);
+    CHECK(worst < 1e-10);
+  }
+}
