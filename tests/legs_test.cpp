@@ -18,6 +18,7 @@
 #include "pkmdyn/kinematics.hpp"
 #include "pkmdyn/legs/leg_type.hpp"
 #include "pkmdyn/trajectory.hpp"
+#include "support/mechanical_energy.hpp"
 #include "support/reference_csv.hpp"
 
 using namespace pkmdyn;
@@ -253,4 +254,38 @@ TEST_CASE("Gough–Stewart: KI = NOC (projection and dense), base = full, along 
     INFO(names[k] << " against idm_ki_full: " << worst);
     CHECK(worst < 1e-10);
   }
+}
+
+TEST_CASE("Gough–Stewart: power balance lambda . ldot = dE/dt along the reference trajectory", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  const auto ref = gen::compute_reference_values(m);
+  const auto f = gen::build_function(m, "idm_ki_full", gen::emission_mode::fixed, ref);
+  const auto traj = gen::load_trajectory(reference_dir + "gough-stewart-traj.yaml");
+  auto state = [&](double t) { return runtime::solve_kinematics(m, evaluate(traj, t)); };
+  const double h = 2e-3;
+  double num = 0, den = 0;
+  for (int k = 4; k < traj.samples - 4; k += 4) {
+    const double t = traj.time(k);
+    const mechanism_state st = state(t);
+    std::vector<double> q, qd, qdd;
+    for (const auto& leg : st.legs) {
+      q.insert(q.end(), leg.q.begin(), leg.q.end());
+      qd.insert(qd.end(), leg.qd.begin(), leg.qd.end());
+      qdd.insert(qdd.end(), leg.qdd.begin(), leg.qdd.end());
+    }
+    const platform_state& ps = st.platform;
+    auto v = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
+    std::vector<std::vector<double>> out;
+    REQUIRE(f.ir.evaluate({q, qd, qdd, std::vector<double>(ps.R.begin(), ps.R.end()), v(ps.p), v(ps.v), v(ps.omega),
+                           v(ps.vdot), v(ps.omegadot), std::vector<double>(6, 0.0)},
+                          out) == 0);
+    double power = 0;
+    for (std::size_t i = 0; i < 6; ++i) power += out[0][i] * st.legs[i].qd[2];  // the slider is each leg's active joint
+    const double de = test::derivative([&](double x) { return test::own_energy(m, state(x)); }, t, h);
+    num = std::max(num, std::abs(power - de));
+    den = std::max(den, std::abs(power));
+  }
+  std::printf("[legs] Gough-Stewart power balance: max |lambda . ldot - dE/dt| / max |lambda . ldot| = %.2g\n",
+              num / den);
+  CHECK(num / den < 1e-10);
 }
