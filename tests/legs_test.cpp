@@ -289,3 +289,34 @@ TEST_CASE("Gough–Stewart: power balance lambda . ldot = dE/dt along the refere
               num / den);
   CHECK(num / den < 1e-10);
 }
+
+TEST_CASE("Gough–Stewart: the direct models invert the inverse one", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  const auto ref = gen::compute_reference_values(m);
+  const auto idm = gen::build_function(m, "pipeline_ki_full", gen::emission_mode::fixed, ref);
+  const auto traj = gen::load_trajectory(reference_dir + "gough-stewart-traj.yaml");
+  auto v = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
+  for (const char* name : {"ddm_ki_full", "ddm_noc_full"}) {
+    const auto ddm = gen::build_function(m, name, gen::emission_mode::fixed, ref);
+    double worst = 0, scale = 0;
+    for (int k = 0; k < traj.samples; k += 8) {
+      const platform_state ps = evaluate(traj, traj.time(k));
+      const mechanism_state st = runtime::solve_kinematics(m, ps);
+      const std::vector<double> R(ps.R.begin(), ps.R.end()), w(6, 0.0);
+      std::vector<std::vector<double>> out, back;
+      REQUIRE(idm.ir.evaluate({R, v(ps.p), v(ps.v), v(ps.omega), v(ps.vdot), v(ps.omegadot), w}, out) == 0);
+      REQUIRE(ddm.ir.evaluate({R, v(ps.p), v(ps.v), v(ps.omega), out[1], w}, back) == 0);
+      for (std::size_t i = 0; i < 6; ++i) {
+        worst = std::max(worst, std::abs(back[0][i] - st.legs[i].qdd[2]));
+        scale = std::max(scale, std::abs(st.legs[i].qdd[2]));
+      }
+      for (int j = 0; j < 3; ++j) {
+        worst = std::max({worst, std::abs(back[1][j] - ps.vdot[j]), std::abs(back[1][j + 3] - ps.omegadot[j])});
+        scale = std::max({scale, std::abs(ps.vdot[j]), std::abs(ps.omegadot[j])});
+      }
+    }
+    std::printf("[legs] Gough-Stewart %s(pipeline_ki_full): max error %.2g of accelerations up to %.3g\n", name, worst,
+                scale);
+    CHECK(worst < 1e-10 * scale);
+  }
+}
