@@ -18,6 +18,7 @@
 #include "pkmdyn/kinematics.hpp"
 #include "pkmdyn/legs/leg_type.hpp"
 #include "pkmdyn/trajectory.hpp"
+#include "support/mechanical_energy.hpp"
 #include "support/reference_csv.hpp"
 
 using namespace pkmdyn;
@@ -213,4 +214,109 @@ TEST_CASE("Gough–Stewart: base parameters, rules against the numeric rank", "[
               by_rules.parameters.size(), set.parameters.size(), rank.numeric_rank, rank.reconstruction_error);
   CHECK(static_cast<int>(set.parameters.size()) == rank.numeric_rank);
   CHECK(rank.reconstruction_error < 1e-10);
+}
+
+TEST_CASE("Gough–Stewart: KI = NOC (projection and dense), base = full, along the reference trajectory", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  const auto ref = gen::compute_reference_values(m);
+  const auto set = gen::base_parameters_by_rules(m);
+  const auto placement = gen::placement_of(set);
+  const std::vector<double> chi = m.standard_parameters(), chi_base = set.base_values(chi);
+  const auto traj = gen::load_trajectory(reference_dir + "gough-stewart-traj.yaml");
+  const std::vector<std::string> names = {"idm_ki_full", "idm_noc_full", "idm_noc_full_dense", "idm_ki_base",
+                                          "idm_noc_base"};
+  std::vector<gen::model_function> f;
+  for (const auto& n : names) f.push_back(gen::build_function(m, n, gen::emission_mode::inertia, ref, &placement));
+  std::vector<std::vector<std::vector<double>>> lambda(names.size(), std::vector<std::vector<double>>(6));
+  for (int s = 0; s < traj.samples; s += 4) {
+    const platform_state ps = evaluate(traj, traj.time(s));
+    const mechanism_state st = runtime::solve_kinematics(m, ps);
+    std::vector<double> q, qd, qdd;
+    for (const auto& leg : st.legs) {
+      q.insert(q.end(), leg.q.begin(), leg.q.end());
+      qd.insert(qd.end(), leg.qd.begin(), leg.qd.end());
+      qdd.insert(qdd.end(), leg.qdd.begin(), leg.qdd.end());
+    }
+    auto v = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const bool base = names[k].find("_base") != std::string::npos;
+      std::vector<std::vector<double>> in = {q, qd, qdd, std::vector<double>(ps.R.begin(), ps.R.end()),
+                                             v(ps.p), v(ps.v), v(ps.omega), v(ps.vdot), v(ps.omegadot),
+                                             std::vector<double>(6, 0.0), base ? chi_base : chi};
+      std::vector<std::vector<double>> out;
+      REQUIRE(f[k].ir.evaluate(in, out) == 0);
+      for (int j = 0; j < 6; ++j) lambda[k][static_cast<std::size_t>(j)].push_back(out[0][static_cast<std::size_t>(j)]);
+    }
+  }
+  for (std::size_t k = 1; k < names.size(); ++k) {
+    double worst = 0;
+    for (std::size_t j = 0; j < 6; ++j) worst = std::max(worst, test::relative_column_error(lambda[k][j], lambda[0][j]));
+    INFO(names[k] << " against idm_ki_full: " << worst);
+    CHECK(worst < 1e-10);
+  }
+}
+
+TEST_CASE("Gough–Stewart: power balance lambda . ldot = dE/dt along the reference trajectory", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  const auto ref = gen::compute_reference_values(m);
+  const auto f = gen::build_function(m, "idm_ki_full", gen::emission_mode::fixed, ref);
+  const auto traj = gen::load_trajectory(reference_dir + "gough-stewart-traj.yaml");
+  auto state = [&](double t) { return runtime::solve_kinematics(m, evaluate(traj, t)); };
+  const double h = 2e-3;
+  double num = 0, den = 0;
+  for (int k = 4; k < traj.samples - 4; k += 4) {
+    const double t = traj.time(k);
+    const mechanism_state st = state(t);
+    std::vector<double> q, qd, qdd;
+    for (const auto& leg : st.legs) {
+      q.insert(q.end(), leg.q.begin(), leg.q.end());
+      qd.insert(qd.end(), leg.qd.begin(), leg.qd.end());
+      qdd.insert(qdd.end(), leg.qdd.begin(), leg.qdd.end());
+    }
+    const platform_state& ps = st.platform;
+    auto v = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
+    std::vector<std::vector<double>> out;
+    REQUIRE(f.ir.evaluate({q, qd, qdd, std::vector<double>(ps.R.begin(), ps.R.end()), v(ps.p), v(ps.v), v(ps.omega),
+                           v(ps.vdot), v(ps.omegadot), std::vector<double>(6, 0.0)},
+                          out) == 0);
+    double power = 0;
+    for (std::size_t i = 0; i < 6; ++i) power += out[0][i] * st.legs[i].qd[2];  // the slider is each leg's active joint
+    const double de = test::derivative([&](double x) { return test::own_energy(m, state(x)); }, t, h);
+    num = std::max(num, std::abs(power - de));
+    den = std::max(den, std::abs(power));
+  }
+  std::printf("[legs] Gough-Stewart power balance: max |lambda . ldot - dE/dt| / max |lambda . ldot| = %.2g\n",
+              num / den);
+  CHECK(num / den < 1e-10);
+}
+
+TEST_CASE("Gough–Stewart: the direct models invert the inverse one", "[legs]") {
+  const auto m = gen::load_mechanism(gough_stewart);
+  const auto ref = gen::compute_reference_values(m);
+  const auto idm = gen::build_function(m, "pipeline_ki_full", gen::emission_mode::fixed, ref);
+  const auto traj = gen::load_trajectory(reference_dir + "gough-stewart-traj.yaml");
+  auto v = [](const std::array<double, 3>& a) { return std::vector<double>(a.begin(), a.end()); };
+  for (const char* name : {"ddm_ki_full", "ddm_noc_full"}) {
+    const auto ddm = gen::build_function(m, name, gen::emission_mode::fixed, ref);
+    double worst = 0, scale = 0;
+    for (int k = 0; k < traj.samples; k += 8) {
+      const platform_state ps = evaluate(traj, traj.time(k));
+      const mechanism_state st = runtime::solve_kinematics(m, ps);
+      const std::vector<double> R(ps.R.begin(), ps.R.end()), w(6, 0.0);
+      std::vector<std::vector<double>> out, back;
+      REQUIRE(idm.ir.evaluate({R, v(ps.p), v(ps.v), v(ps.omega), v(ps.vdot), v(ps.omegadot), w}, out) == 0);
+      REQUIRE(ddm.ir.evaluate({R, v(ps.p), v(ps.v), v(ps.omega), out[1], w}, back) == 0);
+      for (std::size_t i = 0; i < 6; ++i) {
+        worst = std::max(worst, std::abs(back[0][i] - st.legs[i].qdd[2]));
+        scale = std::max(scale, std::abs(st.legs[i].qdd[2]));
+      }
+      for (int j = 0; j < 3; ++j) {
+        worst = std::max({worst, std::abs(back[1][j] - ps.vdot[j]), std::abs(back[1][j + 3] - ps.omegadot[j])});
+        scale = std::max({scale, std::abs(ps.vdot[j]), std::abs(ps.omegadot[j])});
+      }
+    }
+    std::printf("[legs] Gough-Stewart %s(pipeline_ki_full): max error %.2g of accelerations up to %.3g\n", name, worst,
+                scale);
+    CHECK(worst < 1e-10 * scale);
+  }
 }
