@@ -42,10 +42,10 @@ class state_function {
 
 void check(const simulate_options& o, double duration) {
   if (!(o.dt > 0) || !std::isfinite(o.dt) || o.dt > duration)
-    throw input_error("--dt: expected 0 < dt <= duration (" + number_text(duration) + " s), got " +
-                      number_text(o.dt));
+    throw input_error("--dt: expected 0 < dt <= duration (" + io::message_number(duration) + " s), got " +
+                      io::message_number(o.dt));
   if (o.duration < 0 || !std::isfinite(o.duration))
-    throw input_error("--duration: expected a positive number of seconds, got " + number_text(o.duration));
+    throw input_error("--duration: expected a positive number of seconds, got " + io::message_number(o.duration));
   if (!(o.kp >= 0) || !(o.kd >= 0) || !std::isfinite(o.kp) || !std::isfinite(o.kd))
     throw input_error("--kp, --kd: expected finite gains >= 0");
   if (o.controller != "none" && o.controller != "computed-torque")
@@ -61,7 +61,7 @@ simulation simulate(const mechanism& m, const trajectory_description& tr, const 
   const double duration = o.duration > 0 ? o.duration : tr.duration;
   check(o, duration);
   const double steps_real = std::round(duration / o.dt);
-  if (steps_real > 1e7) throw input_error("--dt: " + number_text(steps_real) + " steps; at most 1e7");
+  if (steps_real > 1e7) throw input_error("--dt: " + io::message_number(steps_real) + " steps; at most 1e7");
   const int steps = static_cast<int>(steps_real);
   const mechanism_description& d = m.description();
   const gen::function_method method = o.method == "ki" ? gen::function_method::ki : gen::function_method::noc;

@@ -61,7 +61,7 @@ std::vector<double> motor_torques(const mechanism_description& m, const std::vec
 
 io::table torques(const mechanism& m, const trajectory_description& tr, const torque_options& o) {
   if (!(o.noise >= 0) || !std::isfinite(o.noise))
-    throw input_error("--noise: expected a fraction >= 0, got " + io::number_text(o.noise));
+    throw input_error("--noise: expected a fraction >= 0, got " + io::message_number(o.noise));
   const function_spec spec{gen::function_scope::idm, method_of(o.method), params_of(o.params), emission_mode::inertia};
   const mechanism_description& d = m.description();
   std::vector<double> chi = d.standard_parameters();

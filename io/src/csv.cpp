@@ -109,6 +109,12 @@ std::string number_text(double v) {
   return buf;
 }
 
+std::string message_number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
 std::vector<std::string> torque_columns(const mechanism_description& m) {
   std::vector<std::string> c = {"t", "px", "py", "pz", "phi1", "phi2", "phi3"};
   const bool named = mepam_like(m);

@@ -167,9 +167,9 @@ simulation simulate(const mechanism& m, const trajectory_description& tr, const 
 struct stopped_early : kinematics_error {
   stopped_early(const kinematics_error& e, std::size_t samples)
       : kinematics_error(e.kind, e.leg,
-                         "simulation stopped early after " + std::to_string(samples) + " samples: " + e.what() +
-                             " (the samples before the stop are written; the last one has status " +
-                             std::to_string(io::stop_code(e.kind)) + ")") {}
+                         "simulation stopped early after " + std::to_string(samples) +
+                             " samples (written; the last has status " + std::to_string(io::stop_code(e.kind)) +
+                             "): " + e.what()) {}
 };
 
 }  // namespace pkmdyn::api

@@ -14,6 +14,8 @@ namespace pkmdyn::io {
 
 // A number with 17 significant digits, as every CSV and report prints it.
 std::string number_text(double v);
+// A number in a message: 15 significant digits, so 0.1 reads 0.1.
+std::string message_number(double v);
 
 // Column names of the `pkmdyn torques` CSV for this mechanism, in its order:
 // t, px..phi3, the joint values leg by leg (MEPaM's beta_ia, beta_ib, l_i, or
