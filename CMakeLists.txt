@@ -93,6 +93,9 @@ install(FILES configs/mepam.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/pkmdyn/con
 include(CMakePackageConfigHelpers)
 set(PKMDYN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/pkmdyn)
 install(EXPORT pkmdynTargets NAMESPACE pkmdyn:: DESTINATION ${PKMDYN_INSTALL_CMAKEDIR})
+if(PKMDYN_BUILD_GENERATOR)
+  install(EXPORT pkmdynApiTargets NAMESPACE pkmdyn:: DESTINATION ${PKMDYN_INSTALL_CMAKEDIR})
+endif()
 configure_package_config_file(cmake/pkmdynConfig.cmake.in ${PROJECT_BINARY_DIR}/pkmdynConfig.cmake
                               INSTALL_DESTINATION ${PKMDYN_INSTALL_CMAKEDIR}
                               PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_DATADIR)

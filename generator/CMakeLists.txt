@@ -21,6 +21,12 @@ add_library(generator STATIC
   generate.cpp
   regressor.cpp
 )
-target_include_directories(generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(generator PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(generator PUBLIC pkmdyn::common PkgConfig::GINAC yaml-cpp fmt::fmt Eigen3::Eigen
                                 PRIVATE pkmdyn_warnings)
+# Installed with pkmdyn::api (export set pkmdynApiTargets: it needs GiNaC, yaml-cpp, fmt).
+set_target_properties(generator PROPERTIES OUTPUT_NAME pkmdyn_generator)
+install(TARGETS generator EXPORT pkmdynApiTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/pkmdyn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")

@@ -11,3 +11,10 @@ find_package(pkmdyn 0.1 REQUIRED)
 
 add_executable(pkmdyn_consumer main.cpp)
 target_link_libraries(pkmdyn_consumer PRIVATE pkmdyn::runtime pkmdyn::generated_mepam)
+# The library: load the installed config, derive, evaluate (pkg-config gives only the runtime).
+if(NOT pkmdyn_api_FOUND)
+  message(FATAL_ERROR "pkmdyn::api is not in the installed package")
+endif()
+target_link_libraries(pkmdyn_consumer PRIVATE pkmdyn::api)
+target_compile_definitions(pkmdyn_consumer PRIVATE PKMDYN_CONSUMER_API=1
+                           PKMDYN_CONFIG="${pkmdyn_CONFIG_DIR}/mepam.yaml")

@@ -1,6 +1,7 @@
-// Uses the installed pkmdyn: the generated MEPaM pipeline at the home pose and the
-// runtime's inverse geometry on a MEPaM description built here (no config loader:
-// that lives in the generator, which is not installed as a library). Exit 0 on success.
+// Uses the installed pkmdyn: the generated MEPaM pipeline at the home pose, the
+// runtime's inverse geometry on a MEPaM description built here and, built with
+// CMake (PKMDYN_CONSUMER_API), the library: load the installed config, derive
+// the pipeline, evaluate it interpreted. Exit 0 on success.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,6 +13,9 @@
 #include "mepam_fixed.hpp"
 #include "pkmdyn/description.hpp"
 #include "pkmdyn/kinematics.hpp"
+#ifdef PKMDYN_CONSUMER_API
+#include "pkmdyn/api.hpp"
+#endif
 
 // A C entry point of the installed library (generated/mepam_fixed.cpp defines them;
 // the header declares only the templates).
@@ -107,5 +111,25 @@ int main() {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) worst = std::max(worst, std::abs(qr[i][j] - q[3 * i + j]));
   check(worst < 1e-12, "max |q_runtime - q_generated|", worst, 0.0);
+
+#ifdef PKMDYN_CONSUMER_API
+  // The library derives the same function from the installed config and its
+  // interpreter gives the compiled numbers.
+  const auto mech = pkmdyn::api::mechanism::load(PKMDYN_CONFIG);
+  const pkmdyn::api::model f = pkmdyn::api::derive(
+      mech, {pkmdyn::gen::function_scope::pipeline, pkmdyn::gen::function_method::ki, pkmdyn::gen::parameter_set::full,
+             pkmdyn::gen::emission_mode::fixed});
+  std::vector<std::vector<double>> in = {std::vector<double>(R, R + 9), std::vector<double>(p, p + 3),
+                                         std::vector<double>(3, 0.0), std::vector<double>(3, 0.0),
+                                         std::vector<double>(3, 0.0), std::vector<double>(3, 0.0),
+                                         std::vector<double>(6, 0.0)},
+                                  out;
+  const int status_api = f.evaluate(in, out);
+  check(status_api == 0, "api pipeline_ki_full status", status_api, 0);
+  double gap = 0.0;
+  const std::vector<double>& tau_api = out[f.output_index("tau")];
+  for (int k = 0; k < 6; ++k) gap = std::max(gap, std::abs(tau_api[k] - tau[k]));
+  check(status_api == 0 && gap < 1e-12 * (1 + std::abs(tau[0])), "max |interpreted - compiled| tau", gap, 0.0);
+#endif
   return failures == 0 ? 0 : 1;
 }
