@@ -98,6 +98,12 @@ std::string number_text(double v) {
   return buf;
 }
 
+std::string message_number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  return buf;
+}
+
 std::vector<std::string> torque_columns(const mechanism_description& m) {
   // The layout of `pkmdyn torques` (interfaces.md section 3); names per leg type.
   std::vector<std::string> c = {"t", "px", "py", "pz", "phi1", "phi2", "phi3"};
