@@ -29,19 +29,7 @@ target_include_directories(pkmdyn_common INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/common/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
-# generated/ holds only what `pkmdyn generate` writes for configs/mepam.yaml;
-# its library is defined here so the directory stays byte-identical to that output.
-file(GLOB generated_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*.cpp)
-if(generated_sources)
-  add_library(generated_mepam STATIC ${generated_sources})
-  target_include_directories(generated_mepam PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/generated>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pkmdyn/generated>)
-  set_target_properties(generated_mepam PROPERTIES OUTPUT_NAME pkmdyn_generated_mepam)
-  install(TARGETS generated_mepam EXPORT pkmdynTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY generated/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pkmdyn/generated
-          FILES_MATCHING PATTERN "*.hpp" PATTERN "*.cpp")
-endif()
+include(cmake/generated.cmake)  # generated_<mechanism>, generated_<mechanism>_c
 add_subdirectory(runtime)
 if(PKMDYN_BUILD_GENERATOR)
   find_package(PkgConfig REQUIRED)

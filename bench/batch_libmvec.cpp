@@ -8,10 +8,6 @@
 #include "pkmdyn/batch.hpp"
 #include "pkmdyn/lanes_libmvec.hpp"
 
-extern template int pkmdyn::mepam::fixed::pipeline_ki_base<double>(const double*, const double*, const double*,
-                                                                   const double*, const double*, const double*,
-                                                                   const double*, double*, double*, double*);
-
 namespace pkmdyn::bench {
 
 std::size_t pipeline_ki_base_batch_libmvec(std::size_t n, const double* const* in, double* const* out, int* status) {

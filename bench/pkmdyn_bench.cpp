@@ -38,26 +38,6 @@
 #include "pkmdyn/state.hpp"
 #include "pkmdyn/trajectory.hpp"
 
-// The compiled functions are generated_mepam's explicit instantiations (the
-// header has no extern declarations): declare them instead of instantiating
-// the large templates again here.
-#define PKMDYN_BENCH_IDM(name)                                                                                       \
-  extern template int pkmdyn::mepam::fixed::name<double>(const double*, const double*, const double*, const double*, \
-                                                         const double*, const double*, const double*, const double*, \
-                                                         const double*, const double*, double*);
-#define PKMDYN_BENCH_PIPELINE(name, T)                                                                               \
-  extern template int pkmdyn::mepam::fixed::name<T>(const T*, const T*, const T*, const T*, const T*, const T*,      \
-                                                    const T*, T*, T*, T*);
-PKMDYN_BENCH_IDM(idm_ki_full)
-PKMDYN_BENCH_IDM(idm_ki_base)
-PKMDYN_BENCH_PIPELINE(pipeline_ki_full, double)
-PKMDYN_BENCH_PIPELINE(pipeline_noc_full, double)
-PKMDYN_BENCH_PIPELINE(pipeline_ki_base, double)
-PKMDYN_BENCH_PIPELINE(pipeline_noc_base, double)
-PKMDYN_BENCH_PIPELINE(pipeline_ki_base, float)
-#undef PKMDYN_BENCH_IDM
-#undef PKMDYN_BENCH_PIPELINE
-
 namespace {
 
 namespace fx = pkmdyn::mepam::fixed;
@@ -359,13 +339,6 @@ BENCHMARK(BM_mj_step_reference);
 // twist and ddm_noc_full; feed-forward torques precomputed): time per step is
 // the iteration time / 1000 (items are steps).
 #include "pkmdyn/simulation.hpp"
-
-#define PKMDYN_BENCH_DDM(name)                                                                                      \
-  extern template int pkmdyn::mepam::fixed::name<double>(const double*, const double*, const double*, const double*, \
-                                                         const double*, const double*, double*, double*);
-PKMDYN_BENCH_DDM(ddm_noc_full)
-PKMDYN_BENCH_DDM(ddm_ki_full)
-#undef PKMDYN_BENCH_DDM
 
 namespace {
 

@@ -15,7 +15,11 @@ add_library(generator STATIC
   energy.cpp
   base_params.cpp
   ir.cpp
-  emit_cpp.cpp
+  backends/body.cpp
+  backends/text.cpp
+  backends/registry.cpp
+  backends/cpp/printer.cpp
+  backends/c/printer.cpp
   models.cpp
   generate.cpp
   regressor.cpp

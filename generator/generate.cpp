@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "pkmdyn/errors.hpp"
-#include "pkmdyn/generator/emit_cpp.hpp"
+#include "pkmdyn/generator/backend.hpp"
 
 namespace pkmdyn::gen {
 
@@ -53,10 +53,8 @@ generation generate(const mechanism_description& m, const base_placement* base, 
     for (const auto& n : names) fs.push_back(build_function(m, n, mode, ref, base));
     stage(std::string("derive ") + mode_name(mode) + " (" + std::to_string(fs.size()) + " functions)", t);
     t = clock::now();
-    emit_options o{id, mode, structure_hash(m), mode == emission_mode::fixed};
-    const emitted_files files = emit_files(fs, o);
-    g.files[files.header_name] = files.header;
-    g.files[files.source_name] = files.source;
+    const emit_options o{id, mode, structure_hash(m), mode == emission_mode::fixed};
+    for (const backend* b : backends()) b->emit(fs, o, g.files);
     g.functions.insert(g.functions.end(), fs.begin(), fs.end());
     stage(std::string("emit ") + mode_name(mode), t);
   }
@@ -166,12 +164,16 @@ void write_files(const std::string& dir, const std::map<std::string, std::string
   if (ec) throw input_error(dir + ": cannot write into the output directory: " + ec.message());
   try {
     for (const auto& [name, text] : files) {
+      fs::create_directories((tmp / name).parent_path());
       std::ofstream out(tmp / name, std::ios::binary);
       out << text;
       out.close();
       if (!out) throw input_error((target / name).string() + ": cannot write");
     }
-    for (const auto& [name, text] : files) fs::rename(tmp / name, target / name);
+    for (const auto& [name, text] : files) {
+      fs::create_directories((target / name).parent_path());
+      fs::rename(tmp / name, target / name);
+    }
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;

@@ -553,11 +553,20 @@ op_counts ir_function::counts() const {
   return c;
 }
 
+std::size_t ir_function::input_elements() const {
+  std::size_t n = 0;
+  for (const auto& a : inputs) n += a.size;
+  return n;
+}
+
 int ir_function::evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const {
   if (in.size() != inputs.size()) throw std::invalid_argument(name + ": wrong number of input arrays");
   for (std::size_t a = 0; a < in.size(); ++a)
     if (in[a].size() != inputs[a].size)
       throw std::invalid_argument(name + ": input " + inputs[a].name + " needs " + std::to_string(inputs[a].size) + " values");
+  for (const auto& a : in)
+    for (double x : a)
+      if (!std::isfinite(x)) return status_non_finite;
   std::vector<double> v(nodes.size());
   std::vector<std::vector<const ir_guard*>> guards_at(nodes.size());
   for (const auto& g : guards) guards_at[g.node].push_back(&g);

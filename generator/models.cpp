@@ -205,6 +205,27 @@ void use_base_parameters(program& p, sym_mechanism& s, const base_placement& bas
   s.set_standard_parameters(placed);
 }
 
+// One argument order for every function of one kind: `geometry` before `chi`
+// (as it already is before `chi_base`). The arrays are declared the other way
+// round; only their order in the signature moves, the program is unchanged.
+void geometry_before_parameters(ir_function& f) {
+  auto find = [&](const char* name) {
+    for (std::size_t k = 0; k < f.inputs.size(); ++k)
+      if (f.inputs[k].name == name) return static_cast<int>(k);
+    return -1;
+  };
+  const int chi = find("chi"), geometry = find("geometry");
+  if (chi < 0 || geometry < 0 || geometry < chi) return;
+  std::vector<int> moved(f.inputs.size());
+  for (std::size_t k = 0; k < moved.size(); ++k) moved[k] = static_cast<int>(k);
+  f.inputs.insert(f.inputs.begin() + chi, f.inputs[geometry]);
+  f.inputs.erase(f.inputs.begin() + geometry + 1);
+  for (int k = chi; k < geometry; ++k) moved[k] = k + 1;
+  moved[geometry] = chi;
+  for (auto& n : f.nodes)
+    if (n.op == op_kind::input) n.array = moved[n.array];
+}
+
 }  // namespace
 
 base_placement placement_of(const base_parameter_set& set) {
@@ -350,6 +371,7 @@ model_function build_function(const mechanism_description& m, const std::string&
     throw std::invalid_argument("unknown function " + name);
   }
   f.ir = lower(p, name, doc);
+  geometry_before_parameters(f.ir);
   return f;
 }
 

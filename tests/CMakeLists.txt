@@ -21,6 +21,9 @@ foreach(source ${test_sources})
   if(TARGET generated_mepam)
     target_link_libraries(${name} PRIVATE generated_mepam)
   endif()
+  if(TARGET generated_mepam_c AND name STREQUAL "generated_code_test")
+    target_link_libraries(${name} PRIVATE generated_mepam_c)
+  endif()
   target_compile_definitions(${name} PRIVATE
     PKMDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PKMDYN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
@@ -33,8 +36,11 @@ if(TARGET pkmdyn_identify AND TARGET identify_test)
   target_include_directories(identify_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/pkmdyn)
 endif()
 
-# generated/ equals what `pkmdyn generate` writes for configs/mepam.yaml (tests/golden.cmake).
-add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/golden -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
+# generated/<folder> equals what `pkmdyn generate` writes for its config (tests/golden.cmake).
+set(golden_cases "configs/mepam.yaml=mepam")
+add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR}
+                                       -DOUT=${PROJECT_BINARY_DIR}/golden "-DCASES=${golden_cases}"
+                                       -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
 
 # The operation counts may only fall (docs/opcounts-baseline.json).
 add_test(NAME opcounts_baseline
@@ -58,7 +64,7 @@ add_test(NAME packaging_consumer
                  -DPREFIX=${PROJECT_BINARY_DIR}/install-test -DCXX=${CMAKE_CXX_COMPILER} -DCONFIG=$<CONFIG>
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/install_and_build.cmake)
 add_test(NAME generated_freestanding
-         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DNM=${CMAKE_NM} -DSRC=${PROJECT_SOURCE_DIR}
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER} -DNM=${CMAKE_NM} -DSRC=${PROJECT_SOURCE_DIR}
                  -DOUT=${PROJECT_BINARY_DIR}/freestanding -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/freestanding/check.cmake)
 set_tests_properties(packaging_consumer generated_freestanding PROPERTIES LABELS packaging TIMEOUT 900)
 
@@ -76,3 +82,13 @@ set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900 RUN_SERIAL TRUE
 
 # The CLI examples of README.md and docs/*.md run and exit 0 (tests/docs_examples.cmake).
 add_test(NAME docs_examples COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/docs_examples -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_examples.cmake)
+
+# The C99 output on a Cortex-M4F image and under qemu-arm along trajectory A
+# (tests/firmware/check.cmake, docs/firmware.md). `ctest -L firmware`.
+add_executable(firmware_trajectory_states firmware/trajectory_states.cpp)
+target_link_libraries(firmware_trajectory_states PRIVATE pkmdyn::common pkmdyn_warnings)
+add_test(NAME firmware
+         COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/firmware
+                 -DHOST_CC=${CMAKE_C_COMPILER} -DSTATES=$<TARGET_FILE:firmware_trajectory_states>
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check.cmake)
+set_tests_properties(firmware PROPERTIES LABELS firmware TIMEOUT 1800)

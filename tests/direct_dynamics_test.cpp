@@ -10,7 +10,7 @@
 
 #include <Eigen/Dense>
 
-#include "support/generated_fixed.hpp"
+#include "mepam_fixed.hpp"
 #include "pkmdyn/generator/base_params.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/generator/models.hpp"

@@ -46,32 +46,6 @@
 #include "support/random_states.hpp"
 #include "support/reference_csv.hpp"
 
-// The compiled functions come from generated_mepam's explicit instantiations:
-// declare them so this file does not instantiate the (large) templates again.
-#define PKMDYN_TEST_IDM(name)                                                                                       \
-  extern template int pkmdyn::mepam::fixed::name<double>(const double*, const double*, const double*, const double*, \
-                                                         const double*, const double*, const double*, const double*, \
-                                                         const double*, const double*, double*);
-#define PKMDYN_TEST_PIPELINE(name)                                                                                   \
-  extern template int pkmdyn::mepam::fixed::name<double>(const double*, const double*, const double*, const double*, \
-                                                         const double*, const double*, const double*, double*,       \
-                                                         double*, double*);                                          \
-  extern template int pkmdyn::mepam::fixed::name<float>(const float*, const float*, const float*, const float*,      \
-                                                        const float*, const float*, const float*, float*, float*,    \
-                                                        float*);
-PKMDYN_TEST_IDM(idm_ki_full)
-PKMDYN_TEST_IDM(idm_noc_full)
-PKMDYN_TEST_IDM(idm_noc_full_dense)
-PKMDYN_TEST_IDM(idm_ki_base)
-PKMDYN_TEST_IDM(idm_noc_base)
-PKMDYN_TEST_IDM(idm_noc_base_dense)
-PKMDYN_TEST_PIPELINE(pipeline_ki_full)
-PKMDYN_TEST_PIPELINE(pipeline_noc_full)
-PKMDYN_TEST_PIPELINE(pipeline_ki_base)
-PKMDYN_TEST_PIPELINE(pipeline_noc_base)
-#undef PKMDYN_TEST_IDM
-#undef PKMDYN_TEST_PIPELINE
-
 using namespace pkmdyn;
 namespace fx = pkmdyn::mepam::fixed;
 

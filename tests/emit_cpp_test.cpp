@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "pkmdyn/generator/emit_cpp.hpp"
+#include "pkmdyn/generator/backends/cpp.hpp"
 #include "pkmdyn/generator/ir.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/generator/models.hpp"
@@ -306,7 +306,9 @@ TEST_CASE("a guard prints return <status> right after the value it tests") {
   CHECK(out.empty());
   CHECK(f.evaluate({{1.0, 1.0, -1.5}}, out) == gen::status_unreachable);
   CHECK(out.empty());
-  CHECK(f.evaluate({{1.0, 1.0, std::nan("")}}, out) == gen::status_unreachable);  // NaN fails the guard
+  // A NaN input is refused before any guard runs.
+  CHECK(f.evaluate({{1.0, 1.0, std::nan("")}}, out) == gen::status_non_finite);
+  CHECK(out.empty());
 }
 
 TEST_CASE("common subexpressions are computed once") {
@@ -351,7 +353,7 @@ TEST_CASE("dead code is removed") {
     CHECK(n.op != gen::op_kind::mul);
   }
   // The input array stays in the signature even where a slot is unused.
-  CHECK(gen::print_signature(f, "T", "f") == "int f(const T* x, T* y)");
+  CHECK(gen::print_parameters(f, "T") == "const T* x, T* y");
 }
 
 TEST_CASE("unsupported expressions throw std::logic_error") {
@@ -406,15 +408,20 @@ TEST_CASE("print_function documents inputs, outputs and counts") {
       "//   y[1]: the output (N)\n"
       "//   z[1]: a ratio (1)\n"
       "// Operations: mul 1, div 1, add 1, sin 1.\n"
+      "// Checks first: 3 isfinite on the input elements (not counted).\n"
       "template <class T>\n"
       "int demo(const T* x, const T* w, T* y, T* z) {\n";
   CHECK(text.substr(0, head.size()) == head);
   CHECK(text.find(gen::print_body(f)) != std::string::npos);
+  // Every input element is tested before the first statement of the body.
+  const std::string checks =
+      "  for (int k = 0; k < 2; ++k)\n    if (!isfinite(x[k])) return -6;  // non-finite input x\n"
+      "  for (int k = 0; k < 1; ++k)\n    if (!isfinite(w[k])) return -6;  // non-finite input w\n";
+  CHECK(text.find(checks + gen::print_body(f)) != std::string::npos);
   const std::string tail = "  return 0;\n}\n";
   REQUIRE(text.size() > tail.size());
   CHECK(text.substr(text.size() - tail.size()) == tail);
-  CHECK(gen::print_signature(f, "double", "pkmdyn_m_demo") ==
-        "int pkmdyn_m_demo(const double* x, const double* w, double* y, double* z)");
+  CHECK(gen::print_parameters(f, "double") == "const double* x, const double* w, double* y, double* z");
 }
 
 TEST_CASE("every call the printer can emit is brought in from std") {
@@ -427,7 +434,7 @@ TEST_CASE("every call the printer can emit is brought in from std") {
                  GiNaC::acos(x[0]), GiNaC::asin(x[0])},
            "");
   const std::string text = gen::print_function(gen::lower(p, "calls", ""));
-  for (const char* fn : {"abs", "sin", "cos", "tan", "sqrt", "atan2", "acos", "asin"}) {
+  for (const char* fn : {"abs", "isfinite", "sin", "cos", "tan", "sqrt", "atan2", "acos", "asin"}) {
     INFO(fn);
     CHECK(text.find(std::string("  using std::") + fn + ";\n") != std::string::npos);
   }

@@ -1,7 +1,8 @@
-// The checked-in generated code (generated/mepam_{fixed,inertia,geometry}),
-// compiled, against the generator's own interpreter of the same IR, against
-// itself across modes and scalar types, and re-counted on a counting scalar
-// (interfaces.md section 4).
+// The checked-in generated code (generated/mepam: the C++ backend's
+// mepam_{fixed,inertia,geometry}.hpp and the C99 backend's c/), compiled,
+// against the generator's own interpreter of the same IR, against itself
+// across modes, backends and scalar types, on non-finite inputs, and
+// re-counted on a counting scalar (interfaces.md section 4).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -28,17 +29,17 @@
 #include "support/counting_scalar.hpp"
 
 // The counting instantiations only count: compile them without optimisation
-// (the double and float ones are the library's, see the extern templates below).
-// The generated code names every input even where a function does not read it.
+// (the double and float ones are the library's: the headers declare them extern).
 #pragma GCC push_options
 #pragma GCC optimize("O0")
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-parameter"
 #include "mepam_fixed.hpp"
 #include "mepam_geometry.hpp"
 #include "mepam_inertia.hpp"
-#pragma GCC diagnostic pop
 #pragma GCC pop_options
+#include "c/mepam_fixed.h"
+#include "c/mepam_geometry.h"
+#include "c/mepam_inertia.h"
+#include "mepam_fixed_capi.h"
 
 // Every function of generated/, in emission order. The first test checks the
 // list against gen::function_names, so a new function cannot go untested.
@@ -68,18 +69,6 @@
   X(mode, pipeline_noc_base)            \
   X(mode, ddm_ki_base)                  \
   X(mode, ddm_noc_base)
-
-// The double and float instantiations are the ones compiled into generated_mepam.
-#define PKMDYN_EXTERN_TEMPLATE(mode, fn)                                                                  \
-  extern template decltype(pkmdyn::mepam::mode::fn<double>) pkmdyn::mepam::mode::fn<double>;              \
-  extern template decltype(pkmdyn::mepam::mode::fn<float>) pkmdyn::mepam::mode::fn<float>;
-PKMDYN_MEPAM_FUNCTIONS(PKMDYN_EXTERN_TEMPLATE, fixed)
-PKMDYN_MEPAM_FUNCTIONS(PKMDYN_EXTERN_TEMPLATE, inertia)
-PKMDYN_MEPAM_FUNCTIONS(PKMDYN_EXTERN_TEMPLATE, geometry)
-
-// The C entry points of fixed mode (mepam_fixed.cpp defines them; no header declares them).
-#define PKMDYN_C_DECLARATION(mode, fn) extern "C" decltype(pkmdyn::mepam::mode::fn<double>) pkmdyn_mepam_##fn;
-PKMDYN_MEPAM_FUNCTIONS(PKMDYN_C_DECLARATION, fixed)
 
 using namespace pkmdyn;
 using test::counting;
@@ -113,14 +102,60 @@ constexpr std::size_t arity(int (*)(A...)) {
   return sizeof...(A);
 }
 
+// The arrays a function's constexpr signature (or its C metadata) declares.
+struct arrays_info {
+  std::vector<std::string> name_in, name_out;
+  std::vector<int> size_in, size_out;
+  bool operator==(const arrays_info& o) const {
+    return name_in == o.name_in && name_out == o.name_out && size_in == o.size_in && size_out == o.size_out;
+  }
+};
+
+template <class S>
+arrays_info arrays_of() {
+  arrays_info a;
+  for (int i = 0; i < S::n_in; ++i) {
+    a.name_in.push_back(S::name_in[i]);
+    a.size_in.push_back(S::size_in[i]);
+  }
+  for (int i = 0; i < S::n_out; ++i) {
+    a.name_out.push_back(S::name_out[i]);
+    a.size_out.push_back(S::size_out[i]);
+  }
+  return a;
+}
+
 struct compiled {
   std::string name;
   std::size_t inputs = 0, arrays = 0;  // as compiled
   invoker<double> as_double;
   invoker<float> as_float;
   invoker<counting> as_counting;
-  invoker<double> as_c;  // fixed mode only
+  invoker<double> as_c99;       // the C99 backend, _d
+  invoker<float> as_c99_float;  // and _f
+  arrays_info signature;        // <function>_signature
+  invoker<double> as_c;         // the C++ backend's extern "C" entry points, fixed mode only
+  invoker<float> as_c_float;
+  arrays_info c_metadata;       // through its _n_in, _name_in, ... entry points
 };
+
+// The arrays as the extern "C" metadata entry points give them; reading one
+// past the end must give NULL and -1.
+arrays_info arrays_through_c(int (*n_in)(), int (*n_out)(), const char* (*name_in)(int), const char* (*name_out)(int),
+                             int (*size_in)(int), int (*size_out)(int)) {
+  arrays_info a;
+  for (int i = 0; i < n_in(); ++i) {
+    a.name_in.push_back(name_in(i));
+    a.size_in.push_back(size_in(i));
+  }
+  for (int i = 0; i < n_out(); ++i) {
+    a.name_out.push_back(name_out(i));
+    a.size_out.push_back(size_out(i));
+  }
+  if (name_in(n_in()) != nullptr || name_out(-1) != nullptr || size_in(-1) != -1 || size_out(n_out()) != -1)
+    a.name_in.push_back("(out of range not refused)");
+  return a;
+}
 
 #define PKMDYN_ENTRY(mode, fn)                                                                              \
   compiled{#fn,                                                                                             \
@@ -129,8 +164,18 @@ struct compiled {
            make_invoker<double>(&pkmdyn::mepam::mode::fn<double>),                                          \
            make_invoker<float>(&pkmdyn::mepam::mode::fn<float>),                                            \
            make_invoker<counting>(&pkmdyn::mepam::mode::fn<counting>),                                      \
+           make_invoker<double>(&mepam_##mode##_##fn##_d),                                                  \
+           make_invoker<float>(&mepam_##mode##_##fn##_f),                                                   \
+           arrays_of<pkmdyn::mepam::mode::fn##_signature>(),                                                \
+           {},                                                                                              \
+           {},                                                                                              \
            {}},
-#define PKMDYN_C_ENTRY(mode, fn) t[k++].as_c = make_invoker<double>(&pkmdyn_mepam_##fn);
+#define PKMDYN_C_ENTRY(mode, fn)                                                                              \
+  t[k].as_c = make_invoker<double>(&pkmdyn_mepam_##fn);                                                     \
+  t[k].as_c_float = make_invoker<float>(&pkmdyn_mepam_##fn##_f);                                            \
+  t[k++].c_metadata = arrays_through_c(&pkmdyn_mepam_##fn##_n_in, &pkmdyn_mepam_##fn##_n_out,                 \
+                                       &pkmdyn_mepam_##fn##_name_in, &pkmdyn_mepam_##fn##_name_out,           \
+                                       &pkmdyn_mepam_##fn##_size_in, &pkmdyn_mepam_##fn##_size_out);
 
 const std::vector<compiled>& compiled_functions(gen::emission_mode mode) {
   static const std::vector<compiled> fixed = [] {
@@ -377,9 +422,11 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-// name -> counts of the "// Operations:" comment of each function in a header.
-std::map<std::string, gen::op_counts> header_counts(gen::emission_mode mode) {
-  const std::string path = std::string(PKMDYN_SOURCE_DIR) + "/generated/mepam_" + gen::mode_name(mode) + ".hpp";
+const std::string generated_dir = std::string(PKMDYN_SOURCE_DIR) + "/generated/mepam/";
+
+// name -> counts of the "// Operations:" comment of each function in its header
+// (C++ backend, <mode>/<function>.hpp) or in the mode's header (C99 backend).
+std::map<std::string, gen::op_counts> header_counts(const std::string& path) {
   std::stringstream in(read_text(path));
   std::map<std::string, gen::op_counts> r;
   const std::regex heading(R"(^// ([a-z_]+): .*)"), ops(R"(^// Operations: (.*)\.$)");
@@ -398,7 +445,7 @@ std::map<std::string, gen::op_counts> header_counts(gen::emission_mode mode) {
 
 // (mode, name) -> counts of generated/opcounts.json (one function per line).
 std::map<std::pair<std::string, std::string>, gen::op_counts> json_counts() {
-  std::stringstream in(read_text(std::string(PKMDYN_SOURCE_DIR) + "/generated/opcounts.json"));
+  std::stringstream in(read_text(generated_dir + "opcounts.json"));
   std::map<std::pair<std::string, std::string>, gen::op_counts> r;
   const std::regex entry(
       R"re("name": "([^"]+)".*"mode": "([^"]+)".*"mul": (\d+), "div": (\d+), "add": (\d+), "calls": \{([^}]*)\})re");
@@ -458,33 +505,36 @@ TEST_CASE("generated code holds exactly the generator's functions") {
   CHECK(std::string(mepam::fixed::structure_hash) == structure_hash(fx.mech));
 }
 
-TEST_CASE("compiled generated code equals the generator's interpreter in every mode") {
+TEST_CASE("both backends' double code equals the generator's interpreter in every mode") {
   auto& fx = the_fixture();
   const auto states = comparison_states();
   for (auto mode : all_modes) {
     for (const auto& c : compiled_functions(mode)) {
       const auto& f = fx.function(mode, c.name).ir;
-      INFO("mode " << gen::mode_name(mode) << ", function " << c.name);
       REQUIRE(c.inputs == f.inputs.size());
       REQUIRE(c.arrays == f.inputs.size() + f.outputs.size());
-      std::vector<double> worst(f.outputs.size(), 0.0);
-      int bad_status = 0;
-      for (const auto& s : states) {
-        const auto in = inputs_for(f, s, fx, mode);
-        std::vector<std::vector<double>> want, got;
-        const int ws = f.evaluate(in, want);
-        const int gs = run_compiled(c.as_double, f, in, got);
-        if (ws != 0 || gs != 0) {
-          ++bad_status;
-          continue;
+      for (const auto& [backend, fn] : {std::make_pair("C++", c.as_double), std::make_pair("C99", c.as_c99)}) {
+        INFO("mode " << gen::mode_name(mode) << ", function " << c.name << ", " << backend << " backend");
+        std::vector<double> worst(f.outputs.size(), 0.0);
+        int bad_status = 0;
+        for (const auto& s : states) {
+          const auto in = inputs_for(f, s, fx, mode);
+          std::vector<std::vector<double>> want, got;
+          const int ws = f.evaluate(in, want);
+          const int gs = run_compiled(fn, f, in, got);
+          if (ws != 0 || gs != 0) {
+            ++bad_status;
+            continue;
+          }
+          for (std::size_t o = 0; o < f.outputs.size(); ++o)
+            worst[o] = std::max(worst[o], relative_error(got[o], want[o]));
         }
-        for (std::size_t o = 0; o < f.outputs.size(); ++o) worst[o] = std::max(worst[o], relative_error(got[o], want[o]));
-      }
-      CHECK(bad_status == 0);
-      for (std::size_t o = 0; o < f.outputs.size(); ++o) {
-        INFO("output " << f.outputs[o].name);
-        const double in_1e12 = worst[o] / 1e-12;  // in units of the tolerance, readable in the report
-        CHECK(in_1e12 <= 1.0);
+        CHECK(bad_status == 0);
+        for (std::size_t o = 0; o < f.outputs.size(); ++o) {
+          INFO("output " << f.outputs[o].name);
+          const double in_1e14 = worst[o] / 1e-14;  // in units of the tolerance, readable in the report
+          CHECK(in_1e14 <= 1.0);
+        }
       }
     }
   }
@@ -548,22 +598,148 @@ TEST_CASE("the float instantiation stays within 1e-4 of double on trajectory A")
   }
 }
 
-TEST_CASE("the extern \"C\" entry points equal the double template") {
+TEST_CASE("the extern \"C\" entry points equal the double and float templates") {
   auto& fx = the_fixture();
   const auto states = comparison_states();
   for (const auto& c : compiled_functions(gen::emission_mode::fixed)) {
     REQUIRE(c.as_c);
+    REQUIRE(c.as_c_float);
     const auto& f = fx.function(gen::emission_mode::fixed, c.name).ir;
     INFO("function " << c.name);
     for (const auto& s : states) {
       const auto in = inputs_for(f, s, fx, gen::emission_mode::fixed);
       std::vector<std::vector<double>> t, ce;
-      const int ts = run_compiled(c.as_double, f, in, t);
-      const int cs = run_compiled(c.as_c, f, in, ce);
-      CHECK(ts == cs);
+      CHECK(run_compiled(c.as_double, f, in, t) == run_compiled(c.as_c, f, in, ce));
       CHECK(t == ce);  // the same instantiation: bit for bit
+      CHECK(run_compiled(c.as_float, f, in, t) == run_compiled(c.as_c_float, f, in, ce));
+      CHECK(t == ce);
     }
   }
+}
+
+TEST_CASE("every function's arrays, as constexpr data and through the C entry points, are the IR's") {
+  auto& fx = the_fixture();
+  for (auto mode : all_modes) {
+    for (const auto& c : compiled_functions(mode)) {
+      const auto& f = fx.function(mode, c.name).ir;
+      INFO("mode " << gen::mode_name(mode) << ", function " << c.name);
+      arrays_info want;
+      for (const auto& a : f.inputs) {
+        want.name_in.push_back(a.name);
+        want.size_in.push_back(static_cast<int>(a.size));
+      }
+      for (const auto& a : f.outputs) {
+        want.name_out.push_back(a.name);
+        want.size_out.push_back(static_cast<int>(a.size));
+      }
+      CHECK(c.signature == want);
+      if (mode == gen::emission_mode::fixed) CHECK(c.c_metadata == want);
+    }
+  }
+}
+
+TEST_CASE("the float code of both backends stays within 1e-5 of the interpreter along trajectory A") {
+  auto& fx = the_fixture();
+  const auto states = trajectory_states(fx.mech, 'A', 1);
+  for (auto mode : all_modes) {
+    for (const auto& c : compiled_functions(mode)) {
+      const auto& f = fx.function(mode, c.name).ir;
+      for (const auto& [backend, fn] : {std::make_pair("C++", c.as_float), std::make_pair("C99", c.as_c99_float)}) {
+        INFO("mode " << gen::mode_name(mode) << ", function " << c.name << ", " << backend << " backend");
+        // Element by element over the trajectory, as interfaces.md section 3 compares
+        // torques. A regressor is compared through the torques it stands for, D chi:
+        // its single entries cancel (D[197] of regressor_full loses 1.4e-5 in float
+        // along A) while D chi keeps float's accuracy.
+        const bool regressor = c.name.rfind("regressor_", 0) == 0;
+        const std::vector<double>& chi = c.name == "regressor_base" ? fx.chi_base : fx.chi;
+        auto compared = [&](std::vector<std::vector<double>> out) {
+          if (!regressor) return out;
+          std::vector<double> torque(6, 0.0);
+          for (std::size_t r = 0; r < 6; ++r)
+            for (std::size_t k = 0; k < chi.size(); ++k) torque[r] += out[0][r * chi.size() + k] * chi[k];
+          return std::vector<std::vector<double>>{torque};
+        };
+        std::vector<std::vector<std::vector<double>>> got, want;
+        for (const auto& s : states) {
+          const auto in = inputs_for(f, s, fx, mode);
+          std::vector<std::vector<double>> d, fl;
+          REQUIRE(f.evaluate(in, d) == 0);
+          REQUIRE(run_compiled(fn, f, in, fl) == 0);
+          d = compared(d);
+          fl = compared(fl);
+          got.resize(d.size());
+          want.resize(d.size());
+          for (std::size_t o = 0; o < d.size(); ++o) {
+            got[o].resize(d[o].size());
+            want[o].resize(d[o].size());
+            for (std::size_t j = 0; j < d[o].size(); ++j) {
+              got[o][j].push_back(fl[o][j]);
+              want[o][j].push_back(d[o][j]);
+            }
+          }
+        }
+        double worst = 0.0;
+        std::string where;
+        for (std::size_t o = 0; o < got.size(); ++o)
+          for (std::size_t j = 0; j < got[o].size(); ++j) {
+            const double e = relative_error(got[o][j], want[o][j]);
+            if (e > worst) {
+              worst = e;
+              where = (regressor ? std::string("D chi") : f.outputs[o].name) + "[" + std::to_string(j) + "]";
+            }
+          }
+        INFO("worst element " << where);
+        const double in_1e5 = worst / 1e-5;
+        CHECK(in_1e5 <= 1.0);
+      }
+    }
+  }
+}
+
+TEST_CASE("a NaN or infinite input element gives status_non_finite and writes nothing, in every function") {
+  auto& fx = the_fixture();
+  const mechanism_state s = trajectory_states(fx.mech, 'A', 50).front();
+  REQUIRE(mepam::fixed::status_non_finite == gen::status_non_finite);
+  REQUIRE(mepam_fixed_status_non_finite == gen::status_non_finite);
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity()};
+  long calls = 0;
+  for (auto mode : all_modes) {
+    for (const auto& c : compiled_functions(mode)) {
+      const auto& f = fx.function(mode, c.name).ir;
+      const auto good = inputs_for(f, s, fx, mode);
+      for (std::size_t a = 0; a < f.inputs.size(); ++a)
+        for (std::size_t e = 0; e < f.inputs[a].size; ++e)
+          for (double x : bad) {
+            INFO("mode " << gen::mode_name(mode) << ", function " << c.name << ", " << f.inputs[a].name << "[" << e
+                         << "] = " << x);
+            auto in = good;
+            in[a][e] = x;
+            std::vector<std::vector<double>> out = {{sentinel}};
+            CHECK(f.evaluate(in, out) == gen::status_non_finite);
+            CHECK(out == std::vector<std::vector<double>>{{sentinel}});
+            CHECK(run_compiled(c.as_double, f, in, out) == gen::status_non_finite);
+            CHECK(all_sentinel(out));
+            CHECK(run_compiled(c.as_float, f, in, out) == gen::status_non_finite);
+            CHECK(all_sentinel(out));
+            CHECK(run_compiled(c.as_c99, f, in, out) == gen::status_non_finite);
+            CHECK(all_sentinel(out));
+            CHECK(run_compiled(c.as_c99_float, f, in, out) == gen::status_non_finite);
+            CHECK(all_sentinel(out));
+            if (c.as_c) {
+              CHECK(run_compiled(c.as_c, f, in, out) == gen::status_non_finite);
+              CHECK(all_sentinel(out));
+              CHECK(run_compiled(c.as_c_float, f, in, out) == gen::status_non_finite);
+              CHECK(all_sentinel(out));
+            }
+            ++calls;
+          }
+      // The unpoisoned state succeeds, so the status above is the poison's.
+      std::vector<std::vector<double>> out;
+      CHECK(run_compiled(c.as_double, f, good, out) == 0);
+    }
+  }
+  CHECK(calls > 0);
 }
 
 TEST_CASE("an unreachable pose returns status_unreachable and writes nothing") {
@@ -585,6 +761,10 @@ TEST_CASE("an unreachable pose returns status_unreachable and writes nothing") {
       CHECK(run_compiled(c.as_double, f, in, out) == gen::status_unreachable);
       CHECK(all_sentinel(out));
       CHECK(run_compiled(c.as_float, f, in, out) == gen::status_unreachable);
+      CHECK(all_sentinel(out));
+      CHECK(run_compiled(c.as_c99, f, in, out) == gen::status_unreachable);
+      CHECK(all_sentinel(out));
+      CHECK(run_compiled(c.as_c99_float, f, in, out) == gen::status_unreachable);
       CHECK(all_sentinel(out));
       if (c.as_c) {
         CHECK(run_compiled(c.as_c, f, in, out) == gen::status_unreachable);
@@ -633,8 +813,9 @@ TEST_CASE("operation counts re-counted on a counting scalar equal the IR's, the 
   const mechanism_state s = random_states(fx.mech, 1, 7u).front();
   const auto json = json_counts();
   for (auto mode : all_modes) {
-    const auto comments = header_counts(mode);
+    const auto c_comments = header_counts(generated_dir + "c/mepam_" + gen::mode_name(mode) + ".h");
     for (const auto& c : compiled_functions(mode)) {
+      const auto comments = header_counts(generated_dir + gen::mode_name(mode) + "/" + c.name + ".hpp");
       const auto& f = fx.function(mode, c.name).ir;
       INFO("mode " << gen::mode_name(mode) << ", function " << c.name);
       const auto in = inputs_for(f, s, fx, mode);
@@ -656,6 +837,8 @@ TEST_CASE("operation counts re-counted on a counting scalar equal the IR's, the 
       REQUIRE(comments.count(c.name) == 1);
       INFO("comment:   " << to_string(comments.at(c.name)));
       CHECK(comments.at(c.name) == recount);
+      REQUIRE(c_comments.count(c.name) == 1);
+      CHECK(c_comments.at(c.name) == recount);
       const auto j = json.find({gen::mode_name(mode), c.name});
       REQUIRE(j != json.end());
       INFO("json:      " << to_string(j->second));

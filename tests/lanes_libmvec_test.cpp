@@ -14,11 +14,6 @@
 #include "pkmdyn/lanes_libmvec.hpp"
 #include "support/pipeline_samples.hpp"
 
-// The scalar reference is generated_mepam's compiled (portable) instantiation.
-extern template int pkmdyn::mepam::fixed::pipeline_ki_base<double>(const double*, const double*, const double*,
-                                                                   const double*, const double*, const double*,
-                                                                   const double*, double*, double*, double*);
-
 namespace {
 
 constexpr int in_columns = pkmdyn::test::pipeline_in_columns;

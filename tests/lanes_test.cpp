@@ -15,11 +15,6 @@
 #include "pkmdyn/trajectory.hpp"
 #include "support/pipeline_samples.hpp"
 
-// The scalar reference is generated_mepam's compiled instantiation.
-extern template int pkmdyn::mepam::fixed::pipeline_ki_base<double>(const double*, const double*, const double*,
-                                                                   const double*, const double*, const double*,
-                                                                   const double*, double*, double*, double*);
-
 namespace {
 
 namespace fx = pkmdyn::mepam::fixed;
@@ -169,6 +164,35 @@ TEST_CASE("lanes: an unreachable sample gets its status, the others their output
     INFO("sample " << i);
     if (is_bad) {
       CHECK(b.status[i] == fx::status_unreachable);
+      for (int c = 0; c < out_columns; ++c) CHECK(b.y(c, i) == sentinel);  // outputs untouched
+      continue;
+    }
+    REQUIRE(b.status[i] == 0);
+    worst = std::max(worst, error_against_scalar(b, samples[i], i));
+  }
+  CHECK(worst <= 1e-14);
+}
+
+TEST_CASE("lanes: a NaN or infinite input of one sample gives it status_non_finite, the others their outputs",
+          "[lanes]") {
+  // One poisoned element in a block of 4 (the block fails, each sample is then
+  // run alone) and one in the scalar tail, in three different input columns.
+  std::vector<sample> samples = trajectory_a(1023);
+  const std::size_t bad[] = {5, 518, 1022};
+  const int column[] = {0, 16, 29};  // R[0], omega[1], wrench[5]
+  const double value[] = {std::nan(""), HUGE_VAL, -HUGE_VAL};
+  for (int k = 0; k < 3; ++k) samples[bad[k]].x[column[k]] = value[k];
+  const double sentinel = 7.25;
+  soa b(samples, sentinel);
+  const std::size_t failed = pkmdyn::simd::evaluate_batch(pipeline, pkmdyn::simd::pipeline_signature{},
+                                                          samples.size(), b.in_cols.data(), b.out_cols.data(),
+                                                          b.status.data());
+  CHECK(failed == 3);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    INFO("sample " << i);
+    if (i == bad[0] || i == bad[1] || i == bad[2]) {
+      CHECK(b.status[i] == fx::status_non_finite);
       for (int c = 0; c < out_columns; ++c) CHECK(b.y(c, i) == sentinel);  // outputs untouched
       continue;
     }

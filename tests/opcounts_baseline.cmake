@@ -1,4 +1,5 @@
-# Fails when any function's operation count rises above docs/opcounts-baseline.json.
+# Fails when any function's operation count, or its count of any call (sin, cos,
+# atan2, sqrt, ...), rises above docs/opcounts-baseline.json.
 # Lower the baseline (copy the new opcounts.json over it) as the counts fall.
 execute_process(COMMAND ${PKMDYN} report --format json OUTPUT_VARIABLE now RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -26,6 +27,22 @@ foreach(i RANGE ${last})
           string(APPEND failures "${name} (${mode}): ${kind} rose from ${was} to ${is}\n")
         endif()
       endforeach()
+      # Calls (sin, cos, atan2, sqrt, ...): one the baseline does not list counts 0 there.
+      string(JSON n_calls LENGTH "${now}" functions ${j} calls)
+      if(n_calls GREATER 0)
+        math(EXPR calls_last "${n_calls} - 1")
+        foreach(c RANGE ${calls_last})
+          string(JSON fn MEMBER "${now}" functions ${j} calls ${c})
+          string(JSON is GET "${now}" functions ${j} calls ${fn})
+          string(JSON was ERROR_VARIABLE missing GET "${base}" functions ${i} calls ${fn})
+          if(missing)
+            set(was 0)
+          endif()
+          if(is GREATER was)
+            string(APPEND failures "${name} (${mode}): ${fn} calls rose from ${was} to ${is}\n")
+          endif()
+        endforeach()
+      endif()
       break()
     endif()
   endforeach()

@@ -19,12 +19,6 @@
 #include "pkmdyn/reference_simulation.hpp"
 #include "pkmdyn/trajectory.hpp"
 
-// generated_mepam's explicit instantiation; do not instantiate the template here.
-extern template int pkmdyn::mepam::fixed::idm_ki_full<double>(const double*, const double*, const double*,
-                                                              const double*, const double*, const double*,
-                                                              const double*, const double*, const double*,
-                                                              const double*, double*);
-
 using namespace pkmdyn;
 using pkmdyn::reference::integrator_kind;
 using pkmdyn::reference::reference_simulation;

@@ -11,7 +11,7 @@
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/kinematics.hpp"
 #include "pkmdyn/simulation.hpp"
-#include "support/generated_fixed.hpp"
+#include "mepam_fixed.hpp"
 
 using namespace pkmdyn;
 namespace fx = pkmdyn::mepam::fixed;

@@ -43,15 +43,16 @@ get_filename_component(pc_dir ${pc_file} DIRECTORY)
 foreach(f bin/pkmdyn
           include/pkmdyn/kinematics.hpp include/pkmdyn/description.hpp include/pkmdyn/state.hpp
           include/pkmdyn/errors.hpp include/pkmdyn/trajectory.hpp
-          include/pkmdyn/generated/mepam_fixed.hpp include/pkmdyn/generated/mepam_fixed.cpp
-          include/pkmdyn/generated/mepam_inertia.hpp include/pkmdyn/generated/mepam_inertia.cpp
-          include/pkmdyn/generated/mepam_geometry.hpp include/pkmdyn/generated/mepam_geometry.cpp
+          include/pkmdyn/generated/mepam/mepam_fixed.hpp include/pkmdyn/generated/mepam/mepam_fixed_capi.h
+          include/pkmdyn/generated/mepam/fixed/pipeline_ki_full.hpp include/pkmdyn/generated/mepam/fixed/pipeline_ki_full.cpp
+          include/pkmdyn/generated/mepam/mepam_inertia.hpp include/pkmdyn/generated/mepam/mepam_geometry.hpp
+          include/pkmdyn/generated/mepam/c/mepam_fixed.h include/pkmdyn/generated/mepam/c/mepam_fixed_pipeline_ki_base.c
           share/pkmdyn/configs/mepam.yaml)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "not installed: ${PREFIX}/${f}")
   endif()
 endforeach()
-foreach(lib pkmdyn_runtime pkmdyn_generated_mepam)
+foreach(lib pkmdyn_runtime pkmdyn_generated_mepam pkmdyn_generated_mepam_c)
   if(NOT EXISTS ${pc_dir}/../lib${lib}.a)
     message(FATAL_ERROR "not installed: ${pc_dir}/../lib${lib}.a")
   endif()

@@ -75,6 +75,9 @@ inline counting operator/(const counting& a, const counting& b) {
 inline bool operator>=(const counting& a, const counting& b) { return a.value() >= b.value(); }
 inline bool operator<=(const counting& a, const counting& b) { return a.value() <= b.value(); }
 
+// Free, like the comparisons: the non-finite input checks.
+inline bool isfinite(const counting& a) { return std::isfinite(a.value()); }
+
 // Free: abs only appears in the guards.
 inline counting abs(const counting& a) { return counting::computed(std::fabs(a.value())); }
 

@@ -179,6 +179,7 @@ const char* status_text(int status) {
     case gen::status_parallel_singular: return "parallel singularity";
     case gen::status_out_of_range: return "a joint is out of its range";
     case gen::status_inertia_singular: return "the generalised inertia matrix is not positive definite";
+    case gen::status_non_finite: return "an input is not finite (NaN or infinite)";
   }
   return "unknown failure";
 }
@@ -194,6 +195,12 @@ void interpreted_function::set(const std::string& name, const double* values) {
 
 const std::vector<std::vector<double>>& interpreted_function::run(const std::string& where) {
   const int status = f_.ir.evaluate(in_, out_);
+  if (status == gen::status_non_finite)
+    for (std::size_t k = 0; k < in_.size(); ++k)
+      for (std::size_t i = 0; i < in_[k].size(); ++i)
+        if (!std::isfinite(in_[k][i]))
+          throw input_error(where + ": " + f_.name + ": input " + f_.ir.inputs[k].name + "[" + std::to_string(i) +
+                            "] is not finite (" + number_text(in_[k][i]) + ")");
   if (status != 0)
     throw kinematics_error(status == gen::status_unreachable ? kinematic_failure::unreachable
                                                              : kinematic_failure::parallel_singular,

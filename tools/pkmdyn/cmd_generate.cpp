@@ -1,4 +1,4 @@
-// pkmdyn generate: derive every model and write the C++ sources, opcounts.json and report.md.
+// pkmdyn generate: derive every model and write the C++ and C sources, opcounts.json and report.md.
 #include <chrono>
 #include <iostream>
 
@@ -9,7 +9,7 @@ namespace pkmdyn::cli {
 
 namespace {
 struct generate_options {
-  std::string config, out = "generated";
+  std::string config, out;  // out defaults to generated/<mechanism identifier>
 };
 
 // The base placement when the grouping rules apply to this mechanism.
@@ -25,9 +25,9 @@ std::optional<gen::base_placement> try_base(const mechanism_description& m) {
 
 void add_generate(CLI::App& app) {
   auto opt = std::make_shared<generate_options>();
-  auto* cmd = app.add_subcommand("generate", "derive the models and write the generated C++, opcounts.json, report.md");
+  auto* cmd = app.add_subcommand("generate", "derive the models and write the generated C++ and C, opcounts.json, report.md");
   cmd->add_option("--config", opt->config, "mechanism description (YAML)");
-  cmd->add_option("--out", opt->out, "output directory")->capture_default_str();
+  cmd->add_option("--out", opt->out, "output directory (default generated/<mechanism>)");
   cmd->callback([opt] {
     const auto start = std::chrono::steady_clock::now();
     auto progress = [](const std::string& line) { std::cerr << "  " << line << "\n"; };
@@ -35,10 +35,11 @@ void add_generate(CLI::App& app) {
     const auto base = try_base(m);
     std::cerr << "pkmdyn generate: " << m.name << " (" << m.source << ")\n";
     const gen::generation g = gen::generate(m, base ? &*base : nullptr, progress);
-    gen::write_files(opt->out, g.files);
+    const std::string out = opt->out.empty() ? "generated/" + gen::mechanism_identifier(m) : opt->out;
+    gen::write_files(out, g.files);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cerr << "pkmdyn generate: " << g.functions.size() << " functions, " << g.files.size() << " files in "
-              << opt->out << ", " << s << " s in all\n";
+              << out << ", " << s << " s in all\n";
   });
 }
 

@@ -167,6 +167,13 @@ struct alignas(lanes_alignment(sizeof(S) * N, alignof(S))) lanes {
   }
 
   // The functions the generated code calls (its `using std::...;` list).
+  // isfinite holds when every lane is finite, so one bad lane fails the call,
+  // as a failed guard does.
+  friend bool isfinite(const lanes& a) {
+    bool finite = true;
+    for (int k = 0; k < N; ++k) finite = finite && std::isfinite(a.v[k]);
+    return finite;
+  }
   friend lanes abs(const lanes& a) {
     lanes r;
     for (int k = 0; k < N; ++k) r.v[k] = std::abs(a.v[k]);

@@ -13,11 +13,8 @@
 #include "pkmdyn/description.hpp"
 #include "pkmdyn/kinematics.hpp"
 
-// A C entry point of the installed library (generated/mepam_fixed.cpp defines them;
-// the header declares only the templates).
-extern "C" int pkmdyn_mepam_pipeline_ki_full(const double* R, const double* p, const double* v, const double* omega,
-                                             const double* vdot, const double* omegadot, const double* wrench,
-                                             double* q, double* lambda, double* tau);
+// The C entry points of the installed library, declared by their C header.
+#include "mepam_fixed_capi.h"
 
 namespace {
 

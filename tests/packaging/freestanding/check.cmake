@@ -1,10 +1,13 @@
 # The CTest generated_freestanding: the firmware claim of generated/ ("plain C++17
-# with <cmath> only: no heap, no exceptions, no globals"). Each generated .cpp is
-# compiled on its own with freestanding flags and NO include path at all: its one
-# project include, "mepam_*.hpp", is found next to it, and that header includes
-# <cmath> only. The object's undefined symbols must then be libm functions only
-# (no operator new, no __cxa_* exception or RTTI support, no std:: symbols).
-#   cmake -DCXX=<C++ compiler> -DNM=<nm> -DSRC=<project root> -DOUT=<scratch dir> -P check.cmake
+# with <cmath> only, C99 with <math.h> only: no heap, no exceptions, no globals"),
+# warning-free. Each generated source (the C++ backend's <mode>/<function>.cpp,
+# double and float instantiations; the C99 backend's c/*.c, _d and _f) is
+# compiled on its own with freestanding flags, -Werror under -Wall -Wextra
+# -Wconversion -Wdouble-promotion -Wshadow, and NO include path at all: its
+# project includes are found next to it, and they include <cmath> or <math.h>
+# only. The object's undefined symbols must then be libm functions only (no
+# operator new, no __cxa_* exception or RTTI support, no std:: symbols).
+#   cmake -DCXX=<C++ compiler> -DCC=<C compiler> -DNM=<nm> -DSRC=<project root> -DOUT=<scratch dir> -P check.cmake
 #
 # -ffreestanding (__STDC_HOSTED__ = 0, implies -fno-builtin) does not break <cmath>
 # with Debian's GCC 12: which headers libstdc++ offers is fixed when it is
@@ -13,7 +16,7 @@
 # The flags below are therefore the whole claim, with no fallback needed.
 cmake_minimum_required(VERSION 3.18)
 
-foreach(var CXX NM SRC OUT)
+foreach(var CXX CC NM SRC OUT)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "check.cmake: -D${var}=... is required")
   endif()
@@ -21,36 +24,52 @@ endforeach()
 
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-file(GLOB sources ${SRC}/generated/*.cpp)
-if(NOT sources)
-  message(FATAL_ERROR "no generated/*.cpp")
+file(GLOB cpp_sources ${SRC}/generated/*/*/*.cpp)
+file(GLOB c_sources ${SRC}/generated/*/c/*.c)
+if(NOT cpp_sources OR NOT c_sources)
+  message(FATAL_ERROR "no generated/<mechanism>/<mode>/*.cpp or generated/<mechanism>/c/*.c")
 endif()
 
+set(warnings -Wall -Wextra -Wconversion -Wdouble-promotion -Wshadow -Werror)
 # libm, float and double (GCC may fuse sin and cos into sincos).
 set(allowed "^(a?sin|a?cos|a?tan|atan2|sincos|sqrt|cbrt|hypot|exp|log|pow|fabs|fmod)f?$")
+# What a source or the headers beside it may include.
+set(cpp_includes "<cmath>|\"common\\.hpp\"|\"[a-z_]+\\.hpp\"|\"\\.\\./[a-z_]+_capi\\.h\"")
+set(c_includes "<math\\.h>|\"[a-z_]+\\.h\"")
 
-foreach(source ${sources})
-  get_filename_component(name ${source} NAME_WE)
-  # Only the directory of the source itself may provide headers besides <cmath>.
+set(checked 0)
+foreach(source ${cpp_sources} ${c_sources})
+  get_filename_component(dir ${source} DIRECTORY)
+  get_filename_component(name ${source} NAME)
+  get_filename_component(stem ${source} NAME_WE)
+  if(name MATCHES "\\.c$")
+    set(allowed_includes "${c_includes}")
+    set(compile ${CC} -std=c99 -ffreestanding -O1 ${warnings})
+    file(GLOB headers ${dir}/*.h)
+  else()
+    set(allowed_includes "${cpp_includes}")
+    set(compile ${CXX} -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -O1 ${warnings})
+    file(GLOB headers ${dir}/${stem}.hpp ${dir}/common.hpp ${dir}/../*_capi.h)
+  endif()
   file(STRINGS ${source} includes REGEX "^[ \t]*#[ \t]*include")
-  file(GLOB headers ${SRC}/generated/${name}.hpp)
   foreach(h ${headers})
     file(STRINGS ${h} more REGEX "^[ \t]*#[ \t]*include")
     list(APPEND includes ${more})
   endforeach()
   foreach(line ${includes})
-    if(NOT line MATCHES "^[ \t]*#[ \t]*include[ \t]*(<cmath>|\"mepam_[a-z]+\\.hpp\")")
-      message(FATAL_ERROR "${name}: unexpected include: ${line}")
+    if(NOT line MATCHES "^[ \t]*#[ \t]*include[ \t]*(${allowed_includes})")
+      message(FATAL_ERROR "${source}: unexpected include: ${line}")
     endif()
   endforeach()
 
-  set(object ${OUT}/${name}.o)
+  get_filename_component(mode_dir ${dir} NAME)
+  set(object ${OUT}/${mode_dir}_${stem}.o)
   execute_process(
-    COMMAND ${CXX} -std=c++17 -ffreestanding -fno-exceptions -fno-rtti -O1 -c ${source} -o ${object}
+    COMMAND ${compile} -c ${source} -o ${object}
     WORKING_DIRECTORY ${OUT}
     RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${name}.cpp does not compile freestanding:\n${out}${err}")
+    message(FATAL_ERROR "${source} does not compile freestanding and warning-free:\n${out}${err}")
   endif()
   execute_process(COMMAND ${NM} -u ${object} RESULT_VARIABLE rc OUTPUT_VARIABLE symbols ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -66,7 +85,8 @@ foreach(source ${sources})
     endif()
   endforeach()
   if(bad)
-    message(FATAL_ERROR "${name}.o needs more than libm: ${bad}")
+    message(FATAL_ERROR "${source}: the object needs more than libm: ${bad}")
   endif()
-  message(STATUS "${name}.cpp: compiles freestanding; undefined symbols: ${symbols}")
+  math(EXPR checked "${checked} + 1")
 endforeach()
+message(STATUS "${checked} generated sources compile freestanding and warning-free; undefined symbols are libm's only")

@@ -63,7 +63,11 @@ struct ir_function {
   std::vector<ir_guard> guards;
 
   op_counts counts() const;
-  // Runs the program; returns the status, fills outputs (one vector per output array).
+  // Elements of all input arrays: the isfinite checks every function opens with.
+  std::size_t input_elements() const;
+  // Runs the program; returns the status, fills outputs (one vector per output
+  // array) only on success. A non-finite input element returns
+  // status_non_finite before anything is computed.
   int evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const;
 };
 

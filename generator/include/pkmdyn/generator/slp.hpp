@@ -55,6 +55,7 @@ enum status_code : int {
   status_parallel_singular = -3,
   status_out_of_range = -4,
   status_inertia_singular = -5,
+  status_non_finite = -6,  // an input element is NaN or infinite; checked first
 };
 
 class program {
