@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "pkmdyn/status.hpp"
+
 namespace pkmdyn::gen {
 
 using GiNaC::ex;
@@ -47,15 +49,16 @@ struct slp_guard {
   ex protects = 0;
 };
 
-// Status codes of every generated function (interfaces.md section 4).
+// Status codes of every generated function (interfaces.md section 4): the
+// generator's names for the codes of common/include/pkmdyn/status.hpp.
 enum status_code : int {
-  status_ok = 0,
-  status_unreachable = -1,
-  status_leg_singular = -2,
-  status_parallel_singular = -3,
-  status_out_of_range = -4,
-  status_inertia_singular = -5,
-  status_non_finite = -6,  // an input element is NaN or infinite; checked first
+  status_ok = model_ok,
+  status_unreachable = model_unreachable,
+  status_leg_singular = model_leg_singular,
+  status_parallel_singular = model_parallel_singular,
+  status_out_of_range = model_out_of_range,
+  status_inertia_singular = model_inertia_singular,
+  status_non_finite = model_non_finite_input,  // an input element is NaN or infinite; checked first
 };
 
 class program {
