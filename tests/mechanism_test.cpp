@@ -488,9 +488,9 @@ TEST_CASE("refused: other value checks", "[mechanism][errors]") {
                   "    joints:\n      - {type: R, active: true, gamma: 7",
                   "legs[1].name", "used twice");
   }
-  SECTION("a name that cannot be a namespace") {
-    check_refused("name: mepam", "name: my robot", "name: my robot", "name", "namespace");
-    check_refused("name: mepam", "name: class", "name: class", "name", "namespace");
+  SECTION("a name with no letter or digit to make an identifier from (any other name is accepted)") {
+    check_refused("name: mepam", "name: \"--\"", "name: \"--\"", "name", "no letter or digit");
+    check_refused("name: mepam", "name: \"\"", "name: \"\"", "name", "no letter or digit");
   }
   SECTION("a bad limit") {
     check_refused("  leg_condition: 1e-6", "  leg_condition: 2", "leg_condition: 2", "limits.leg_condition", "(0, 1)");
