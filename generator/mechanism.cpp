@@ -200,7 +200,7 @@ namespace {
 
 class mechanism_parser {
  public:
-  explicit mechanism_parser(const std::string& source) : rd_(source) {}
+  mechanism_parser(const std::string& source, leg_types legs) : rd_(source), legs_(legs) {}
 
   pkmdyn::mechanism_description parse(const std::string& text) {
     const YAML::Node root = rd_.load(text);
@@ -358,8 +358,9 @@ class mechanism_parser {
     }
 
     const pkmdyn::legs::recognition kind = pkmdyn::legs::recognise(leg);
-    if (!kind.type) rd_.fail(n, path, "leg " + leg.name + " is of no known leg type: " + kind.reason);
-    if (const YAML::Node e = n["elbow"]; e.IsDefined() && !pkmdyn::legs::takes_elbow(*kind.type)) {
+    if (!kind.type && legs_ == leg_types::known_only)
+      rd_.fail(n, path, "leg " + leg.name + " is of no known leg type: " + kind.reason);
+    if (const YAML::Node e = n["elbow"]; e.IsDefined() && kind.type && !pkmdyn::legs::takes_elbow(*kind.type)) {
       rd_.fail(e, child(path, "elbow"),
                "leg " + leg.name + " is a " + pkmdyn::legs::type_name(*kind.type) +
                    " leg, whose inverse geometry has one root: it takes no elbow");
@@ -486,6 +487,7 @@ class mechanism_parser {
   }
 
   reader rd_;
+  leg_types legs_;
   constant_table constants_;
 };
 
@@ -545,12 +547,13 @@ std::string read_text_file(const std::string& path) {
   return s.str();
 }
 
-pkmdyn::mechanism_description parse_mechanism(const std::string& yaml_text, const std::string& source_name) {
-  return mechanism_parser(source_name).parse(yaml_text);
+pkmdyn::mechanism_description parse_mechanism(const std::string& yaml_text, const std::string& source_name,
+                                              leg_types legs) {
+  return mechanism_parser(source_name, legs).parse(yaml_text);
 }
 
-pkmdyn::mechanism_description load_mechanism(const std::string& path) {
-  return parse_mechanism(read_text_file(path), path);
+pkmdyn::mechanism_description load_mechanism(const std::string& path, leg_types legs) {
+  return parse_mechanism(read_text_file(path), path, legs);
 }
 
 }  // namespace pkmdyn::gen

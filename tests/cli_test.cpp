@@ -154,8 +154,8 @@ TEST_CASE("bad input is refused with a message that names it and nothing is writ
   SECTION("simulate: a start the legs cannot reach is a kinematic failure (3), naming the leg") {
     // One metre above the trajectory's start is beyond every leg's reach; the runtime names the first leg.
     check_refused("simulate --paper A --offset 0,0,1,0,0,0",
-                  "pkmdyn: initial pose (t = 0 s, with --offset): leg 1: pose unreachable: the vertex is 1.08 m from "
-                  "the first joint's axis, outside the arm's reach [0.0005, 0.2745] m (cos beta_b = 29.9595).\n",
+                  "pkmdyn: initial pose (t = 0 s, with --offset): leg 1: pose unreachable: the vertex is out of the "
+                  "2R-P leg's reach (a cosine of 29.9595 would be needed).\n",
                   3);
   }
   SECTION("torques: negative noise") {

@@ -47,7 +47,7 @@ TEST_CASE("two generations in one process write the same files as the checked-in
     REQUIRE(it != second.files.end());
     INFO("second generation differs at " << first_difference(text, it->second));
     CHECK(text == it->second);
-    const std::string golden = slurp(std::string(PKMDYN_SOURCE_DIR) + "/generated/" + name);
+    const std::string golden = slurp(std::string(PKMDYN_SOURCE_DIR) + "/generated/mepam/" + name);
     INFO("generated/ differs at " << first_difference(text, golden));
     CHECK(text == golden);
   }

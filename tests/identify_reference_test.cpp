@@ -22,7 +22,7 @@
 
 #include <unistd.h>
 
-#include "identify.hpp"
+#include "pkmdyn/api.hpp"
 #include "pkmdyn/generator/base_params.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/generator/trajectory_loader.hpp"
@@ -38,21 +38,14 @@ struct fixture {
   trajectory_description tr;
   ident::regressor_model regressor;
   std::vector<double> k_chi;  // K chi: the base values of the config's standard parameters
-  fs::path dir;
 
   fixture() {
     m = gen::load_mechanism(std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml");
     tr = gen::load_trajectory(std::string(PKMDYN_SOURCE_DIR) + "/configs/trajectories/excitation.yaml");
     tr.samples = 401;
-    regressor = ident::build_regressor_model(m);
+    regressor = api::interpreted_regressor(api::mechanism(m));
     const gen::base_parameter_set set = gen::base_parameters_by_rules(m);
     k_chi = set.base_values(m.standard_parameters());
-    dir = fs::temp_directory_path() / ("pkmdyn_identify_reference_test_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-  }
-  ~fixture() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
   }
 };
 
@@ -95,7 +88,7 @@ std::string mujoco_torques(double noise, unsigned seed) {
   std::normal_distribution<double> normal(0.0, 1.0);
   for (auto& row : rows)
     for (int j = 0; j < 6; ++j) row[row.size() - 6 + j] += noise * std::sqrt(ss[j] / f.tr.samples) * normal(gen);
-  const auto columns = ident::torque_csv_columns(f.m);
+  const auto columns = io::torque_columns(f.m);
   std::string csv;
   for (std::size_t k = 0; k < columns.size(); ++k) csv += (k ? "," : "") + columns[k];
   csv += "\n";
@@ -108,13 +101,7 @@ std::string mujoco_torques(double noise, unsigned seed) {
 }
 
 ident::identification_result identify(const std::string& name, const std::string& csv) {
-  const fs::path data = fx().dir / name;
-  std::ofstream(data, std::ios::binary) << csv;
-  ident::run_options o;
-  o.data = data.string();
-  ident::identification_result r;
-  ident::run(fx().m, fx().tr, o, [](const std::string&, const std::string&) {}, &fx().regressor, &r);
-  return r;
+  return api::identify(api::mechanism(fx().m), fx().tr, io::parse_samples(csv, name, fx().m), {}, &fx().regressor);
 }
 
 }  // namespace

@@ -71,9 +71,10 @@ def test_gough_stewart_torques_equal_the_cli(tmp_path):
     if not os.path.exists(GOUGH):
         pytest.skip("configs/gough-stewart.yaml is not in this tree")
     m = pkmdyn.load(GOUGH)
-    r = cli("torques", "--config", GOUGH, "--paper", "A", "--samples", "21")
+    trajectory = os.path.join(SRC, "configs", "trajectories", "gough-stewart.yaml")
+    r = cli("torques", "--config", GOUGH, "--trajectory", trajectory, "--samples", "21")
     assert r.returncode == 0, r.stderr
-    tr = pkmdyn.paper_trajectory("A")
+    tr = pkmdyn.load_trajectory(trajectory)
     tr.samples = 21
     res = m.torques(tr)
     columns, values = read_csv(r.stdout)
@@ -204,7 +205,7 @@ def test_generation_in_one_session_is_deterministic_and_equals_generated(mepam):
     second = pkmdyn.load(MEPAM).generate()
     assert first == second
     for name, text in first.items():
-        with open(os.path.join(SRC, "generated", name)) as f:
+        with open(os.path.join(SRC, "generated", "mepam", name)) as f:
             assert text == f.read(), name
 
 

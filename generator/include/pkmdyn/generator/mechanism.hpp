@@ -11,10 +11,15 @@ namespace pkmdyn::gen {
 // Reads and checks the file. Throws pkmdyn::input_error with
 // "<file>:<line>: <key path>: <reason>" (key paths like legs[0].joints[2].alpha,
 // indices 0-based; line 0 when there is no line, e.g. file not found).
-pkmdyn::mechanism_description load_mechanism(const std::string& path);
+// `leg_types::any` skips the check that every leg is of a type the library
+// derives (general-legs.md section 2): only the independent reference, which
+// solves any leg numerically, reads configs that way.
+enum class leg_types { known_only, any };
+pkmdyn::mechanism_description load_mechanism(const std::string& path, leg_types legs = leg_types::known_only);
 
 // Same from YAML text; `source_name` is what messages and description.source name.
-pkmdyn::mechanism_description parse_mechanism(const std::string& yaml_text, const std::string& source_name);
+pkmdyn::mechanism_description parse_mechanism(const std::string& yaml_text, const std::string& source_name,
+                                              leg_types legs = leg_types::known_only);
 
 // The C++ identifier the generated code uses for a mechanism named `name`:
 // lowercase ASCII letters and digits, every other run of characters one
