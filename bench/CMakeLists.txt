@@ -5,7 +5,12 @@ if(NOT TARGET generated_mepam OR NOT TARGET reference)
   return()
 endif()
 
-add_executable(pkmdyn_bench pkmdyn_bench.cpp mujoco_baseline.hpp)
+# The Gough-Stewart models: only the two functions timed, compiled from generated/
+# (no library of that folder is built by default: cmake/generated.cmake).
+set(gough_stewart_dir ${PROJECT_SOURCE_DIR}/generated/gough_stewart/fixed)
+add_executable(pkmdyn_bench pkmdyn_bench.cpp mujoco_baseline.hpp gough_stewart_bench.cpp
+               ${gough_stewart_dir}/idm_ki_base.cpp ${gough_stewart_dir}/pipeline_ki_base.cpp)
+target_include_directories(pkmdyn_bench PRIVATE ${PROJECT_SOURCE_DIR}/generated)
 # generator: only for the YAML loader (configs/mepam.yaml), outside the timed loops.
 target_link_libraries(pkmdyn_bench PRIVATE generated_mepam reference runtime generator benchmark::benchmark
                       pkmdyn_warnings)

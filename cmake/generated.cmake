@@ -31,8 +31,12 @@ endfunction()
 
 file(GLOB generated_mechanisms LIST_DIRECTORIES true RELATIVE ${PROJECT_SOURCE_DIR}/generated
      CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/generated/*)
+# Libraries for the folders named here (the others are shipped as source: a
+# firmware project compiles the files it calls). `-DPKMDYN_GENERATED_LIBRARIES=
+# mepam;gough_stewart` builds the Gough–Stewart one too.
+set(PKMDYN_GENERATED_LIBRARIES "mepam" CACHE STRING "folders of generated/ to build libraries for")
 foreach(mechanism ${generated_mechanisms})
-  if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/generated/${mechanism})
+  if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/generated/${mechanism} AND mechanism IN_LIST PKMDYN_GENERATED_LIBRARIES)
     pkmdyn_add_generated(${mechanism})
   endif()
 endforeach()

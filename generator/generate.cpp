@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "pkmdyn/errors.hpp"
+#include "pkmdyn/legs/leg_type.hpp"
 #include "pkmdyn/generator/backend.hpp"
 
 namespace pkmdyn::gen {
@@ -17,8 +18,9 @@ namespace fs = std::filesystem;
 
 std::string mechanism_identifier(const mechanism_description& m) { return cpp_identifier(m.name); }
 
-std::optional<paper_figure> paper_figure_for(const model_function& f) {
-  if (f.mode != emission_mode::inertia) return std::nullopt;
+std::optional<paper_figure> paper_figure_for(const mechanism_description& m, const model_function& f) {
+  // The paper's figures are for MEPaM's structure: three 2R-P legs.
+  if (f.mode != emission_mode::inertia || m.legs.size() != 3 || !legs::mepam_structure(m)) return std::nullopt;
   if (f.name == "idm_ki_full") return paper_figure{546, 357};
   if (f.name == "idm_ki_base") return paper_figure{237, 162};
   if (f.name == "idm_noc_full" || f.name == "idm_noc_full_dense") return paper_figure{80172, 79194};
@@ -54,7 +56,7 @@ generation generate(const mechanism_description& m, const base_placement* base, 
     g.functions.insert(g.functions.end(), fs.begin(), fs.end());
     stage(std::string("emit ") + mode_name(mode), t);
   }
-  g.files["opcounts.json"] = opcounts_json(g.functions);
+  g.files["opcounts.json"] = opcounts_json(m, g.functions);
   g.files["report.md"] = report_markdown(m, g.functions);
   return g;
 }
@@ -68,7 +70,7 @@ std::string json_string(const std::string& s) {
   return r + "\"";
 }
 
-std::string opcounts_json(const std::vector<model_function>& functions) {
+std::string opcounts_json(const mechanism_description& m, const std::vector<model_function>& functions) {
   std::string s = "{\"functions\": [\n";
   for (std::size_t k = 0; k < functions.size(); ++k) {
     const auto& f = functions[k];
@@ -84,7 +86,7 @@ std::string opcounts_json(const std::vector<model_function>& functions) {
       first = false;
     }
     s += "}, \"paper\": ";
-    const auto paper = paper_figure_for(f);
+    const auto paper = paper_figure_for(m, f);
     s += paper ? "{\"mul\": " + std::to_string(paper->mul) + ", \"add\": " + std::to_string(paper->add) + "}" : "null";
     s += k + 1 < functions.size() ? "},\n" : "}\n";
   }
@@ -108,7 +110,7 @@ std::string report_markdown(const mechanism_description& m, const std::vector<mo
     std::string inputs, calls;
     for (std::size_t i = 0; i < f.ir.inputs.size(); ++i) inputs += (i ? ", " : "") + f.ir.inputs[i].name;
     for (const auto& [fn, n] : c.calls) calls += (calls.empty() ? "" : ", ") + fn + " " + std::to_string(n);
-    const auto paper = paper_figure_for(f);
+    const auto paper = paper_figure_for(m, f);
     char ratio[32] = "";
     if (paper) std::snprintf(ratio, sizeof ratio, "%.3f", double(c.mul + c.div) / double(paper->mul));
     s += "| " + f.name + " | " + mode_name(f.mode) + " | " + inputs + " | " + std::to_string(c.mul) + " | " +
@@ -132,7 +134,7 @@ std::string report_markdown(const mechanism_description& m, const std::vector<mo
     if (!full || !base) continue;
     const op_counts cf = full->ir.counts(), cb = base->ir.counts();
     const double nf = double(cf.mul + cf.div), nb = double(cb.mul + cb.div);
-    const auto pf = paper_figure_for(*full), pb = paper_figure_for(*base);
+    const auto pf = paper_figure_for(m, *full), pb = paper_figure_for(m, *base);
     char line[256];
     std::snprintf(line, sizeof line, "| %s | %.0f | %.0f | %.0f%% | ", stem.c_str(), nf, nb, 100.0 * (1.0 - nb / nf));
     rows += line;

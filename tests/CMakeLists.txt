@@ -33,7 +33,7 @@ if(TARGET lanes_libmvec_test)
 endif()
 
 # generated/<folder> equals what `pkmdyn generate` writes for its config (tests/golden.cmake).
-set(golden_cases "configs/mepam.yaml=mepam")
+set(golden_cases "configs/mepam.yaml=mepam;configs/gough-stewart.yaml=gough_stewart")
 add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR}
                                        -DOUT=${PROJECT_BINARY_DIR}/golden "-DCASES=${golden_cases}"
                                        -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)
@@ -63,7 +63,7 @@ add_test(NAME packaging_consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/install_and_build.cmake)
 add_test(NAME generated_freestanding
          COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DCC=${CMAKE_C_COMPILER} -DNM=${CMAKE_NM} -DSRC=${PROJECT_SOURCE_DIR}
-                 -DOUT=${PROJECT_BINARY_DIR}/freestanding -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/freestanding/check.cmake)
+                 -DMECHANISMS=mepam -DOUT=${PROJECT_BINARY_DIR}/freestanding -P ${CMAKE_CURRENT_SOURCE_DIR}/packaging/freestanding/check.cmake)
 set_tests_properties(packaging_consumer generated_freestanding PROPERTIES LABELS packaging TIMEOUT 900)
 
 

@@ -12,6 +12,22 @@
 
 namespace pkmdyn::io {
 
+plot_panel motor_panel(const mechanism_description& m, const std::vector<std::string>& columns) {
+  bool revolute = false, prismatic = false;
+  for (const auto& leg : m.legs)
+    for (const auto& j : leg.joints)
+      if (j.active) (j.type == joint_type::revolute ? revolute : prismatic) = true;
+  plot_panel tau{{}, {}, revolute && prismatic ? "motor torque (N m) / force (N)"
+                         : prismatic          ? "motor force (N)"
+                                              : "motor torque (N m)"};
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    if (columns[k].rfind("tau", 0) == 0) {
+      tau.columns.push_back(static_cast<int>(k));
+      tau.titles.push_back(columns[k]);
+    }
+  return tau;
+}
+
 namespace fs = std::filesystem;
 
 namespace {

@@ -72,12 +72,7 @@ void add_simulate(CLI::App& app) {
       const auto& c = r.table.columns;
       io::plot_panel pos{{7, 8, 9}, {c[7], c[8], c[9]}, "position error (mm)", 1e3};
       io::plot_panel rot{{10, 11, 12}, {c[10], c[11], c[12]}, "orientation error (mrad)", 1e3};
-      io::plot_panel tau{{}, {}, "motor torque (N m)"};
-      for (std::size_t k = 0; k < c.size(); ++k)
-        if (c[k].rfind("tau", 0) == 0) {
-          tau.columns.push_back(static_cast<int>(k));
-          tau.titles.push_back(c[k]);
-        }
+      const io::plot_panel tau = io::motor_panel(m.description(), c);
       const api::simulate_options& o = opt->s;
       const std::string control = o.controller == "none" ? std::string("feed-forward")
                                                          : "computed torque kp " + number_text(o.kp) + " kd " +

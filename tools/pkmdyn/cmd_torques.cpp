@@ -30,12 +30,7 @@ void add_torques(CLI::App& app) {
     const io::table t = api::torques(m, api::motion(opt->trajectory, opt->paper, opt->samples), opt->t);
     const std::string csv = io::csv_text(t);
     if (!opt->plot.empty()) {
-      io::plot_panel tau{{}, {}, "motor torque (N m)"};
-      for (std::size_t k = 0; k < t.columns.size(); ++k)
-        if (t.columns[k].rfind("tau", 0) == 0) {
-          tau.columns.push_back(static_cast<int>(k));
-          tau.titles.push_back(t.columns[k]);
-        }
+      const io::plot_panel tau = io::motor_panel(m.description(), t.columns);
       io::plot_panels(csv, {tau}, m.name() + ": motor torques (" + opt->t.method + ", " + opt->t.params +
                                       " parameters)", opt->plot);
     }

@@ -23,13 +23,14 @@ using progress_callback = std::function<void(const std::string&)>;
 // Derives and emits everything. `base` may be null (no *_base functions).
 generation generate(const mechanism_description& m, const base_placement* base, const progress_callback& progress);
 
-// Paper figures (Sect. 6.2) for the inertia-mode functions that have one.
+// Paper figures (Sect. 6.2) for the inertia-mode functions that have one, on a
+// mechanism of MEPaM's structure (none elsewhere).
 struct paper_figure {
   long mul, add;
 };
-std::optional<paper_figure> paper_figure_for(const model_function& f);
+std::optional<paper_figure> paper_figure_for(const mechanism_description& m, const model_function& f);
 
-std::string opcounts_json(const std::vector<model_function>& functions);
+std::string opcounts_json(const mechanism_description& m, const std::vector<model_function>& functions);
 std::string report_markdown(const mechanism_description& m, const std::vector<model_function>& functions);
 
 // Writes every file into a fresh temporary directory beside `dir`, then

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "pkmdyn/description.hpp"
+
 namespace pkmdyn::io {
 
 // One panel: columns (0-based) of a CSV drawn against its first column, times `scale`.
@@ -13,6 +15,9 @@ struct plot_panel {
   std::string ylabel;
   double scale = 1.0;
 };
+// The panel of a table's `tau` columns, labelled with their unit: N m for
+// revolute active joints, N for prismatic ones (both where the legs mix them).
+plot_panel motor_panel(const mechanism_description& m, const std::vector<std::string>& columns);
 // Several panels stacked in one PNG. Throws input_error when gnuplot fails.
 void plot_panels(const std::string& csv_text, const std::vector<plot_panel>& panels, const std::string& title,
                  const std::string& png);
