@@ -97,7 +97,8 @@ py::dict evaluate_arrays(const api::model& f, const py::kwargs& kwargs) {
   std::vector<array> out;
   std::vector<double*> optr;
   for (const auto& arg : f.outputs()) {
-    out.push_back(batch ? array({n, arg.size}) : array({arg.size}));
+    const auto size = static_cast<py::ssize_t>(arg.size);
+    out.push_back(batch ? array({static_cast<py::ssize_t>(n), size}) : array({size}));
     optr.push_back(out.back().mutable_data());
   }
   py::array_t<int> status(batch ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(n)} : std::vector<py::ssize_t>{});

@@ -699,8 +699,8 @@ TEST_CASE("the float code of both backends stays within 1e-5 of the interpreter 
 TEST_CASE("a NaN or infinite input element gives status_non_finite and writes nothing, in every function") {
   auto& fx = the_fixture();
   const mechanism_state s = trajectory_states(fx.mech, 'A', 50).front();
-  REQUIRE(mepam::fixed::status_non_finite == gen::status_non_finite);
-  REQUIRE(mepam_fixed_status_non_finite == gen::status_non_finite);
+  REQUIRE(static_cast<int>(mepam::fixed::status_non_finite) == static_cast<int>(gen::status_non_finite));
+  REQUIRE(static_cast<int>(mepam_fixed_status_non_finite) == static_cast<int>(gen::status_non_finite));
   const double bad[] = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
                         -std::numeric_limits<double>::infinity()};
   long calls = 0;
