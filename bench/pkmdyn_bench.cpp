@@ -434,9 +434,9 @@ BENCHMARK(BM_ddm_noc_full);
 BENCHMARK(BM_ddm_ki_full);
 BENCHMARK(BM_simulation_step);
 
-// --- BM_pipeline_transcendentals: the 21 calls of one pipeline_ki_base sample
-// alone (per leg: acos and sqrt of cos beta_b, two atan2, sin and cos of the two
-// active joints), on the arguments they see along trajectory A: the share of
+// --- BM_pipeline_transcendentals: the 24 calls of one pipeline_ki_base sample
+// alone (per leg: acos and sqrt of cos beta_b, two atan2, sin and cos of each of
+// the two active joints; the report's calls for it), on the arguments they see along trajectory A: the share of
 // the pipeline they take is this time over BM_pipeline_ki_base's.
 namespace {
 
