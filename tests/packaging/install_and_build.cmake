@@ -47,7 +47,8 @@ foreach(f bin/pkmdyn
           include/pkmdyn/generated/mepam/fixed/pipeline_ki_full.hpp include/pkmdyn/generated/mepam/fixed/pipeline_ki_full.cpp
           include/pkmdyn/generated/mepam/mepam_inertia.hpp include/pkmdyn/generated/mepam/mepam_geometry.hpp
           include/pkmdyn/generated/mepam/c/mepam_fixed.h include/pkmdyn/generated/mepam/c/mepam_fixed_pipeline_ki_base.c
-          share/pkmdyn/configs/mepam.yaml)
+          share/pkmdyn/configs/mepam.yaml share/pkmdyn/configs/gough-stewart.yaml
+          share/pkmdyn/configs/trajectories/gough-stewart.yaml)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "not installed: ${PREFIX}/${f}")
   endif()
