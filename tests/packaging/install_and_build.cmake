@@ -46,7 +46,9 @@ foreach(f bin/pkmdyn
           include/pkmdyn/generated/mepam_fixed.hpp include/pkmdyn/generated/mepam_fixed.cpp
           include/pkmdyn/generated/mepam_inertia.hpp include/pkmdyn/generated/mepam_inertia.cpp
           include/pkmdyn/generated/mepam_geometry.hpp include/pkmdyn/generated/mepam_geometry.cpp
-          share/pkmdyn/configs/mepam.yaml)
+          share/pkmdyn/configs/mepam.yaml
+          share/pkmdyn/configs/gough-stewart.yaml share/pkmdyn/configs/hexa.yaml
+          share/pkmdyn/configs/trajectories/gough-stewart.yaml share/pkmdyn/configs/trajectories/hexa.yaml)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "not installed: ${PREFIX}/${f}")
   endif()
