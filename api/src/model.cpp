@@ -1,6 +1,10 @@
 // api::model: a derived function, its arguments, counts and interpreter.
 #include "pkmdyn/api.hpp"
 
+#include <cmath>
+
+#include "pkmdyn/status.hpp"
+
 namespace pkmdyn::api {
 
 namespace {
@@ -32,6 +36,19 @@ int model::evaluate(const std::vector<std::vector<double>>& in, std::vector<std:
       throw input_error(name() + ": input " + inputs_[k].name + ": " + std::to_string(in[k].size()) +
                         " values, it takes " + std::to_string(inputs_[k].size));
   return f_.ir.evaluate(in, out);
+}
+
+kinematics_error model::failure(int status, const std::vector<std::vector<double>>& in,
+                                const std::string& where) const {
+  std::string what = where + name() + ": " + status_message(status);
+  if (status == model_non_finite_input)
+    for (std::size_t k = 0; k < in.size() && k < inputs_.size(); ++k)
+      for (std::size_t i = 0; i < in[k].size(); ++i)
+        if (!std::isfinite(in[k][i]))
+          return kinematics_error(failure_of(status), -1,
+                                  what + " (" + inputs_[k].name + "[" + std::to_string(i) + "] = " +
+                                      std::to_string(in[k][i]) + ")");
+  return kinematics_error(failure_of(status), -1, what);
 }
 
 void model::evaluate_rows(std::size_t n, const std::vector<const double*>& in, const std::vector<double*>& out,

@@ -31,7 +31,7 @@ class state_function {
     set("v", s.twist.data());
     set("omega", s.twist.data() + 3);
     const int status = f_.evaluate(in_, out_);
-    if (status != 0) throw kinematics_error(failure_of(status), -1, f_.name() + ": " + status_message(status));
+    if (status != 0) throw f_.failure(status, in_);
     return Eigen::Map<const runtime::vector6>(out_[f_.output_index(output)].data());
   }
 

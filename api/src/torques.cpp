@@ -88,9 +88,8 @@ io::table torques(const mechanism& m, const trajectory_description& tr, const to
       row.insert(row.end(), leg.q.begin(), leg.q.end());
       seed.emplace_back(leg.q[0], leg.q[1], leg.q[2]);
     }
-    const int status = f.evaluate(state_inputs(f, st, chi), out);
-    if (status != 0)
-      throw kinematics_error(failure_of(status), -1, at_time(time) + f.name() + ": " + status_message(status));
+    const auto in = state_inputs(f, st, chi);
+    if (const int status = f.evaluate(in, out); status != 0) throw f.failure(status, in, at_time(time));
     const std::vector<double>& lambda = out[lambda_index];
     const std::vector<double> tau = motor_torques(d, lambda);
     row.insert(row.end(), lambda.begin(), lambda.end());

@@ -92,6 +92,9 @@ class model {
   // One state: in[k] holds inputs()[k].size values; out is resized. Returns
   // the status (0 ok, model_status otherwise; outputs unspecified then).
   int evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const;
+  // The error for a nonzero status of evaluate(in, ...): "<where><name>: <status
+  // message>", naming the first non-finite element of `in` for status -6.
+  kinematics_error failure(int status, const std::vector<std::vector<double>>& in, const std::string& where = "") const;
   // n states: in[k] points to n x inputs()[k].size values row-major; out[k] to
   // n x outputs()[k].size, status to n ints. Each row is one call of evaluate.
   void evaluate_rows(std::size_t n, const std::vector<const double*>& in, const std::vector<double*>& out,
