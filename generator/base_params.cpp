@@ -68,6 +68,70 @@ void transfer(body_slots& to, const matrix& R, const matrix& P, const matrix& J,
 
 ex alive_expr(const slot& s) { return alive(s) ? s.expr : ex(0); }
 
+// A point mass at c in a body's frame, as a direction of its ten parameters:
+// (J, ms, m) = (|c|^2 1 - c c^T, c, 1).
+std::array<ex, 10> point_mass(const matrix& c) {
+  const ex x = c(0, 0), y = c(1, 0), z = c(2, 0);
+  return {y * y + z * z, -x * y, -x * z, x * x + z * z, -y * z, x * x + y * y, x, y, z, 1};
+}
+
+// The closed-loop grouping of one leg: a unit point mass at the tip t of
+// body `last` (frame 3) and one at the vertex b of the platform (the last
+// body) have the same effect, so n = image(point mass on `last`) -
+// image(point mass on the platform) is a null direction of the alive
+// parameters (their expressions are linear in the standard symbols). A
+// parameter of the leg (bodies leg_first..last) with n_p != 0 leaves the set, every other takes
+// -n_s / n_p of it. The pivot: the first, from the last link back and from M
+// down to XX, whose n_p is a non-zero number (MEPaM: M_3, n_p = 1), else
+// the largest at the geometry's values. False when the leg has no such
+// parameter.
+bool group_closed_loop(std::vector<body_slots>& bodies, const std::vector<GiNaC::symbol>& symbols,
+                       std::size_t leg_first, std::size_t last, const matrix& t, const matrix& b,
+                       const std::vector<geometry_value>& geometry) {
+  const std::size_t platform = bodies.size() - 1;
+  const std::array<ex, 10> on_leg = point_mass(t), on_platform = point_mass(b);
+  GiNaC::exmap direction;
+  for (const auto& s : symbols) direction[s] = 0;
+  for (int k = 0; k < 10; ++k) {
+    direction[symbols[10 * last + k]] = on_leg[k];
+    direction[symbols[10 * platform + k]] = -on_platform[k];
+  }
+  GiNaC::exmap values;
+  for (const auto& g : geometry) values[g.symbol] = GiNaC::numeric(g.value);
+  auto n_of = [&](const slot& s) { return alive(s) ? s.expr.subs(direction).expand() : ex(0); };
+  slot* pivot = nullptr;
+  ex n_pivot;
+  double best = 0.0;
+  for (std::size_t j = last + 1; j-- > leg_first && !(pivot && GiNaC::is_a<GiNaC::numeric>(n_pivot));) {
+    for (int p = M; p >= XX; --p) {
+      const ex n = n_of(bodies[j][static_cast<std::size_t>(p)]);
+      if (n.is_zero()) continue;
+      if (GiNaC::is_a<GiNaC::numeric>(n)) {
+        pivot = &bodies[j][static_cast<std::size_t>(p)];
+        n_pivot = n;
+        break;
+      }
+      const ex at = n.subs(values).evalf();
+      const double a = GiNaC::is_a<GiNaC::numeric>(at) ? std::fabs(GiNaC::ex_to<GiNaC::numeric>(at).to_double()) : 0.0;
+      if (a > best) {
+        best = a;
+        pivot = &bodies[j][static_cast<std::size_t>(p)];
+        n_pivot = n;
+      }
+    }
+  }
+  if (!pivot) return false;
+  const ex x_pivot = pivot->expr;
+  for (auto& body : bodies)
+    for (slot& s : body) {
+      if (&s == pivot) continue;
+      const ex n = n_of(s);
+      if (!n.is_zero()) add_to(s, -n / n_pivot * x_pivot, "closed loop");
+    }
+  leave(*pivot, slot_state::grouped, "grouped (closed loop)");
+  return true;
+}
+
 // The serial rules on one chain, terminal link first. `links` holds the
 // chain's slots (one body per joint); `where` names the chain in notes.
 void group_serial(const chain_kinematics& k, const matrix& gravity, std::vector<body_slots>& links,
@@ -603,15 +667,16 @@ base_parameter_set base_parameters_by_rules(const mechanism_description& mech, c
                          "leg " + std::to_string(i + 1), notes);
     }
 
-    // Closed loop (Appendix C): the last frame's origin is the vertex b_i, so
-    // that link's mass acts as a point mass fixed to the platform at b_i.
-    slot& m_last = links.back()[M];
-    if (alive(m_last)) {
-      const auto& v = mech.vertices[i];
-      const matrix b{{geo.length("bx" + li, v[0])}, {geo.length("by" + li, v[1])}, {geo.length("bz" + li, v[2])}};
-      transfer(platform, GiNaC::ex_to<matrix>(GiNaC::unit_matrix(3)), b, matrix(3, 3), matrix(3, 1), m_last.expr,
-               "closed loop");
-      leave(m_last, slot_state::grouped, "grouped (closed loop)");
+    // Closed loop (Appendix C): the vertex b_i is a point of the last link
+    // (its tip t) and of the platform, so a point mass there moves with
+    // either. One parameter carrying that direction leaves the set.
+    const auto& v = mech.vertices[i];
+    const matrix b{{geo.length("bx" + li, v[0])}, {geo.length("by" + li, v[1])}, {geo.length("bz" + li, v[2])}};
+    const matrix t{{geo.length("tipx" + li, leg.tip[0])},
+                   {geo.length("tipy" + li, leg.tip[1])},
+                   {geo.length("tipz" + li, leg.tip[2])}};
+    std::copy(links.begin(), links.end(), bodies.begin() + first);
+    if (group_closed_loop(bodies, symbols, first, first + rows.size() - 1, t, b, geo.values)) {
       // The platform absorbs whole point masses: all ten of its parameters are
       // grouped ones (XXRP .. MRP, as Appendix C names them), also where a
       // vertex coordinate is 0 and a term vanishes.
@@ -620,7 +685,6 @@ base_parameter_set base_parameters_by_rules(const mechanism_description& mech, c
         if (std::find(s.rules.begin(), s.rules.end(), "closed loop") == s.rules.end()) s.rules.push_back("closed loop");
       }
     }
-    std::copy(links.begin(), links.end(), bodies.begin() + first);
     first += rows.size();
   }
   return assemble(bodies, tags, symbols, values, geo.values, std::move(notes));

@@ -63,15 +63,21 @@ std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_
   return out;
 }
 
+vec3 tip_offset(program& p, const sym_leg& leg, const mat3& B_R_3) {
+  return leg.has_tip() ? p.name(mul(B_R_3, leg.tip)) : vec3{0, 0, 0};
+}
+
 mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f) {
   mat3 J;
+  const vec3 tip = tip_offset(p, leg, f.B_R[2]);
   for (int k = 0; k < 3; ++k) {
     const vec3 z = column(f.B_R[k], 2);
     vec3 c = z;
     if (leg.joints[k].type == joint_type::revolute) {
-      // r_3 - r_k as the sum of the links beyond k (the terms leg_geometry
-      // named), not as a difference of origins whose common part would not cancel.
-      vec3 d = {0, 0, 0};
+      // vertex - r_k as the sum of the links beyond k (the terms leg_geometry
+      // named) and the tip, not as a difference of origins whose common part
+      // would not cancel.
+      vec3 d = tip;
       for (int j = k + 1; j < 3; ++j) d = d + p.name(mul(f.B_R[j - 1], f.local[j].p));
       c = p.name(cross(z, p.name(d)));
     }
@@ -164,7 +170,7 @@ struct symbolic_ops {
   ex acos(const ex& x) { return GiNaC::acos(x); }
   ex atan2(const ex& y, const ex& x) { return GiNaC::atan2(y, x); }
   ex inverse(const ex& x) { return pow(x, -1); }
-  // Revolute ranges are left to the runtime, which knows how angles wrap.
+  // A revolute value comes from atan2, in (-pi, pi]: its range is checked there.
   void check_range(const ex& value, const std::optional<std::array<double, 2>>& range, int leg, int joint) {
     if (!range) return;
     const std::string why = "leg " + std::to_string(leg + 1) + ": joint " + std::to_string(joint + 1) +
@@ -187,11 +193,7 @@ joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& ve
     throw std::logic_error("leg " + std::to_string(leg_index + 1) +
                            " has no leg type: the loader refuses such legs, so this is a caller's error");
   symbolic_ops o{p};
-  switch (*leg.type) {
-    case legs::leg_type::planar_2rp: return legs::planar_2rp::inverse_geometry(o, leg, vertex_B, leg_index);
-    case legs::leg_type::u_p: return legs::u_p::inverse_geometry(o, leg, vertex_B, leg_index);
-  }
-  throw std::logic_error("leg_inverse_geometry: unhandled leg type");
+  return legs::inverse_geometry(*leg.type, o, leg, vertex_B, leg_index);
 }
 
 lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& order, bool guard) {
@@ -363,9 +365,15 @@ solved_kinematics solve_kinematics(program& p, const sym_mechanism& m, const pla
     const vec3 a_vertex = p.name(x.vd + cross(x.wd, rho) + cross(x.w, wr));
     joint_values qd, qdd;
     for (int k = 0; k < 3; ++k) qd[k] = p.name(dot(inv.rows[k], v_vertex));
-    // Velocity-product part of the vertex acceleration: the leg with zero joint accelerations.
+    // Velocity-product part of the vertex acceleration: the leg with zero
+    // joint accelerations, at the tip of body 3 (in frame 3: wd x t + w x (w x t)).
     const auto bias = leg_motion(p, leg, f, qd, {0, 0, 0}, zero);
-    const vec3 bias_B = p.name(mul(f.B_R[2], bias[2].vd));
+    vec3 bias_3 = bias[2].vd;
+    if (leg.has_tip()) {
+      const vec3 wt = p.name(cross(bias[2].w, leg.tip));
+      bias_3 = p.name(bias_3 + cross(bias[2].wd, leg.tip) + cross(bias[2].w, wt));
+    }
+    const vec3 bias_B = p.name(mul(f.B_R[2], bias_3));
     const vec3 rhs = p.name(a_vertex - bias_B);
     for (int k = 0; k < 3; ++k) qdd[k] = p.name(dot(inv.rows[k], rhs));
     // Time derivatives along the motion are the solved rates, not those of

@@ -52,6 +52,8 @@ void for_each_length(const mechanism_description& m, F&& f) {
     }
     for (int c = 0; c < 3; ++c)
       if (m.vertices[i][c] != 0.0) f(std::string("b") + "xyz"[c] + suffix, m.vertices[i][c], i, 3, c);
+    for (int c = 0; c < 3; ++c)
+      if (leg.tip[c] != 0.0) f(std::string("tip") + "xyz"[c] + suffix, leg.tip[c], i, 4, c);
   }
 }
 }  // namespace
@@ -96,6 +98,7 @@ sym_mechanism make_symbolic(const mechanism_description& m, emission_mode mode, 
       sl.chi.push_back(c);
     }
     sl.vertex = {number(m.vertices[i][0]), number(m.vertices[i][1]), number(m.vertices[i][2])};
+    sl.tip = {number(leg.tip[0]), number(leg.tip[1]), number(leg.tip[2])};
     s.legs.push_back(sl);
   }
   {
@@ -120,8 +123,8 @@ sym_mechanism make_symbolic(const mechanism_description& m, emission_mode mode, 
     std::size_t k = 0;
     for_each_length(m, [&](const std::string&, double, std::size_t i, std::size_t j, int c) {
       const ex sym = g[k++];
-      if (j == 3) {
-        s.legs[i].vertex[c] = sym;
+      if (j == 3 || j == 4) {
+        (j == 3 ? s.legs[i].vertex : s.legs[i].tip)[c] = sym;
         return;
       }
       auto& sj = s.legs[i].joints[j];

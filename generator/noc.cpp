@@ -164,6 +164,16 @@ std::vector<ex> noc_lambda(program& p, const sym_mechanism& m, const mechanism_m
                                                              : join(z, {0, 0, 0});
       }
       if (b == 2) lin_cols = cols;
+      if (b == 2 && leg.has_tip()) {
+        // The leg Jacobian is the vertex's: revolute columns gain z_k x (1_R_3 tip).
+        const vec3 t1 = p.name(mul(R1[2], leg.tip));
+        for (int k = 0; k < 3; ++k)
+          if (leg.joints[k].type == joint_type::revolute) {
+            const vec3 z = column(R1[k], 2);
+            const vec3 c = p.name(lin(cols[k]) + cross(z, t1));
+            lin_cols[k] = join(c, ang(cols[k]));
+          }
+      }
       // t_b = J_b qd; tdot_b = J_b qdd + Jdot_b qd, the derivative taken in B:
       // in frame 1 it gains omega_1 x t.
       vec6 t = {0, 0, 0, 0, 0, 0}, a = {0, 0, 0, 0, 0, 0};

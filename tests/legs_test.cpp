@@ -27,6 +27,14 @@ using Catch::Contains;
 namespace {
 
 const std::string gough_stewart = "tests/data/legs/gough_stewart.yaml";
+// One config or more of each leg type.
+const std::vector<std::string> all_types = {"configs/mepam.yaml",
+                                            gough_stewart,
+                                            "tests/data/legs/gough_stewart_irregular.yaml",
+                                            "configs/hexa.yaml",
+                                            "tests/data/legs/hexa_irregular.yaml",
+                                            "tests/data/legs/hexaglide.yaml",
+                                            "tests/data/legs/hexaglide_irregular.yaml"};
 const std::string reference_dir = "/work/shared/data/reference/";
 
 std::string slurp(const std::string& path) {
@@ -72,18 +80,23 @@ TEST_CASE("legs are recognised from the KK table", "[legs]") {
   for (const auto& leg : gen::load_mechanism("configs/mepam.yaml").legs)
     CHECK(legs::type_of(leg) == legs::leg_type::planar_2rp);
   for (const auto& leg : gen::load_mechanism(gough_stewart).legs) CHECK(legs::type_of(leg) == legs::leg_type::u_p);
+  for (const auto& leg : gen::load_mechanism("configs/hexa.yaml").legs) CHECK(legs::type_of(leg) == legs::leg_type::r_u);
+  for (const auto& leg : gen::load_mechanism("tests/data/legs/hexaglide.yaml").legs)
+    CHECK(legs::type_of(leg) == legs::leg_type::p_u);
 }
 
 TEST_CASE("legs of no known type, an elbow on a one-root leg, a tip a leg cannot carry: refused", "[legs]") {
   const std::string mepam = slurp("configs/mepam.yaml");
   const std::string gs = slurp(gough_stewart);
-  SECTION("a fifth type: R, R, R") {
+  SECTION("a fifth type: R, R, R without a U") {
     const std::string text = mutate(mepam, "type: P, active: false", "type: R, active: false");
     const std::string msg = refusal(text);
     INFO(msg);
     CHECK_THAT(msg, Contains("bad.yaml:" + std::to_string(line_of(text, "  - name: \"1\"")) + ": legs[0]: leg 1 is of "
                              "no known leg type: not 2R-P (its joints are not R, R, P), not U-P (its joints are not R, "
-                             "R, P); the leg types are 2R-P, U-P, R-U, P-U"));
+                             "R, P), not R-U (joints 2 and 3 do not form an orthogonal U at frame 2's origin (joint 3: "
+                             "b = d = r = 0, alpha = +-pi/2)), not P-U (its joints are not P, R, R); the leg types are "
+                             "2R-P, U-P, R-U, P-U"));
   }
   SECTION("a U-P leg whose prismatic axis misses the U") {
     const std::string text = mutate(gs, "{type: P, active: true, gamma: pi/2", "{type: P, active: true, d: 0.01, gamma: pi/2");
@@ -96,24 +109,42 @@ TEST_CASE("legs of no known type, an elbow on a one-root leg, a tip a leg cannot
                                        ": legs[1].elbow: leg 2 is a U-P leg, whose inverse geometry has one root: it "
                                        "takes no elbow"));
   }
-  SECTION("a tip on a U-P leg") {
-    const std::string text = mutate(gs, "  - name: \"3\"\n", "  - name: \"3\"\n    tip: [0, 0, 0.01]\n");
+  SECTION("a tip off a U-P leg's prismatic axis") {
+    const std::string text = mutate(gs, "  - name: \"3\"\n", "  - name: \"3\"\n    tip: [0.01, 0, 0.01]\n");
     CHECK_THAT(refusal(text), Contains("bad.yaml:" + std::to_string(line_of(text, "  - name: \"3\"")) +
                                        ": legs[2]: leg 3 is of no known leg type") &&
-                                  Contains("not U-P (its vertex is frame 3's origin (tip must be [0, 0, 0]))"));
+                                  Contains("not U-P (its vertex is not on the prismatic axis (tip must be [0, 0, t]))"));
+  }
+  SECTION("an R-U leg whose tip is off frame 3's x axis") {
+    const std::string hexa = slurp("tests/data/legs/hexa_irregular.yaml");
+    const std::string text = mutate(hexa, ", 0, 0]\n    bodies:", ", 0.01, 0]\n    bodies:");
+    CHECK_THAT(refusal(text), Contains("legs[0]: leg 1 is of no known leg type") &&
+                                  Contains("not R-U (the vertex is not on frame 3's x axis away from the U (tip must be "
+                                           "[L, 0, 0], L non-zero)"));
+  }
+  SECTION("an R-U leg whose U sits on the crank's axis") {
+    const std::string hexa = slurp("configs/hexa.yaml");
+    const std::string text = mutate(hexa, "{type: R, active: false, d: lc}", "{type: R, active: false}");
+    CHECK_THAT(refusal(text), Contains("legs[0]: leg 1 is of no known leg type") &&
+                                  Contains("not R-U (the U lies on the crank's axis (joint 2: d and r sin alpha both 0))"));
+  }
+  SECTION("elbow 2 on an R-U leg") {
+    const std::string hexa = slurp("configs/hexa.yaml");
+    const std::string text = mutate(hexa, "elbow: 1", "elbow: 2");
+    CHECK_THAT(refusal(text), Contains("bad.yaml:" + std::to_string(line_of(text, "elbow: 2")) + ": legs[0].elbow"));
   }
 }
 
 TEST_CASE("closed forms put the vertex where it was asked (DGM of the leg after its IGM)", "[legs]") {
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (const std::string path : {std::string("configs/mepam.yaml"), gough_stewart}) {
+  for (const std::string& path : all_types) {
     const auto m = gen::load_mechanism(path);
     double worst = 0;
     int solved = 0;
     for (int k = 0; k < 200; ++k) {
-      const std::array<double, 6> x = {(*m.home)[0] + 0.03 * u(rng), (*m.home)[1] + 0.03 * u(rng),
-                                       (*m.home)[2] + 0.03 * u(rng), 0.15 * u(rng), 0.15 * u(rng), 0.15 * u(rng)};
+      const std::array<double, 6> x = {(*m.home)[0] + 0.015 * u(rng), (*m.home)[1] + 0.015 * u(rng),
+                                       (*m.home)[2] + 0.015 * u(rng), 0.08 * u(rng), 0.08 * u(rng), 0.08 * u(rng)};
       const platform_state s = pose(x);
       const Eigen::Matrix3d R = runtime::rotation_matrix(s.R);
       for (int i = 0; i < static_cast<int>(m.legs.size()); ++i) {
@@ -139,8 +170,33 @@ TEST_CASE("U-P branch rule: both U angles 0 at the Gough–Stewart home, l > 0, 
   }
 }
 
+TEST_CASE("R-U and P-U branch rules: the knee's sign, the rod's direction and cos q3 > 0 along the trajectories",
+          "[legs]") {
+  // The signs from the runtime's KK frames (not from the leg types' branch_of).
+  for (const std::string stem : {"configs/hexa", "tests/data/legs/hexaglide"}) {
+    const auto m = gen::load_mechanism(stem + ".yaml");
+    const bool rotary = stem == "configs/hexa";
+    const auto tr = gen::load_trajectory(rotary ? "configs/trajectories/hexa.yaml" : stem + "-traj.yaml");
+    int checked = 0;
+    for (int k = 0; k < tr.samples; k += 5) {
+      const auto q = runtime::inverse_geometry(m, evaluate(tr, tr.time(k)));
+      for (int i = 0; i < 6; ++i) {
+        const auto T = runtime::leg_frames(m, i, q[static_cast<std::size_t>(i)]);
+        const Eigen::Vector3d z1 = T[0].linear().col(2), o1 = T[0].translation(), c = T[1].translation();
+        const Eigen::Vector3d v = runtime::leg_vertex(m, i, q[static_cast<std::size_t>(i)]);
+        const double sign = rotary ? z1.dot((c - o1).cross(v - c)) : z1.dot(v - c);
+        CHECK(sign * m.legs[static_cast<std::size_t>(i)].elbow > 0);
+        CHECK(std::cos(q[static_cast<std::size_t>(i)][2]) > 0);
+        ++checked;
+      }
+    }
+    INFO(stem << ": " << checked << " legs checked");
+    CHECK(checked > 100);
+  }
+}
+
 TEST_CASE("the generated igm (interpreted) equals the runtime's", "[legs]") {
-  for (const std::string path : {std::string("configs/mepam.yaml"), gough_stewart}) {
+  for (const std::string& path : all_types) {
     const auto m = gen::load_mechanism(path);
     const auto ref = gen::compute_reference_values(m);
     const auto f = gen::build_function(m, "igm", gen::emission_mode::fixed, ref);

@@ -1027,9 +1027,9 @@ TEST_CASE("reference: a tip offset moves the spherical joint, not the robot", "[
 TEST_CASE("reference: Hexa (6-RUS, tip on the rod, massless cross): frames, branch, completion, power balance",
           "[reference][general][hexa]") {
   // The library does not derive R-U legs yet: the reference alone reads this config.
-  const auto mech = pkmdyn::gen::load_mechanism(std::string(PKMDYN_SOURCE_DIR) + "/tests/data/hexa.yaml",
+  const auto mech = pkmdyn::gen::load_mechanism(std::string(PKMDYN_SOURCE_DIR) + "/configs/hexa.yaml",
                                                 pkmdyn::gen::leg_types::any);
-  const auto tr = pkmdyn::gen::load_trajectory(std::string(PKMDYN_SOURCE_DIR) + "/tests/data/hexa-traj.yaml");
+  const auto tr = pkmdyn::gen::load_trajectory(std::string(PKMDYN_SOURCE_DIR) + "/configs/trajectories/hexa.yaml");
   mujoco_reference ref(mech);
   REQUIRE(ref.has_loop_constraints());
   const mjModel* m = ref.model();

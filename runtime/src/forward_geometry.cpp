@@ -57,7 +57,7 @@ mechanism_description on_seed_branches(const mechanism_description& m, const std
     if (!type || !legs::takes_elbow(*type)) continue;
     const std::array<double, 3> q{q_seed[i][0], q_seed[i][1], q_seed[i][2]};
     // Where the branches meet the leg is singular: the IGM refuses it anyway.
-    if (legs::margins(*type, q).branch != 0) b.legs[i].elbow = legs::branch_of(*type, q);
+    if (legs::margins(*type, m.legs[i], q).branch != 0) b.legs[i].elbow = legs::branch_of(*type, m.legs[i], q);
   }
   return b;
 }
@@ -96,7 +96,7 @@ closure close_loops(const mechanism_description& m, const vector6& target, const
 std::vector<int> elbows(const mechanism_description& m, const std::vector<Eigen::Vector3d>& q) {
   std::vector<int> e(m.legs.size(), 0);
   for (std::size_t i = 0; i < m.legs.size(); ++i)
-    if (const auto type = legs::type_of(m.legs[i])) e[i] = legs::branch_of(*type, {q[i][0], q[i][1], q[i][2]});
+    if (const auto type = legs::type_of(m.legs[i])) e[i] = legs::branch_of(*type, m.legs[i], {q[i][0], q[i][1], q[i][2]});
   return e;
 }
 

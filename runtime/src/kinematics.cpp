@@ -75,12 +75,14 @@ void sin_cos(double a, double& s, double& c) {
 
 double wrap_angle(double a) { return std::remainder(a, 2 * pi); }
 
-// Vertex of a leg from its (already computed) frames.
-Eigen::Vector3d vertex_of(const std::array<Eigen::Isometry3d, 3>& f) { return f[2].translation(); }
+// Vertex of a leg from its (already computed) frames: B_T_3 tip.
+Eigen::Vector3d vertex_of(const leg_description& l, const std::array<Eigen::Isometry3d, 3>& f) {
+  return f[2] * to_vector(l.tip);
+}
 
 Eigen::Matrix3d jacobian_of(const leg_description& l, const std::array<Eigen::Isometry3d, 3>& f) {
   Eigen::Matrix3d J;
-  const Eigen::Vector3d pv = vertex_of(f);
+  const Eigen::Vector3d pv = vertex_of(l, f);
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d z = f[k].linear().col(2);
     if (l.joints[k].type == joint_type::revolute)
@@ -132,11 +134,7 @@ struct numeric_ops {
 Eigen::Vector3d closed_form(const mechanism_description& m, int leg, legs::leg_type type, const Eigen::Vector3d& vertex) {
   const leg_description& l = m.legs[static_cast<std::size_t>(leg)];
   numeric_ops o{m};
-  std::array<double, 3> q{};
-  switch (type) {
-    case legs::leg_type::planar_2rp: q = legs::planar_2rp::inverse_geometry(o, l, to_array(vertex), leg); break;
-    case legs::leg_type::u_p: q = legs::u_p::inverse_geometry(o, l, to_array(vertex), leg); break;
-  }
+  std::array<double, 3> q = legs::inverse_geometry(type, o, l, to_array(vertex), leg);
   for (int k = 0; k < 3; ++k)
     if (l.joints[k].type == joint_type::revolute) q[k] = wrap_angle(q[k]);
   return {q[0], q[1], q[2]};
@@ -175,7 +173,7 @@ void check_leg_singular(const mechanism_description& m, int leg, const Eigen::Ve
   if (ratio >= m.limits.leg_condition) return;
   std::string detail;
   if (const auto type = legs::type_of(m.legs[static_cast<std::size_t>(leg)]))
-    detail = std::string(" (") + legs::branch_text(*type) + " = " + num(legs::margins(*type, {q[0], q[1], q[2]}).branch) + ")";
+    detail = std::string(" (") + legs::branch_text(*type) + " = " + num(legs::margins(*type, m.legs[static_cast<std::size_t>(leg)], {q[0], q[1], q[2]}).branch) + ")";
   throw kinematics_error(kinematic_failure::leg_singular, leg,
                          leg_label(m, leg) + ": leg singular: sigma_min/sigma_max of J_3i = " + num(ratio) +
                              " is below the limit " + num(m.limits.leg_condition) + detail + ".");
@@ -253,7 +251,7 @@ std::array<Eigen::Isometry3d, 3> leg_frames(const mechanism_description& m, int 
 }
 
 Eigen::Vector3d leg_vertex(const mechanism_description& m, int leg, const Eigen::Vector3d& q) {
-  return vertex_of(leg_frames(m, leg, q));
+  return vertex_of(leg_at(m, leg), leg_frames(m, leg, q));
 }
 
 bool has_closed_form(const leg_description& l) { return legs::type_of(l).has_value(); }
@@ -267,7 +265,7 @@ Eigen::Vector3d leg_inverse_geometry_newton(const mechanism_description& m, int 
 
   Eigen::Vector3d q = seed;
   auto frames = leg_frames(m, leg, q);
-  Eigen::Vector3d res = vertex_of(frames) - vertex;
+  Eigen::Vector3d res = vertex_of(l, frames) - vertex;
   double norm = res.norm();
   double mu = -1;  // Levenberg-Marquardt damping; damping keeps singular seeds (q = 0) usable
   for (int it = 0; it < 200 && norm > done; ++it) {
@@ -280,7 +278,7 @@ Eigen::Vector3d leg_inverse_geometry_newton(const mechanism_description& m, int 
       const Eigen::Vector3d dq = -(JtJ + mu * Eigen::Matrix3d::Identity()).ldlt().solve(g);
       const Eigen::Vector3d qn = q + dq;
       const auto fn = leg_frames(m, leg, qn);
-      const Eigen::Vector3d rn = vertex_of(fn) - vertex;
+      const Eigen::Vector3d rn = vertex_of(l, fn) - vertex;
       if (rn.norm() < norm) {
         q = qn;
         frames = fn;
@@ -333,11 +331,14 @@ Eigen::Vector3d leg_bias_acceleration(const mechanism_description& m, int leg, c
     v[k].setZero();
     for (int j = 0; j <= k; ++j) v[k] += (revolute(j) ? Eigen::Vector3d(z[j].cross(p[k] - p[j])) : z[j]) * qd[j];
   }
+  // The vertex B_T_3 tip and its velocity.
+  const Eigen::Vector3d t = f[2].linear() * to_vector(l.tip);
+  const Eigen::Vector3d pv = p[2] + t, vv = v[2] + w[2].cross(t);
   // d/dt of each Jacobian column, with dz_k/dt = omega_k x z_k.
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d zd = w[k].cross(z[k]);
-    const Eigen::Vector3d dcol = revolute(k) ? Eigen::Vector3d(zd.cross(p[2] - p[k]) + z[k].cross(v[2] - v[k])) : zd;
+    const Eigen::Vector3d dcol = revolute(k) ? Eigen::Vector3d(zd.cross(pv - p[k]) + z[k].cross(vv - v[k])) : zd;
     bias += dcol * qd[k];
   }
   return bias;
@@ -456,7 +457,7 @@ kinematic_margins margins(const mechanism_description& m, const platform_state& 
     const int leg = static_cast<int>(i);
     q[i] = leg_inverse_geometry(m, leg, vertex_target(m, leg, R, p), seed_of(seed, i));
     if (const auto type = legs::type_of(m.legs[i])) {
-      const legs::leg_margins g = legs::margins(*type, {q[i][0], q[i][1], q[i][2]});
+      const legs::leg_margins g = legs::margins(*type, m.legs[i], {q[i][0], q[i][1], q[i][2]});
       k.reach_margin = std::min(k.reach_margin, g.reach);
       k.branch_margin = std::min(k.branch_margin, g.branch);
     }

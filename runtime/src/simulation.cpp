@@ -47,7 +47,7 @@ initial_state state_of(const mechanism_description& m, const platform_state& ps,
   for (std::size_t i = 0; i < m.legs.size(); ++i) {
     const auto type = legs::type_of(m.legs[i]);
     const Eigen::Vector3d& q = r.s.pose.q[i];
-    r.s.pose.elbow.push_back(type ? legs::branch_of(*type, {q[0], q[1], q[2]}) : 0);
+    r.s.pose.elbow.push_back(type ? legs::branch_of(*type, m.legs[i], {q[0], q[1], q[2]}) : 0);
   }
   r.x.q = active_joints(m, r.s.pose.q);
   r.x.qd = active_joints(m, qd);

@@ -30,6 +30,8 @@ struct sym_leg {
   std::vector<sym_joint> joints;
   std::vector<chi_vector> chi;  // one per body
   vec3 vertex;                  // b_i in P
+  vec3 tip{0, 0, 0};            // the spherical joint's centre in frame 3
+  bool has_tip() const { return !(tip[0].is_zero() && tip[1].is_zero() && tip[2].is_zero()); }
   int elbow = 1;
   std::optional<legs::leg_type> type;  // none: no closed-form inverse geometry
 };

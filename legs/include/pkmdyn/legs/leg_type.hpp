@@ -5,8 +5,8 @@
 // Each type is one header (planar_2rp.hpp, ...) providing
 //   name, mismatch(leg) (empty when the leg is of the type, else the reason),
 //   inverse_geometry(ops, leg, vertex, leg_index) (the closed form and its
-//   branch rule, a template on the scalar), margins(q), reach_text,
-//   branch_text, branch_of(q).
+//   branch rule, a template on the scalar), margins(leg, q), reach_text,
+//   branch_text, branch_of(leg, q).
 // `ops` is the instantiating side's policy: `scalar`, name(x) (a temporary
 // for the generator, identity for double), cos/sin of a KK angle,
 // sqrt/acos/atan2, inverse(x) = 1/x, check_range(value, range, leg, joint)
@@ -17,19 +17,24 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "pkmdyn/legs/p_u.hpp"
 #include "pkmdyn/legs/planar_2rp.hpp"
+#include "pkmdyn/legs/r_u.hpp"
 #include "pkmdyn/legs/u_p.hpp"
 
 namespace pkmdyn::legs {
 
-enum class leg_type { planar_2rp, u_p };
+enum class leg_type { planar_2rp, u_p, r_u, p_u };
 
 inline const char* type_name(leg_type t) {
   switch (t) {
     case leg_type::planar_2rp: return planar_2rp::name;
     case leg_type::u_p: return u_p::name;
+    case leg_type::r_u: return r_u::name;
+    case leg_type::p_u: return p_u::name;
   }
   return "";
 }
@@ -44,29 +49,72 @@ struct recognition {
 
 inline recognition recognise(const leg_description& leg) {
   if (leg.joints.size() != 3) return {std::nullopt, "a leg has exactly three joints"};
-  const std::string why_2rp = planar_2rp::mismatch(leg);
-  if (why_2rp.empty()) return {leg_type::planar_2rp, ""};
-  const std::string why_up = u_p::mismatch(leg);
-  if (why_up.empty()) return {leg_type::u_p, ""};
-  return {std::nullopt, std::string("not ") + planar_2rp::name + " (" + why_2rp + "), not " + u_p::name + " (" +
-                            why_up + "); the leg types are " + known_types_text() +
-                            " (R-U and P-U are not derived yet)"};
+  const std::pair<leg_type, std::string> why[] = {{leg_type::planar_2rp, planar_2rp::mismatch(leg)},
+                                                  {leg_type::u_p, u_p::mismatch(leg)},
+                                                  {leg_type::r_u, r_u::mismatch(leg)},
+                                                  {leg_type::p_u, p_u::mismatch(leg)}};
+  std::string reason;
+  for (const auto& [type, text] : why) {
+    if (text.empty()) return {type, ""};
+    reason += std::string(reason.empty() ? "not " : ", not ") + type_name(type) + " (" + text + ")";
+  }
+  return {std::nullopt, reason + "; the leg types are " + known_types_text()};
 }
 
 inline std::optional<leg_type> type_of(const leg_description& leg) { return recognise(leg).type; }
 
 // Whether the type has two roots that `elbow` chooses between.
-inline bool takes_elbow(leg_type t) { return t == leg_type::planar_2rp; }
+inline bool takes_elbow(leg_type t) { return t != leg_type::u_p; }
 
-inline leg_margins margins(leg_type t, const std::array<double, 3>& q) {
-  return t == leg_type::planar_2rp ? planar_2rp::margins(q) : u_p::margins(q);
+// The closed form of the leg's type: the one dispatch the generator (ops on
+// expressions) and the runtime (ops on doubles) share.
+template <class Ops, class Leg>
+std::array<typename Ops::scalar, 3> inverse_geometry(leg_type t, Ops& o, const Leg& leg,
+                                                     const vec<typename Ops::scalar>& vertex, int leg_index) {
+  switch (t) {
+    case leg_type::planar_2rp: return planar_2rp::inverse_geometry(o, leg, vertex, leg_index);
+    case leg_type::u_p: return u_p::inverse_geometry(o, leg, vertex, leg_index);
+    case leg_type::r_u: return r_u::inverse_geometry(o, leg, vertex, leg_index);
+    case leg_type::p_u: return p_u::inverse_geometry(o, leg, vertex, leg_index);
+  }
+  return planar_2rp::inverse_geometry(o, leg, vertex, leg_index);
 }
-inline const char* reach_text(leg_type t) { return t == leg_type::planar_2rp ? planar_2rp::reach_text : u_p::reach_text; }
+
+inline leg_margins margins(leg_type t, const leg_description& leg, const std::array<double, 3>& q) {
+  switch (t) {
+    case leg_type::planar_2rp: return planar_2rp::margins(q);
+    case leg_type::u_p: return u_p::margins(q);
+    case leg_type::r_u: return r_u::margins(leg, q);
+    case leg_type::p_u: return p_u::margins(leg, q);
+  }
+  return {0, 0};
+}
+inline const char* reach_text(leg_type t) {
+  switch (t) {
+    case leg_type::planar_2rp: return planar_2rp::reach_text;
+    case leg_type::u_p: return u_p::reach_text;
+    case leg_type::r_u: return r_u::reach_text;
+    case leg_type::p_u: return p_u::reach_text;
+  }
+  return "";
+}
 inline const char* branch_text(leg_type t) {
-  return t == leg_type::planar_2rp ? planar_2rp::branch_text : u_p::branch_text;
+  switch (t) {
+    case leg_type::planar_2rp: return planar_2rp::branch_text;
+    case leg_type::u_p: return u_p::branch_text;
+    case leg_type::r_u: return r_u::branch_text;
+    case leg_type::p_u: return p_u::branch_text;
+  }
+  return "";
 }
-inline int branch_of(leg_type t, const std::array<double, 3>& q) {
-  return t == leg_type::planar_2rp ? planar_2rp::branch_of(q) : u_p::branch_of(q);
+inline int branch_of(leg_type t, const leg_description& leg, const std::array<double, 3>& q) {
+  switch (t) {
+    case leg_type::planar_2rp: return planar_2rp::branch_of(q);
+    case leg_type::u_p: return u_p::branch_of(q);
+    case leg_type::r_u: return r_u::branch_of(leg, q);
+    case leg_type::p_u: return p_u::branch_of(leg, q);
+  }
+  return 1;
 }
 
 // What the reach and branch margins measure on this mechanism's legs: the

@@ -25,11 +25,13 @@ inline std::string mismatch(const leg_description& leg) {
     return "the prismatic axis does not pass through the U (joint 3: d = 0, b = 0)";
   if (!is_quarter_turn(j[2].alpha) || !is_quarter_turn(j[2].gamma))
     return "at the zero configuration the leg is not perpendicular to both U axes (joint 3: alpha and gamma = +-pi/2)";
-  if (!is_zero(leg.tip)) return "its vertex is frame 3's origin (tip must be [0, 0, 0])";
+  if (!is_zero(leg.tip[0]) || !is_zero(leg.tip[1]))
+    return "its vertex is not on the prismatic axis (tip must be [0, 0, t])";
   return "";
 }
 
-// Joint values (q1, q2, l) of a leg whose vertex is at `vertex` (in B). The
+// Joint values (q1, q2, l) of a leg whose vertex is at `vertex` (in B), tip
+// [0, 0, t] on the axis: the vertex is l + t from U. The
 // leg is U + l s z2-axis turned: x2 = s Rz(q1 + gamma2) Rx(alpha2) (cos q2,
 // sin q2, 0) with s = sin gamma3 sin alpha3. Branch rule: of the two U angle
 // pairs, the one with cos q2 > 0, and l > 0 (the vertex ahead of U along z3).
@@ -47,7 +49,7 @@ std::array<typename Ops::scalar, 3> inverse_geometry(Ops& o, const Leg& leg, con
   // The horizontal part turned back by gamma2: its angle is q1.
   const S u = o.name(cg * y[0] + sg * y[1]), w = o.name(cg * y[1] - sg * y[0]);
   const S rr = o.name(u * u + w * w);
-  const S l = o.name(o.sqrt(o.name(rr + z * z)));
+  const S l = o.name(o.sqrt(o.name(rr + z * z)) - S(leg.tip[2]));
   o.check_range(l, leg.joints[2].range, leg_index, 2);
   const S q1 = o.name(o.atan2(s * w, s * u));
   const S q2 = o.name(o.atan2(s * o.sin(leg.joints[1].alpha) * z, o.sqrt(rr)));
