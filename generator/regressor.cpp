@@ -25,6 +25,26 @@ std::vector<std::vector<double>> numeric_regressor(const ir_function& f, std::ve
   return columns;
 }
 
+namespace {
+
+// Singular values of D with its non-zero columns scaled to unit norm.
+Eigen::VectorXd scaled_singular_values(Eigen::MatrixXd S) {
+  for (int c = 0; c < S.cols(); ++c) {
+    const double nrm = S.col(c).norm();
+    if (nrm > 0) S.col(c) /= nrm;
+  }
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(S).singularValues();
+}
+
+int rank_of(const Eigen::VectorXd& sv, double tolerance) {
+  int r = 0;
+  for (int k = 0; k < sv.size(); ++k)
+    if (sv(k) >= tolerance * sv(0)) ++r;
+  return r;
+}
+
+}  // namespace
+
 rank_report check_minimality(const mechanism_description& m, const base_parameter_set& set, int states,
                              unsigned seed) {
   const reference_values ref = compute_reference_values(m);
@@ -80,16 +100,20 @@ rank_report check_minimality(const mechanism_description& m, const base_paramete
   Eigen::MatrixXd Db(R, nb);
   for (int b = 0; b < nb; ++b) Db.col(b) = D.col(set.parameters[b].standard_index);
   rep.reconstruction_error = (Db * K - D).cwiseAbs().maxCoeff() / D.cwiseAbs().maxCoeff();
-  Eigen::MatrixXd S = D;
-  for (int c = 0; c < C; ++c) {
-    const double nrm = S.col(c).norm();
-    if (nrm > 0) S.col(c) /= nrm;
-  }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(S);
-  const Eigen::VectorXd sv = svd.singularValues();
+  const Eigen::VectorXd sv = scaled_singular_values(D);
   rep.singular_values.assign(sv.data(), sv.data() + sv.size());
-  for (int k = 0; k < sv.size(); ++k)
-    if (sv(k) >= rep.tolerance * sv(0)) ++rep.numeric_rank;
+  rep.numeric_rank = rank_of(sv, rep.tolerance);
+  // Legs sharing one parameter set: leg parameter j of every leg is one column.
+  const std::size_t per_leg = m.legs.empty() ? 0 : 10 * m.legs[0].bodies.size();
+  bool alike = per_leg > 0;
+  for (const auto& leg : m.legs) alike = alike && 10 * leg.bodies.size() == per_leg;
+  if (alike) {
+    Eigen::MatrixXd Ds = Eigen::MatrixXd::Zero(R, static_cast<int>(per_leg) + 10);
+    for (std::size_t i = 0; i < m.legs.size(); ++i)
+      for (std::size_t j = 0; j < per_leg; ++j) Ds.col(static_cast<int>(j)) += D.col(static_cast<int>(i * per_leg + j));
+    Ds.rightCols(10) = D.rightCols(10);
+    rep.shared_legs_rank = rank_of(scaled_singular_values(Ds), rep.tolerance);
+  }
   return rep;
 }
 

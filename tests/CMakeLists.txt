@@ -33,7 +33,7 @@ if(TARGET lanes_libmvec_test)
 endif()
 
 # generated/<folder> equals what `pkmdyn generate` writes for its config (tests/golden.cmake).
-set(golden_cases "configs/mepam.yaml=mepam;configs/gough-stewart.yaml=gough_stewart")
+set(golden_cases "configs/mepam.yaml=mepam;configs/gough-stewart.yaml=gough_stewart;configs/hexa.yaml=hexa")
 add_test(NAME generated_golden COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmdyn> -DSRC=${PROJECT_SOURCE_DIR}
                                        -DOUT=${PROJECT_BINARY_DIR}/golden "-DCASES=${golden_cases}"
                                        -P ${CMAKE_CURRENT_SOURCE_DIR}/golden.cmake)

@@ -44,7 +44,8 @@ std::string base_parameters_json(const mechanism& m) {
   s += "],\n\"rank\": {\"numeric_rank\": " + std::to_string(rank.numeric_rank) +
        ", \"tolerance\": " + number_text(rank.tolerance) + ", \"states\": " + std::to_string(rank.states) +
        ", \"base_count\": " + std::to_string(set.parameters.size()) +
-       ", \"reconstruction_error\": " + number_text(rank.reconstruction_error) + ", \"singular_values\": [";
+       ", \"reconstruction_error\": " + number_text(rank.reconstruction_error) +
+       ", \"shared_legs_rank\": " + std::to_string(rank.shared_legs_rank) + ", \"singular_values\": [";
   for (std::size_t k = 0; k < rank.singular_values.size(); ++k)
     s += (k ? ", " : "") + number_text(rank.singular_values[k]);
   return s + "]}}\n";
@@ -70,7 +71,12 @@ std::string base_parameters_markdown(const mechanism& m) {
        " random states of the trajectory family, columns scaled to unit norm: numeric rank " +
        std::to_string(rank.numeric_rank) + " at sigma_i < " + short_text(rank.tolerance) + " sigma_max.\n" +
        "Base regressor times the grouping matrix reproduces the full regressor to " +
-       short_text(rank.reconstruction_error) + " (relative).\n\nSingular values around the gap:\n\n";
+       short_text(rank.reconstruction_error) + " (relative).\n" +
+       (rank.shared_legs_rank > 0
+            ? "With one inertial parameter set shared by every leg (each leg parameter's columns summed over the "
+              "legs), the numeric rank is " + std::to_string(rank.shared_legs_rank) + ".\n"
+            : std::string()) +
+       "\nSingular values around the gap:\n\n";
   const int n = static_cast<int>(rank.singular_values.size());
   for (int k = std::max(0, rank.numeric_rank - 3); k < std::min(n, rank.numeric_rank + 3); ++k)
     s += "- sigma_" + std::to_string(k + 1) + " = " + number_text(rank.singular_values[k]) + "\n";

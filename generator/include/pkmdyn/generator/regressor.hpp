@@ -15,6 +15,10 @@ struct rank_report {
   double tolerance = 1e-10;
   std::vector<double> singular_values;  // of the column-scaled stacked standard regressor
   double reconstruction_error = 0.0;    // max |D_b K - D| / max |D|
+  // The rank when every leg carries the same inertial parameters (each leg
+  // parameter's columns summed over the legs, as identifying one parameter set
+  // for identical legs would): 0 when the legs differ in body count.
+  int shared_legs_rank = 0;
 };
 
 // Stacks the standard regressor over `states` seeded random states of the
