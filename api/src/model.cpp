@@ -1,9 +1,7 @@
-// api::model: a derived function, its arguments, counts and interpreter.
+// api::model: a derived function, its counts and interpreter.
 #include "pkmdyn/api.hpp"
 
-#include <cmath>
-
-#include "pkmdyn/status.hpp"
+#include <algorithm>
 
 namespace pkmdyn::api {
 
@@ -16,69 +14,32 @@ std::vector<argument> arguments(const std::vector<gen::ir_array>& a) {
 }  // namespace
 
 model::model(gen::model_function f)
-    : f_(std::move(f)),
-      spec_(function_spec::from_name(f_.name, f_.mode)),
-      inputs_(arguments(f_.ir.inputs)),
-      outputs_(arguments(f_.ir.outputs)) {}
+    : evaluator(function_spec::from_name(f.name, f.mode), f.name, arguments(f.ir.inputs), arguments(f.ir.outputs)),
+      f_(std::move(f)) {}
 
-const std::string& model::name() const { return f_.name; }
 long model::mul() const { return f_.ir.counts().mul; }
 long model::div() const { return f_.ir.counts().div; }
 long model::add() const { return f_.ir.counts().add; }
 std::map<std::string, long> model::calls() const { return f_.ir.counts().calls; }
 
-int model::evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const {
-  if (in.size() != inputs_.size())
-    throw input_error(name() + ": " + std::to_string(in.size()) + " inputs given, it takes " +
-                      std::to_string(inputs_.size()));
-  for (std::size_t k = 0; k < in.size(); ++k)
-    if (in[k].size() != inputs_[k].size)
-      throw input_error(name() + ": input " + inputs_[k].name + ": " + std::to_string(in[k].size()) +
-                        " values, it takes " + std::to_string(inputs_[k].size));
+int model::run(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const {
   return f_.ir.evaluate(in, out);
 }
 
-kinematics_error model::failure(int status, const std::vector<std::vector<double>>& in,
-                                const std::string& where) const {
-  std::string what = where + name() + ": " + status_message(status);
-  if (status == model_non_finite_input)
-    for (std::size_t k = 0; k < in.size() && k < inputs_.size(); ++k)
-      for (std::size_t i = 0; i < in[k].size(); ++i)
-        if (!std::isfinite(in[k][i]))
-          return kinematics_error(failure_of(status), -1,
-                                  what + " (" + inputs_[k].name + "[" + std::to_string(i) + "] = " +
-                                      std::to_string(in[k][i]) + ")");
-  return kinematics_error(failure_of(status), -1, what);
-}
-
-void model::evaluate_rows(std::size_t n, const std::vector<const double*>& in, const std::vector<double*>& out,
-                          int* status) const {
-  if (in.size() != inputs_.size() || out.size() != outputs_.size())
-    throw input_error(name() + ": " + std::to_string(in.size()) + " input and " + std::to_string(out.size()) +
-                      " output arrays given, it takes " + std::to_string(inputs_.size()) + " and " +
-                      std::to_string(outputs_.size()));
+void model::run_rows(std::size_t n, const std::vector<const double*>& in, const std::vector<double*>& out,
+                     int* status) const {
+  const auto& inputs = this->inputs();
+  const auto& outputs = this->outputs();
   std::vector<std::vector<double>> a(in.size()), r;
-  for (std::size_t k = 0; k < in.size(); ++k) a[k].resize(inputs_[k].size);
+  for (std::size_t k = 0; k < in.size(); ++k) a[k].resize(inputs[k].size);
   for (std::size_t row = 0; row < n; ++row) {
     for (std::size_t k = 0; k < in.size(); ++k)
-      std::copy(in[k] + row * inputs_[k].size, in[k] + (row + 1) * inputs_[k].size, a[k].begin());
+      std::copy(in[k] + row * inputs[k].size, in[k] + (row + 1) * inputs[k].size, a[k].begin());
     status[row] = f_.ir.evaluate(a, r);
     for (std::size_t k = 0; k < out.size(); ++k)
-      for (std::size_t j = 0; j < outputs_[k].size; ++j)
-        out[k][row * outputs_[k].size + j] = k < r.size() && j < r[k].size() ? r[k][j] : 0.0;
+      for (std::size_t j = 0; j < outputs[k].size; ++j)
+        out[k][row * outputs[k].size + j] = k < r.size() && j < r[k].size() ? r[k][j] : 0.0;
   }
-}
-
-std::size_t model::input_index(const std::string& n) const {
-  for (std::size_t k = 0; k < inputs_.size(); ++k)
-    if (inputs_[k].name == n) return k;
-  throw input_error(name() + " has no input '" + n + "'");
-}
-
-std::size_t model::output_index(const std::string& n) const {
-  for (std::size_t k = 0; k < outputs_.size(); ++k)
-    if (outputs_[k].name == n) return k;
-  throw input_error(name() + " has no output '" + n + "'");
 }
 
 model derive(const mechanism& m, const function_spec& spec) {
@@ -86,7 +47,7 @@ model derive(const mechanism& m, const function_spec& spec) {
   return model(gen::build_function(m.description(), spec, m.reference(), base));
 }
 
-std::vector<std::vector<double>> state_inputs(const model& f, const mechanism_state& st,
+std::vector<std::vector<double>> state_inputs(const evaluator& f, const mechanism_state& st,
                                               const std::vector<double>& chi) {
   std::vector<double> q, qd, qdd;
   for (const auto& leg : st.legs) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "pkmdyn/api/evaluator.hpp"
 #include "pkmdyn/description.hpp"
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/generate.hpp"
@@ -70,44 +71,22 @@ trajectory_description load_trajectory(const std::string& path);
 // `samples` (0: the trajectory's own; else at least 2) overriding the count.
 trajectory_description motion(const std::string& trajectory_file, const std::string& paper, int samples = 0);
 
-// A named input or output array of a model: `size` doubles, `doc` its frame and unit.
-struct argument {
-  std::string name;
-  std::size_t size = 0;
-  std::string doc;
-};
-
-// A derived function (a straight-line program) and its interpreter.
-class model {
+// A derived function (a straight-line program) and its interpreter; its
+// arguments, checks and evaluate/evaluate_rows are api::evaluator's.
+class model final : public evaluator {
  public:
   explicit model(gen::model_function f);
-  const function_spec& spec() const { return spec_; }
-  const std::string& name() const;
-  const std::vector<argument>& inputs() const { return inputs_; }
-  const std::vector<argument>& outputs() const { return outputs_; }
   // Operation counts of the emitted code (interfaces.md section 4 counting rules).
   long mul() const, div() const, add() const;
   std::map<std::string, long> calls() const;
-
-  // One state: in[k] holds inputs()[k].size values; out is resized. Returns
-  // the status (0 ok, model_status otherwise; outputs unspecified then).
-  int evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const;
-  // The error for a nonzero status of evaluate(in, ...): "<where><name>: <status
-  // message>", naming the first non-finite element of `in` for status -6.
-  kinematics_error failure(int status, const std::vector<std::vector<double>>& in, const std::string& where = "") const;
-  // n states: in[k] points to n x inputs()[k].size values row-major; out[k] to
-  // n x outputs()[k].size, status to n ints. Each row is one call of evaluate.
-  void evaluate_rows(std::size_t n, const std::vector<const double*>& in, const std::vector<double*>& out,
-                     int* status) const;
-  // Index of the input or output called `name`; input_error when there is none.
-  std::size_t input_index(const std::string& name) const;
-  std::size_t output_index(const std::string& name) const;
   const gen::model_function& function() const { return f_; }
 
  private:
+  int run(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const override;
+  void run_rows(std::size_t n, const std::vector<const double*>& in, const std::vector<double*>& out,
+                int* status) const override;
+
   gen::model_function f_;
-  function_spec spec_;
-  std::vector<argument> inputs_, outputs_;
 };
 
 // Derives one function (mode `inertia` unless the spec says otherwise).
@@ -115,8 +94,9 @@ model derive(const mechanism& m, const function_spec& spec);
 
 // The inputs of the idm_* and regressor_* functions at a mechanism state, by
 // input name (q, qd, qdd, R, p, v, omega, vdot, omegadot, wrench); `chi`
-// (inertial parameters) is added when the model takes it.
-std::vector<std::vector<double>> state_inputs(const model& f, const mechanism_state& st,
+// (inertial parameters) is given to an input `chi` or `chi_base` when f takes
+// one. f: interpreted or compiled.
+std::vector<std::vector<double>> state_inputs(const evaluator& f, const mechanism_state& st,
                                               const std::vector<double>& chi = {});
 
 // `pkmdyn torques`: joint values, lambda and tau along a trajectory (the
