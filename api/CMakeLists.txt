@@ -1,5 +1,5 @@
 # The library facade the CLI and the Python module share.
-add_library(pkmdyn_api STATIC src/mechanism.cpp src/evaluator.cpp src/model.cpp
+add_library(pkmdyn_api STATIC src/mechanism.cpp src/evaluator.cpp src/model.cpp src/compiled_function.cpp
                               src/torques.cpp src/generation.cpp src/identify.cpp src/simulate.cpp)
 add_library(pkmdyn::api ALIAS pkmdyn_api)
 target_include_directories(pkmdyn_api PUBLIC

@@ -1,7 +1,8 @@
 // pkmdyn as a library: what the CLI (tools/pkmdyn) and the Python module
 // (python/) both call. Load a mechanism, derive a model from a typed function
-// description, evaluate it interpreted (one state or arrays of states), along a
-// trajectory, generate code, identify, simulate.
+// description, evaluate it interpreted (one state or arrays of states; compiled
+// code through pkmdyn/api/compiled_function.hpp), along a trajectory, generate
+// code, identify, simulate.
 //
 // Frames and units throughout (docs/conventions.md): B is the base frame, P the
 // platform frame; lengths in m, angles in rad, time in s, forces in N, moments
