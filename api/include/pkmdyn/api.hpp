@@ -120,6 +120,11 @@ gen::generation generate(const mechanism& m, const gen::progress_callback& progr
 std::string base_parameters_json(const mechanism& m);
 std::string base_parameters_markdown(const mechanism& m);
 
+// A base regressor of m as identification takes it: f evaluates a
+// regressor_base (interpreted or compiled, any mode whose inputs are state
+// inputs), with the base parameters' names and config values. input_error when
+// f's output D is not (active joints) x (base parameters).
+ident::regressor_model regressor(const mechanism& m, std::shared_ptr<const evaluator> f);
 // The interpreted base regressor of a mechanism (regressor_base, inertia mode).
 ident::regressor_model interpreted_regressor(const mechanism& m);
 // `pkmdyn identify`: stack the regressor (the given one, else the interpreted
