@@ -298,3 +298,26 @@ TEST_CASE("compiled code whose metadata disagree with the model raises signature
                     input_error);
   }
 }
+
+TEST_CASE("torques along trajectory A through compiled code equal the interpreted ones", "[compiled]") {
+  const trajectory_description a = paper_trajectory('A');
+  const io::table want = api::torques(fx().m, a, {"ki", "base"});  // interpreted, inertia mode, K chi as input
+  const io::table got = api::torques(fx().m, a, fx().c[static_cast<std::size_t>(
+                                                    std::find(fx().names.begin(), fx().names.end(), "idm_ki_base") -
+                                                    fx().names.begin())]);
+  REQUIRE(got.columns == want.columns);
+  REQUIRE(got.rows.size() == want.rows.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < want.columns.size(); ++k) {
+    std::vector<double> g, w;
+    for (std::size_t r = 0; r < want.rows.size(); ++r) {
+      g.push_back(got.rows[r][k]);
+      w.push_back(want.rows[r][k]);
+    }
+    INFO("column " << want.columns[k]);
+    // Fixed mode folds K chi into constants, inertia mode multiplies by it: rounding apart.
+    CHECK(relative_error(g, w) <= 1e-12);
+    worst = std::max(worst, relative_error(g, w));
+  }
+  std::printf("torques along A, compiled fixed idm_ki_base against interpreted inertia: worst column %.2e\n", worst);
+}

@@ -1,4 +1,4 @@
-// api::torques: the inverse dynamic model interpreted along a trajectory.
+// api::torques: an inverse dynamic model, interpreted or compiled, along a trajectory.
 #include <cmath>
 #include <random>
 
@@ -22,6 +22,11 @@ gen::parameter_set params_of(const std::string& s) {
   if (s == "full") return gen::parameter_set::full;
   if (s == "base") return gen::parameter_set::base;
   throw input_error("--params: expected full or base, got '" + s + "'");
+}
+
+void check_noise(double noise) {
+  if (!(noise >= 0) || !std::isfinite(noise))
+    throw input_error("--noise: expected a fraction >= 0, got " + io::message_number(noise));
 }
 
 std::string at_time(double t) { return "t = " + io::number_text(t) + " s: "; }
@@ -60,33 +65,36 @@ std::vector<double> motor_torques(const mechanism_description& m, const std::vec
 }
 
 io::table torques(const mechanism& m, const trajectory_description& tr, const torque_options& o) {
-  if (!(o.noise >= 0) || !std::isfinite(o.noise))
-    throw input_error("--noise: expected a fraction >= 0, got " + io::message_number(o.noise));
+  check_noise(o.noise);  // before the derivation, which takes a while
   const function_spec spec{gen::function_scope::idm, method_of(o.method), params_of(o.params), emission_mode::inertia};
+  return torques(m, tr, derive(m, spec), o.noise, o.seed);
+}
+
+io::table torques(const mechanism& m, const trajectory_description& tr, const evaluator& f, double noise,
+                  unsigned seed) {
+  check_noise(noise);
   const mechanism_description& d = m.description();
   std::vector<double> chi = d.standard_parameters();
-  if (spec.params == gen::parameter_set::base) chi = m.base_placement().values;
-  const model f = derive(m, spec);
+  if (f.spec().params == gen::parameter_set::base) chi = m.base_placement().values;
   const std::size_t lambda_index = f.output_index("lambda");
-
   io::table t{io::torque_columns(d), {}};
-  std::vector<Eigen::Vector3d> seed;
+  std::vector<Eigen::Vector3d> ik_seed;
   std::vector<std::vector<double>> out;
   for (int s = 0; s < tr.samples; ++s) {
     const double time = tr.time(s);
     const pose_coordinates pc = evaluate_coordinates(tr, time);
     mechanism_state st;
     try {
-      st = runtime::solve_kinematics(d, platform_state_from_coordinates(pc), seed);
+      st = runtime::solve_kinematics(d, platform_state_from_coordinates(pc), ik_seed);
     } catch (const kinematics_error& e) {
       throw kinematics_error(e.kind, e.leg, at_time(time) + e.what());
     }
-    seed.clear();
+    ik_seed.clear();
     std::vector<double> row = {time};
     row.insert(row.end(), pc.x.begin(), pc.x.end());
     for (const auto& leg : st.legs) {
       row.insert(row.end(), leg.q.begin(), leg.q.end());
-      seed.emplace_back(leg.q[0], leg.q[1], leg.q[2]);
+      ik_seed.emplace_back(leg.q[0], leg.q[1], leg.q[2]);
     }
     const auto in = state_inputs(f, st, chi);
     if (const int status = f.evaluate(in, out); status != 0) throw f.failure(status, in, at_time(time));
@@ -101,7 +109,7 @@ io::table torques(const mechanism& m, const trajectory_description& tr, const to
                                at_time(time) + t.columns[k] + " is not finite");
     t.rows.push_back(std::move(row));
   }
-  if (o.noise > 0) add_noise(t, o.noise, o.seed);
+  if (noise > 0) add_noise(t, noise, seed);
   return t;
 }
 

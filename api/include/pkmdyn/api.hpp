@@ -109,6 +109,11 @@ struct torque_options {
   unsigned seed = 1;
 };
 io::table torques(const mechanism& m, const trajectory_description& tr, const torque_options& options = {});
+// The same with the given idm_* function f (interpreted or compiled, in any
+// mode; output lambda): its spec's parameter set picks the inertial parameters
+// an input chi or chi_base takes (the config's standard ones or K chi).
+io::table torques(const mechanism& m, const trajectory_description& tr, const evaluator& f, double noise = 0.0,
+                  unsigned seed = 1);
 
 // Motor torques tau = A^-T lambda, leg by leg with each leg's motors matrix.
 std::vector<double> motor_torques(const mechanism_description& m, const std::vector<double>& lambda);
