@@ -66,9 +66,9 @@ struct fixture {
 #undef PKMDYN_NAME
     for (const auto& n : names) models.push_back(api::derive(m, api::function_spec::from_name(n, api::emission_mode::fixed)));
     std::size_t k = 0;
-#define PKMDYN_ADAPT(fn)                                                                                     \
-  cpp.push_back(api::compile<mepam::fixed::fn##_signature>(models[k], &mepam::fixed::fn<double>));           \
-  c.push_back(api::compile(models[k], &pkmdyn_mepam_##fn, PKMDYN_C_METADATA(pkmdyn_mepam_##fn)));            \
+#define PKMDYN_ADAPT(fn)                                                \
+  cpp.push_back(PKMDYN_COMPILE_CPP(models[k], pkmdyn::mepam::fixed, fn)); \
+  c.push_back(PKMDYN_COMPILE_C(models[k], pkmdyn_mepam_##fn));            \
   ++k;
     PKMDYN_MEPAM_FIXED(PKMDYN_ADAPT)
 #undef PKMDYN_ADAPT
@@ -292,6 +292,28 @@ TEST_CASE("compiled code whose metadata disagree with the model raises signature
       CHECK(std::string(e.what()) ==
             "igm: compiled code: the entry point takes 2 input and 1 output arrays, its metadata declare 6 and 3");
     }
+  }
+  SECTION("the entry point of another function with the same arrays") {
+    const api::model& noc = fx().model("pipeline_noc_full");
+    const std::string want = "pipeline_noc_full: compiled code: the entry point ";
+    try {
+      PKMDYN_COMPILE_CPP(noc, pkmdyn::mepam::fixed, pipeline_ki_base);
+      FAIL("no error");
+    } catch (const api::signature_mismatch& e) {
+      CHECK(e.argument.empty());
+      CHECK(std::string(e.what()) == want + "pipeline_ki_base is not pipeline_noc_full's");
+    }
+    try {
+      PKMDYN_COMPILE_C(noc, pkmdyn_mepam_pipeline_ki_base);
+      FAIL("no error");
+    } catch (const api::signature_mismatch& e) {
+      CHECK(std::string(e.what()) == want + "pkmdyn_mepam_pipeline_ki_base is not pipeline_noc_full's");
+    }
+    // pipeline_noc_full_lu does not exist, so a suffix match is no match.
+    api::compiled_signature s = api::signature_of(PKMDYN_C_METADATA(pkmdyn_mepam_pipeline_noc_full));
+    s.entry = "pkmdyn_mepam_pipeline_noc_full_lu";
+    CHECK_THROWS_AS(api::compiled_function(noc, s, [](const double* const*, double* const*) { return 0; }),
+                    api::signature_mismatch);
   }
   SECTION("the error is an input_error") {
     CHECK_THROWS_AS(api::compile<mepam::fixed::regressor_base_signature>(full, &mepam::fixed::regressor_base<double>),

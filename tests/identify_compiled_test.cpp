@@ -43,9 +43,8 @@ struct fixture {
     k_chi = gen::base_parameters_by_rules(d).base_values(d.standard_parameters());
     {
       const api::model f = api::derive(m, api::function_spec::from_name("regressor_base", api::emission_mode::fixed));
-      compiled = api::regressor(m, std::make_shared<const api::compiled_function>(
-                                       api::compile<mepam::fixed::regressor_base_signature>(
-                                           f, &mepam::fixed::regressor_base<double>)));
+      compiled = api::regressor(
+          m, std::make_shared<const api::compiled_function>(PKMDYN_COMPILE_CPP(f, pkmdyn::mepam::fixed, regressor_base)));
     }
     interpreted = api::interpreted_regressor(m);
   }

@@ -41,6 +41,11 @@ signature_mismatch::signature_mismatch(const std::string& function_, const std::
 
 compiled_function::compiled_function(const model& f, const compiled_signature& signature, compiled_entry entry)
     : evaluator(f.spec(), f.name(), f.inputs(), f.outputs()), entry_(std::move(entry)) {
+  const std::string& e = signature.entry;
+  const std::string suffix = "_" + name();
+  if (!e.empty() && e != name() &&
+      (e.size() < suffix.size() || e.compare(e.size() - suffix.size(), suffix.size(), suffix) != 0))
+    throw signature_mismatch(name(), "", "the entry point " + e + " is not " + name() + "'s");
   check_arrays(name(), "input", inputs(), signature.name_in, signature.size_in);
   check_arrays(name(), "output", outputs(), signature.name_out, signature.size_out);
   if (!entry_) throw signature_mismatch(name(), "", "no entry point given");
@@ -81,6 +86,7 @@ compiled_signature signature_of(const c_metadata& meta) {
     s.name_out.emplace_back(name ? name : "");
     s.size_out.push_back(meta.size_out(i));
   }
+  if (meta.entry) s.entry = meta.entry;
   return s;
 }
 

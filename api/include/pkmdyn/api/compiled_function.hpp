@@ -6,15 +6,15 @@
 // The adaptors are templates here, so pkmdyn::api links no generated code; the
 // caller links the library that defines the entry point (e.g. generated_mepam).
 //
-//   const api::model f = api::derive(m, {scope::regressor, method::ki, params::base, mode::fixed});
-//   const api::compiled_function c = api::compile<pkmdyn::mepam::fixed::regressor_base_signature>(
-//       f, &pkmdyn::mepam::fixed::regressor_base<double>);
-//   const api::compiled_function d = api::compile(f, &pkmdyn_mepam_regressor_base,
-//                                                 PKMDYN_C_METADATA(pkmdyn_mepam_regressor_base));
+//   const api::model f = api::derive(m, function_spec::from_name("regressor_base", emission_mode::fixed));
+//   const api::compiled_function c = PKMDYN_COMPILE_CPP(f, pkmdyn::mepam::fixed, regressor_base);
+//   const api::compiled_function d = PKMDYN_COMPILE_C(f, pkmdyn_mepam_regressor_base);
 //
 // The metadata give the arrays' names and sizes, not the constants a fixed-mode
 // function folds in: code generated from another config of the same shape passes
-// the check.
+// the check. Two functions of the same arrays (pipeline_ki_base and
+// pipeline_noc_full) are told apart by the entry point's name, which the macros
+// pass and the bare compile<Signature>(f, fn) does not.
 #pragma once
 
 #include <cstddef>
@@ -31,17 +31,20 @@
 namespace pkmdyn::api {
 
 // The arrays of a compiled function as its metadata declare them, in the order
-// of its parameters: input names and sizes (doubles), then output ones.
+// of its parameters: input names and sizes (doubles), then output ones; and the
+// name of its entry point when known: the function's ("regressor_base") or the C
+// symbol's ("pkmdyn_mepam_regressor_base"), "" when unknown.
 struct compiled_signature {
   std::vector<std::string> name_in, name_out;
   std::vector<long> size_in, size_out;
+  std::string entry;
 };
 
 // The compiled code does not take the arrays the model does. what():
 // "<function>: compiled code: <input|output> <argument>: <reason>" (e.g.
 // "regressor_base: compiled code: input R: 9 values in the model, 3 in the
-// compiled code"); `argument` is "" when the entry point's parameter counts
-// disagree with its own metadata.
+// compiled code"); `argument` is "" when the entry point is another function's
+// or its parameter counts disagree with its own metadata.
 struct signature_mismatch : input_error {
   signature_mismatch(const std::string& function, const std::string& argument, const std::string& reason);
   std::string function, argument;
@@ -54,9 +57,10 @@ using compiled_entry = std::function<int(const double* const* in, double* const*
 class compiled_function final : public evaluator {
  public:
   // Takes f's spec, name and arguments (it keeps no reference to f) after
-  // checking `signature` against them: the same number of inputs and outputs,
-  // and each array's name and size, in order. signature_mismatch naming f and
-  // the first array that differs.
+  // checking `signature` against them: the entry point's name, when given, is
+  // f's name or ends with "_" + f's name; the same number of inputs and
+  // outputs, and each array's name and size, in order. signature_mismatch
+  // naming f and the first array that differs.
   compiled_function(const model& f, const compiled_signature& signature, compiled_entry entry);
 
  private:
@@ -68,7 +72,8 @@ class compiled_function final : public evaluator {
 };
 
 // The extern "C" metadata entry points of one function (a name is NULL and a
-// size -1 out of range), as PKMDYN_C_METADATA(pkmdyn_<mechanism>_<function>) gives them.
+// size -1 out of range) and the entry point's name, as
+// PKMDYN_C_METADATA(pkmdyn_<mechanism>_<function>) gives them.
 struct c_metadata {
   int (*n_in)();
   const char* (*name_in)(int);
@@ -76,11 +81,18 @@ struct c_metadata {
   int (*n_out)();
   const char* (*name_out)(int);
   int (*size_out)(int);
+  const char* entry = nullptr;
 };
-#define PKMDYN_C_METADATA(entry)                                                                  \
-  ::pkmdyn::api::c_metadata {                                                                     \
-    &entry##_n_in, &entry##_name_in, &entry##_size_in, &entry##_n_out, &entry##_name_out, &entry##_size_out \
+#define PKMDYN_C_METADATA(entry)                                                                       \
+  ::pkmdyn::api::c_metadata {                                                                          \
+    &entry##_n_in, &entry##_name_in, &entry##_size_in, &entry##_n_out, &entry##_name_out,              \
+        &entry##_size_out, #entry                                                                      \
   }
+// compile() of a C entry point with its own metadata, so the two cannot be another function's.
+#define PKMDYN_COMPILE_C(model, entry) ::pkmdyn::api::compile(model, &entry, PKMDYN_C_METADATA(entry))
+// compile() of a C++ entry point (namespace ns, e.g. pkmdyn::mepam::fixed) with its signature and name.
+#define PKMDYN_COMPILE_CPP(model, ns, function) \
+  ::pkmdyn::api::compile<ns::function##_signature>(model, &ns::function<double>, #function)
 
 // The signature that C metadata entry points declare.
 compiled_signature signature_of(const c_metadata& meta);
@@ -126,9 +138,9 @@ void check_arity(const std::string& function, std::size_t inputs, std::size_t ou
 
 // From the C++ entry point (e.g. &pkmdyn::mepam::fixed::regressor_base<double>)
 // and its constexpr <function>_signature (the parameter counts are checked
-// against it when this compiles).
+// against it when this compiles); `entry`, the function's name, is checked when given.
 template <class Signature, class... A>
-compiled_function compile(const model& f, int (*fn)(A...)) {
+compiled_function compile(const model& f, int (*fn)(A...), const char* entry = nullptr) {
   static_assert(detail::input_arrays<A...> == static_cast<std::size_t>(Signature::n_in) &&
                     sizeof...(A) == static_cast<std::size_t>(Signature::n_in + Signature::n_out),
                 "the entry point's parameters disagree with its signature");
@@ -141,6 +153,7 @@ compiled_function compile(const model& f, int (*fn)(A...)) {
     s.name_out.emplace_back(Signature::name_out[i]);
     s.size_out.push_back(Signature::size_out[i]);
   }
+  if (entry) s.entry = entry;
   return compiled_function(f, s, detail::entry_of(fn, std::index_sequence_for<A...>{}));
 }
 
