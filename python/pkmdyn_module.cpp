@@ -11,9 +11,8 @@
 #include "pkmdyn/io/files.hpp"
 
 #ifdef PKMDYN_HAVE_COMPILED_MEPAM
-extern "C" int pkmdyn_mepam_pipeline_ki_base(const double* R, const double* p, const double* v, const double* omega,
-                                             const double* vdot, const double* omegadot, const double* wrench,
-                                             double* q, double* lambda, double* tau);
+#include "mepam_fixed_capi.h"
+#include "pkmdyn/api/compiled_function.hpp"
 #endif
 
 namespace py = pybind11;
@@ -62,7 +61,7 @@ std::size_t rows_of(const array& a, const api::argument& arg, const std::string&
 }
 
 // Evaluates a model over arrays by input name; outputs and `status` by name.
-py::dict evaluate_arrays(const api::model& f, const py::kwargs& kwargs) {
+py::dict evaluate_arrays(const api::evaluator& f, const py::kwargs& kwargs) {
   std::vector<array> in;
   std::size_t n = 0;
   bool batch = false;
@@ -190,6 +189,39 @@ py::dict compiled_pipeline(const array& R, const array& p, const array& v, const
   d["status"] = status;
   return d;
 }
+
+// MEPaM's compiled fixed-mode function of f's name, checked against f.
+api::compiled_function compiled_mepam(const api::model& f) {
+#define PKMDYN_MEPAM_ENTRY(fn) \
+  if (f.name() == #fn) return PKMDYN_COMPILE_C(f, pkmdyn_mepam_##fn);
+  PKMDYN_MEPAM_ENTRY(igm)
+  PKMDYN_MEPAM_ENTRY(kinematics)
+  PKMDYN_MEPAM_ENTRY(jm_lu)
+  PKMDYN_MEPAM_ENTRY(idm_ki_full)
+  PKMDYN_MEPAM_ENTRY(idm_noc_full)
+  PKMDYN_MEPAM_ENTRY(idm_noc_full_dense)
+  PKMDYN_MEPAM_ENTRY(inertia_noc_full)
+  PKMDYN_MEPAM_ENTRY(regressor_full)
+  PKMDYN_MEPAM_ENTRY(idm_ki_full_lu)
+  PKMDYN_MEPAM_ENTRY(inertia_ki_full)
+  PKMDYN_MEPAM_ENTRY(pipeline_ki_full)
+  PKMDYN_MEPAM_ENTRY(pipeline_noc_full)
+  PKMDYN_MEPAM_ENTRY(ddm_ki_full)
+  PKMDYN_MEPAM_ENTRY(ddm_noc_full)
+  PKMDYN_MEPAM_ENTRY(idm_ki_base)
+  PKMDYN_MEPAM_ENTRY(idm_noc_base)
+  PKMDYN_MEPAM_ENTRY(idm_noc_base_dense)
+  PKMDYN_MEPAM_ENTRY(inertia_noc_base)
+  PKMDYN_MEPAM_ENTRY(regressor_base)
+  PKMDYN_MEPAM_ENTRY(idm_ki_base_lu)
+  PKMDYN_MEPAM_ENTRY(inertia_ki_base)
+  PKMDYN_MEPAM_ENTRY(pipeline_ki_base)
+  PKMDYN_MEPAM_ENTRY(pipeline_noc_base)
+  PKMDYN_MEPAM_ENTRY(ddm_ki_base)
+  PKMDYN_MEPAM_ENTRY(ddm_noc_base)
+#undef PKMDYN_MEPAM_ENTRY
+  throw input_error(f.name() + ": MEPaM's compiled code has no such function");
+}
 #endif
 
 }  // namespace
@@ -233,24 +265,30 @@ PYBIND11_MODULE(pkmdyn, mod) {
           },
           py::arg("path"), "writes the CSV the CLI writes (17 significant digits), whole or not at all");
 
-  py::class_<api::model>(mod, "Model",
-                         "a derived function, interpreted; inputs and outputs are named arrays (their docs give "
-                         "frames and units)")
-      .def_property_readonly("name", &api::model::name)
+  py::class_<api::evaluator>(mod, "Function",
+                             "a generated function, interpreted (Model) or compiled (CompiledFunction); inputs and "
+                             "outputs are named arrays (their docs give frames and units)")
+      .def_property_readonly("name", &api::evaluator::name)
       .def_property_readonly("inputs",
-                             [](const api::model& f) {
+                             [](const api::evaluator& f) {
                                py::list l;
                                for (const auto& a : f.inputs()) l.append(py::make_tuple(a.name, a.size, a.doc));
                                return l;
                              },
                              "list of (name, size, doc)")
       .def_property_readonly("outputs",
-                             [](const api::model& f) {
+                             [](const api::evaluator& f) {
                                py::list l;
                                for (const auto& a : f.outputs()) l.append(py::make_tuple(a.name, a.size, a.doc));
                                return l;
                              },
                              "list of (name, size, doc)")
+      .def("evaluate", &evaluate_arrays,
+           "evaluate(**inputs) -> dict: each input by name, shape (k,) for one state or (N, k) for N states (a (k,) "
+           "input broadcasts); returns each output, shape (m,) or (N, m), and 'status' (int, or (N,) ints; 0 ok, "
+           "negative codes of docs/conventions.md)");
+
+  py::class_<api::model, api::evaluator>(mod, "Model", "a derived function, interpreted")
       .def_property_readonly("counts",
                              [](const api::model& f) {
                                py::dict d;
@@ -260,11 +298,7 @@ PYBIND11_MODULE(pkmdyn, mod) {
                                d["calls"] = f.calls();
                                return d;
                              },
-                             "operation counts of the emitted code: mul, div, add, calls")
-      .def("evaluate", &evaluate_arrays,
-           "evaluate(**inputs) -> dict: each input by name, shape (k,) for one state or (N, k) for N states (a (k,) "
-           "input broadcasts); returns each output, shape (m,) or (N, m), and 'status' (int, or (N,) ints; 0 ok, "
-           "negative codes of docs/conventions.md)");
+                             "operation counts of the emitted code: mul, div, add, calls");
 
   py::class_<api::mechanism>(mod, "Mechanism", "a mechanism loaded from a YAML config (interfaces.md section 1)")
       .def_property_readonly("name", &api::mechanism::name, "the config's name")
@@ -342,6 +376,12 @@ PYBIND11_MODULE(pkmdyn, mod) {
   mod.def("paper_trajectory", &paper, py::arg("which"), "paper_trajectory('A' | 'B') -> Trajectory");
 #ifdef PKMDYN_HAVE_COMPILED_MEPAM
   auto compiled = mod.def_submodule("compiled", "MEPaM's generated fixed-mode code, compiled");
+  py::class_<api::compiled_function, api::evaluator>(compiled, "CompiledFunction",
+                                                     "a generated function evaluated through its compiled code");
+  compiled.def("function", &compiled_mepam, py::arg("model"),
+               "function(model) -> CompiledFunction: MEPaM's compiled fixed-mode function of the model's name, its "
+               "arrays checked against the model's (InputError naming the function and the array when they differ: "
+               "derive it with mode='fixed' from configs/mepam.yaml); evaluate() as the Model's");
   compiled.def("pipeline_ki_base", &compiled_pipeline, py::arg("R"), py::arg("p"), py::arg("v"), py::arg("omega"),
                py::arg("vdot"), py::arg("omegadot"), py::arg("wrench"),
                "pipeline_ki_base(R (N,9) row-major B_R_P, p, v, omega, vdot, omegadot (N,3) in B, wrench (N,6)) -> "

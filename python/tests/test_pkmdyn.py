@@ -161,6 +161,30 @@ def test_compiled_pipeline_equals_the_interpreted_one(mepam):
     assert (np.abs(got["tau"] - want["tau"]).max(axis=0) <= 1e-12 * scale).all()
 
 
+def test_compiled_function_evaluates_as_the_model(mepam):
+    if not hasattr(pkmdyn, "compiled"):
+        pytest.skip("built without generated/")
+    s = states(1000)
+    s["p"][7] = [0, 0, 2.0]  # far out of reach: both report it
+    for name in ("pipeline_ki_base", "pipeline_noc_full"):
+        f = mepam.derive(name, mode="fixed")
+        c = pkmdyn.compiled.function(f)
+        assert isinstance(c, pkmdyn.Function) and c.name == name and c.inputs == f.inputs and c.outputs == f.outputs
+        want, got = f.evaluate(**s), c.evaluate(**s)
+        assert np.array_equal(got["status"], want["status"]) and want["status"][7] == -1
+        ok = want["status"] == 0
+        for o, _, _ in f.outputs:
+            scale = np.abs(want[o][ok]).max(axis=0)
+            assert (np.abs(got[o][ok] - want[o][ok]).max(axis=0) <= 1e-14 * scale).all(), (name, o)
+
+
+def test_compiled_function_refuses_a_model_of_other_arrays(mepam):
+    if not hasattr(pkmdyn, "compiled"):
+        pytest.skip("built without generated/")
+    with pytest.raises(pkmdyn.InputError, match="^idm_ki_base: compiled code: input chi_base: the model takes it"):
+        pkmdyn.compiled.function(mepam.derive("idm_ki_base"))  # inertia mode: chi_base is an input
+
+
 def test_identification_from_a_numpy_array(mepam, tmp_path):
     tr = pkmdyn.load_trajectory(EXCITATION)
     data = mepam.torques(tr, params="base", noise=0.01, seed=7)
