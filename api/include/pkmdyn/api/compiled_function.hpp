@@ -60,7 +60,7 @@ class compiled_function final : public evaluator {
   // checking `signature` against them: the entry point's name, when given, is
   // f's name or ends with "_" + f's name; the same number of inputs and
   // outputs, and each array's name and size, in order. signature_mismatch
-  // naming f and the first array that differs.
+  // naming f and the first array that differs (or saying `entry` is empty).
   compiled_function(const model& f, const compiled_signature& signature, compiled_entry entry);
 
  private:
