@@ -1,7 +1,8 @@
 // pkmdyn as a library: what the CLI (tools/pkmdyn) and the Python module
 // (python/) both call. Load a mechanism, derive a model from a typed function
-// description, evaluate it interpreted (one state or arrays of states), along a
-// trajectory, generate code, identify, simulate.
+// description, evaluate it interpreted (one state or arrays of states; compiled
+// code through pkmdyn/api/compiled_function.hpp), along a trajectory, generate
+// code, identify, simulate.
 //
 // Frames and units throughout (docs/conventions.md): B is the base frame, P the
 // platform frame; lengths in m, angles in rad, time in s, forces in N, moments
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "pkmdyn/api/evaluator.hpp"
 #include "pkmdyn/description.hpp"
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/generator/generate.hpp"
@@ -70,44 +72,22 @@ trajectory_description load_trajectory(const std::string& path);
 // `samples` (0: the trajectory's own; else at least 2) overriding the count.
 trajectory_description motion(const std::string& trajectory_file, const std::string& paper, int samples = 0);
 
-// A named input or output array of a model: `size` doubles, `doc` its frame and unit.
-struct argument {
-  std::string name;
-  std::size_t size = 0;
-  std::string doc;
-};
-
-// A derived function (a straight-line program) and its interpreter.
-class model {
+// A derived function (a straight-line program) and its interpreter; its
+// arguments, checks and evaluate/evaluate_rows are api::evaluator's.
+class model final : public evaluator {
  public:
   explicit model(gen::model_function f);
-  const function_spec& spec() const { return spec_; }
-  const std::string& name() const;
-  const std::vector<argument>& inputs() const { return inputs_; }
-  const std::vector<argument>& outputs() const { return outputs_; }
   // Operation counts of the emitted code (interfaces.md section 4 counting rules).
   long mul() const, div() const, add() const;
   std::map<std::string, long> calls() const;
-
-  // One state: in[k] holds inputs()[k].size values; out is resized. Returns
-  // the status (0 ok, model_status otherwise; outputs unspecified then).
-  int evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const;
-  // The error for a nonzero status of evaluate(in, ...): "<where><name>: <status
-  // message>", naming the first non-finite element of `in` for status -6.
-  kinematics_error failure(int status, const std::vector<std::vector<double>>& in, const std::string& where = "") const;
-  // n states: in[k] points to n x inputs()[k].size values row-major; out[k] to
-  // n x outputs()[k].size, status to n ints. Each row is one call of evaluate.
-  void evaluate_rows(std::size_t n, const std::vector<const double*>& in, const std::vector<double*>& out,
-                     int* status) const;
-  // Index of the input or output called `name`; input_error when there is none.
-  std::size_t input_index(const std::string& name) const;
-  std::size_t output_index(const std::string& name) const;
   const gen::model_function& function() const { return f_; }
 
  private:
+  int run(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const override;
+  void run_rows(std::size_t n, const std::vector<const double*>& in, const std::vector<double*>& out,
+                int* status) const override;
+
   gen::model_function f_;
-  function_spec spec_;
-  std::vector<argument> inputs_, outputs_;
 };
 
 // Derives one function (mode `inertia` unless the spec says otherwise).
@@ -115,8 +95,9 @@ model derive(const mechanism& m, const function_spec& spec);
 
 // The inputs of the idm_* and regressor_* functions at a mechanism state, by
 // input name (q, qd, qdd, R, p, v, omega, vdot, omegadot, wrench); `chi`
-// (inertial parameters) is added when the model takes it.
-std::vector<std::vector<double>> state_inputs(const model& f, const mechanism_state& st,
+// (inertial parameters) is given to an input `chi` or `chi_base` when f takes
+// one. f: interpreted or compiled.
+std::vector<std::vector<double>> state_inputs(const evaluator& f, const mechanism_state& st,
                                               const std::vector<double>& chi = {});
 
 // `pkmdyn torques`: joint values, lambda and tau along a trajectory (the
@@ -128,6 +109,11 @@ struct torque_options {
   unsigned seed = 1;
 };
 io::table torques(const mechanism& m, const trajectory_description& tr, const torque_options& options = {});
+// The same with the given idm_* function f (interpreted or compiled, in any
+// mode; output lambda): its spec's parameter set picks the inertial parameters
+// an input chi or chi_base takes (the config's standard ones or K chi).
+io::table torques(const mechanism& m, const trajectory_description& tr, const evaluator& f, double noise = 0.0,
+                  unsigned seed = 1);
 
 // Motor torques tau = A^-T lambda, leg by leg with each leg's motors matrix.
 std::vector<double> motor_torques(const mechanism_description& m, const std::vector<double>& lambda);
@@ -139,6 +125,11 @@ gen::generation generate(const mechanism& m, const gen::progress_callback& progr
 std::string base_parameters_json(const mechanism& m);
 std::string base_parameters_markdown(const mechanism& m);
 
+// A base regressor of m as identification takes it: f evaluates a
+// regressor_base (interpreted or compiled, any mode whose inputs are state
+// inputs), with the base parameters' names and config values. input_error when
+// f's output D is not (active joints) x (base parameters).
+ident::regressor_model regressor(const mechanism& m, std::shared_ptr<const evaluator> f);
 // The interpreted base regressor of a mechanism (regressor_base, inertia mode).
 ident::regressor_model interpreted_regressor(const mechanism& m);
 // `pkmdyn identify`: stack the regressor (the given one, else the interpreted
