@@ -27,6 +27,7 @@
 #include "pkmdyn/generator/mechanism.hpp"
 #include "pkmdyn/generator/trajectory_loader.hpp"
 #include "pkmdyn/reference_mujoco.hpp"
+#include "support/mujoco_torques.hpp"
 
 using namespace pkmdyn;
 namespace fs = std::filesystem;
@@ -54,51 +55,7 @@ fixture& fx() {
   return f;
 }
 
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-// The `pkmdyn torques` CSV of the MuJoCo reference along the trajectory, tau =
-// A^-T lambda per leg (MEPaM: tau_a = lambda_a - lambda_b, tau_b = lambda_b),
-// with Gaussian noise of `noise` x each motor's RMS torque (seeded).
-std::string mujoco_torques(double noise, unsigned seed) {
-  fixture& f = fx();
-  reference::mujoco_reference mj(f.m);
-  std::vector<std::vector<double>> rows;
-  std::vector<double> ss(6, 0.0);
-  for (int s = 0; s < f.tr.samples; ++s) {
-    const double t = f.tr.time(s);
-    const pose_coordinates pc = evaluate_coordinates(f.tr, t);
-    const mechanism_state st = mj.complete_state(platform_state_from_coordinates(pc));
-    const Eigen::Matrix<double, 6, 1> lambda = mj.inverse_dynamics(st);
-    std::vector<double> row = {t};
-    row.insert(row.end(), pc.x.begin(), pc.x.end());
-    for (const auto& leg : st.legs) row.insert(row.end(), leg.q.begin(), leg.q.end());
-    for (int k = 0; k < 6; ++k) row.push_back(lambda[k]);
-    for (int i = 0; i < 3; ++i) {
-      row.push_back(lambda[2 * i] - lambda[2 * i + 1]);
-      row.push_back(lambda[2 * i + 1]);
-    }
-    for (int j = 0; j < 6; ++j) ss[j] += row[row.size() - 6 + j] * row[row.size() - 6 + j];
-    rows.push_back(row);
-  }
-  std::mt19937 gen(seed);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  for (auto& row : rows)
-    for (int j = 0; j < 6; ++j) row[row.size() - 6 + j] += noise * std::sqrt(ss[j] / f.tr.samples) * normal(gen);
-  const auto columns = io::torque_columns(f.m);
-  std::string csv;
-  for (std::size_t k = 0; k < columns.size(); ++k) csv += (k ? "," : "") + columns[k];
-  csv += "\n";
-  for (const auto& row : rows) {
-    REQUIRE(row.size() == columns.size());
-    for (std::size_t k = 0; k < row.size(); ++k) csv += (k ? "," : "") + number(row[k]);
-    csv += "\n";
-  }
-  return csv;
-}
+std::string mujoco_torques(double noise, unsigned seed) { return test::mujoco_torques_csv(fx().m, fx().tr, noise, seed); }
 
 ident::identification_result identify(const std::string& name, const std::string& csv) {
   return api::identify(api::mechanism(fx().m), fx().tr, io::parse_samples(csv, name, fx().m), {}, &fx().regressor);

@@ -34,6 +34,7 @@
 #include "pkmdyn/reference_mujoco.hpp"
 #include "pkmdyn/trajectory.hpp"
 #include "support/mechanical_energy.hpp"
+#include "support/mujoco_torques.hpp"
 
 using namespace pkmdyn;
 
@@ -309,46 +310,13 @@ TEST_CASE("leg types: the direct models invert the inverse one, the direct geome
 TEST_CASE("leg types: identification from the MuJoCo reference's torques recovers K chi", "[leg_types][identify]") {
   for (const auto& r : robots) {
     auto& f = fx(r.stem);
-    reference::mujoco_reference mj(f.m);
     // An exciting motion about home: six harmonics, 10 s.
     trajectory_description tr = f.tr;
     tr.duration = 10;
     tr.samples = 1001;
     tr.n = {3, 5, 2, 7, 4, 6};
     for (int k = 0; k < 6; ++k) tr.amplitude[k] = k < 3 ? 0.02 : 6 * 3.14159265358979 / 180;
-    std::vector<std::vector<double>> rows;
-    std::vector<double> ss(6, 0.0);
-    for (int s = 0; s < tr.samples; ++s) {
-      const pose_coordinates pc = evaluate_coordinates(tr, tr.time(s));
-      const mechanism_state st = mj.complete_state(platform_state_from_coordinates(pc));
-      const Eigen::Matrix<double, 6, 1> lambda = mj.inverse_dynamics(st);
-      std::vector<double> row = {tr.time(s)};
-      row.insert(row.end(), pc.x.begin(), pc.x.end());
-      for (const auto& leg : st.legs) row.insert(row.end(), leg.q.begin(), leg.q.end());
-      const std::vector<double> tau = api::motor_torques(f.m, std::vector<double>(lambda.data(), lambda.data() + 6));
-      for (int k = 0; k < 6; ++k) row.push_back(lambda[k]);
-      for (std::size_t k = 0; k < 6; ++k) {
-        row.push_back(tau[k]);
-        ss[k] += tau[k] * tau[k];
-      }
-      rows.push_back(row);
-    }
-    // The `pkmdyn torques` CSV with Gaussian noise of `noise` x each motor's RMS torque (seeded).
-    auto csv_with_noise = [&](double noise) {
-      std::mt19937 gen(20261217u);
-      std::normal_distribution<double> normal(0.0, 1.0);
-      const auto columns = io::torque_columns(f.m);
-      std::string csv;
-      for (std::size_t k = 0; k < columns.size(); ++k) csv += (k ? "," : "") + columns[k];
-      csv += "\n";
-      for (auto row : rows) {
-        REQUIRE(row.size() == columns.size());
-        for (std::size_t j = 0; j < 6; ++j) row[row.size() - 6 + j] += noise * std::sqrt(ss[j] / tr.samples) * normal(gen);
-        for (std::size_t k = 0; k < row.size(); ++k) csv += (k ? "," : "") + io::number_text(row[k]);
-        csv += "\n";
-      }
-      return csv;
-    };
+    auto csv_with_noise = [&](double noise) { return test::mujoco_torques_csv(f.m, tr, noise, 20261217u); };
     const api::mechanism am(f.m);
     const ident::regressor_model regressor = api::interpreted_regressor(am);
     const std::vector<double> k_chi = f.set.base_values(f.m.standard_parameters());

@@ -1,9 +1,8 @@
 // Synthetic measurements from the independent oracle: the `pkmdyn torques` CSV
 // of the MuJoCo reference (reference/) along a trajectory, with the config's
 // full standard parameters and its own leg states completed from the platform
-// state, tau = A^-T lambda per leg (MEPaM: tau_a = lambda_a - lambda_b,
-// tau_b = lambda_b), plus seeded Gaussian noise of `noise` x each motor's RMS
-// torque. MEPaM only (two motors a leg, the motors matrix above).
+// state, tau = A^-T lambda per leg (api::motor_torques, the config's `motors`),
+// plus seeded Gaussian noise of `noise` x each motor's RMS torque.
 #pragma once
 
 #include <catch2/catch.hpp>
@@ -14,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "pkmdyn/api.hpp"
 #include "pkmdyn/description.hpp"
 #include "pkmdyn/io/csv.hpp"
 #include "pkmdyn/reference_mujoco.hpp"
@@ -35,10 +35,7 @@ inline std::string mujoco_torques_csv(const mechanism_description& m, const traj
     row.insert(row.end(), pc.x.begin(), pc.x.end());
     for (const auto& leg : st.legs) row.insert(row.end(), leg.q.begin(), leg.q.end());
     for (int k = 0; k < 6; ++k) row.push_back(lambda[k]);
-    for (int i = 0; i < 3; ++i) {
-      row.push_back(lambda[2 * i] - lambda[2 * i + 1]);
-      row.push_back(lambda[2 * i + 1]);
-    }
+    for (double tau : api::motor_torques(m, std::vector<double>(lambda.data(), lambda.data() + 6))) row.push_back(tau);
     for (int j = 0; j < 6; ++j) ss[j] += row[row.size() - 6 + j] * row[row.size() - 6 + j];
     rows.push_back(row);
   }
