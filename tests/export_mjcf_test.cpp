@@ -211,7 +211,7 @@ TEST_CASE("export-mjcf writes the assembled reference model, and it closes in Mu
 }
 
 TEST_CASE("export-mjcf without a home pose: assembled at a pose it finds, and closed", "[export_mjcf]") {
-  for (const std::string name : {"mepam", "gough-stewart"}) {
+  for (const std::string name : {"mepam", "gough-stewart", "hexa"}) {
     const std::string config = std::string(PKMDYN_SOURCE_DIR) + "/configs/" + name + ".yaml";
     scratch_dir dir("export_mjcf_test");
     std::string yaml = slurp(config);
@@ -232,6 +232,31 @@ TEST_CASE("export-mjcf without a home pose: assembled at a pose it finds, and cl
     mj_forward(lm.m, lm.d);
     CHECK(lm.max_equality_violation() < 1e-9);
     for (std::size_t i = 0; i < mech.legs.size(); ++i) CHECK(lm.tip_gap(i) < 1e-9);
+  }
+}
+
+TEST_CASE("export-mjcf of the shipped 6-DOF robots: loads in MuJoCo, its loops closed at home", "[export_mjcf]") {
+  for (const std::string name : {"gough-stewart", "hexa"}) {
+    const std::string config = std::string(PKMDYN_SOURCE_DIR) + "/configs/" + name + ".yaml";
+    scratch_dir dir("export_mjcf_test");
+    const fs::path xml = dir.path / (name + ".xml");
+    const cli_result r = run_pkmdyn("export-mjcf --config '" + config + "' --out '" + xml.string() + "'", dir.path);
+    INFO(name << ": " << r.err);
+    REQUIRE(r.code == 0);
+    const auto mech = pkmdyn::gen::load_mechanism(config);
+    loaded_model lm(xml);
+    REQUIRE(lm.m->neq == static_cast<int>(mech.legs.size()));
+    mj_resetData(lm.m, lm.d);
+    mj_forward(lm.m, lm.d);
+    int rows = 0;
+    CHECK(lm.max_equality_violation(&rows) < 1e-9);
+    CHECK(rows == 3 * static_cast<int>(mech.legs.size()));
+    for (std::size_t i = 0; i < mech.legs.size(); ++i) {
+      CHECK(lm.tip_gap(i) < 1e-9);
+      const int v = lm.id(mjOBJ_SITE, "vertex" + std::to_string(i + 1));
+      for (int k = 0; k < 3; ++k)
+        CHECK(lm.d->site_xpos[3 * v + k] == Approx((*mech.home)[k] + mech.vertices[i][k]).margin(1e-12));
+    }
   }
 }
 
