@@ -1,4 +1,4 @@
-// The shipped 6-DOF configs (general-legs.md section 4): `pkmdyn torques` on
+// The shipped 6-DOF configs (general-legs.md section 4, and configs/hexa.yaml): `pkmdyn torques` on
 // configs/gough-stewart.yaml gives the independent actuator forces of
 // tests/data/gough-stewart.csv (a copy of ../shared/data/reference/), and the
 // MuJoCo reference (reference/) agrees with both; along the config's own
@@ -108,5 +108,32 @@ TEST_CASE("gough-stewart trajectory: inside the leg range, and pkmdyn = MuJoCo a
   // The config's comment states [0.41, 0.60] m; the range is [0.30, 0.65].
   CHECK(lo > 0.41);
   CHECK(hi < 0.60);
+  CHECK(err / scale < 1e-10);
+}
+
+TEST_CASE("hexa trajectory: cranks inside their range, and pkmdyn torques = MuJoCo along it", "[shipped][hexa]") {
+  const std::string config = source + "/configs/hexa.yaml";
+  const std::string traj = source + "/configs/trajectories/hexa.yaml";
+  const csv_table got = torques(config, traj, "hexa_own.csv");
+  const auto mech = pkmdyn::gen::load_mechanism(config);
+  const auto tr = pkmdyn::gen::load_trajectory(traj);
+  pkmdyn::reference::mujoco_reference mj(mech);
+  double lo = 1e9, hi = -1e9, err = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < got.rows.size(); ++k) {
+    const auto s = mj.complete_state(pkmdyn::evaluate(tr, got.rows[k][got.column("t")]));
+    const auto lambda = mj.inverse_dynamics(s);
+    for (int leg = 0; leg < 6; ++leg) {
+      const std::string n = std::to_string(leg + 1);
+      lo = std::min(lo, s.legs[leg].q[0]);
+      hi = std::max(hi, s.legs[leg].q[0]);
+      for (int j = 0; j < 3; ++j)
+        CHECK(got.rows[k][got.column("q" + n + "_" + std::to_string(j + 1))] == Approx(s.legs[leg].q[j]).margin(1e-12));
+      err = std::max(err, std::abs(got.rows[k][got.column("lambda" + n + "_1")] - lambda[leg]));
+      scale = std::max(scale, std::abs(lambda[leg]));
+    }
+  }
+  std::printf("hexa own trajectory: cranks in [%.4f, %.4f] rad, pkmdyn vs MuJoCo %.2e\n", lo, hi, err / scale);
+  CHECK(lo > -1.5707963267948966);
+  CHECK(hi < 1.5707963267948966);
   CHECK(err / scale < 1e-10);
 }
