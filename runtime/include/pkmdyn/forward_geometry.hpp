@@ -46,8 +46,8 @@ struct forward_geometry_result {
   Eigen::Matrix3d R;               // B_R_P, orthonormal
   Eigen::Vector3d p;               // origin of P in B, m
   std::vector<Eigen::Vector3d> q;  // every leg's joint values at (R, p), KK order (rad or m)
-  // Assembly mode of each leg: sign of sin of its second joint (MEPaM: beta_ib)
-  // for closed-form legs, 0 for the others (their branch follows the seed).
+  // Assembly mode of each leg: its type's branch sign (legs::branch_of; MEPaM:
+  // sign of sin beta_ib) for closed-form legs, 0 for the others.
   std::vector<int> elbow;
   int iterations = 0;              // Newton iterations taken (0: the seed was the answer)
   double residual = 0.0;           // final max-abs residual, units of `tolerance`
