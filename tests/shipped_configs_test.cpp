@@ -49,6 +49,38 @@ csv_table torques(const std::string& config, const std::string& trajectory, cons
   return read_csv(out.string());
 }
 
+// Along a shipped config's own trajectory: `pkmdyn torques` against the MuJoCo
+// reference (its own leg states), every joint value and lambda, and the range
+// of the active joint `active` (0-based, the same in every leg).
+struct own_trajectory {
+  double lo = 1e9, hi = -1e9, lambda_error = 0.0;
+};
+own_trajectory along_own_trajectory(const std::string& name, int active) {
+  const std::string config = source + "/configs/" + name + ".yaml";
+  const std::string traj = source + "/configs/trajectories/" + name + ".yaml";
+  const csv_table got = torques(config, traj, name + "_own.csv");
+  const auto mech = pkmdyn::gen::load_mechanism(config);
+  const auto tr = pkmdyn::gen::load_trajectory(traj);
+  pkmdyn::reference::mujoco_reference mj(mech);
+  own_trajectory o;
+  double err = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < got.rows.size(); ++k) {
+    const auto s = mj.complete_state(pkmdyn::evaluate(tr, got.rows[k][got.column("t")]));
+    const auto lambda = mj.inverse_dynamics(s);
+    for (int leg = 0; leg < 6; ++leg) {
+      const std::string n = std::to_string(leg + 1);
+      o.lo = std::min(o.lo, s.legs[leg].q[active]);
+      o.hi = std::max(o.hi, s.legs[leg].q[active]);
+      for (int j = 0; j < 3; ++j)
+        CHECK(got.rows[k][got.column("q" + n + "_" + std::to_string(j + 1))] == Approx(s.legs[leg].q[j]).margin(1e-12));
+      err = std::max(err, std::abs(got.rows[k][got.column("lambda" + n + "_" + std::to_string(active + 1))] - lambda[leg]));
+      scale = std::max(scale, std::abs(lambda[leg]));
+    }
+  }
+  o.lambda_error = err / scale;
+  return o;
+}
+
 }  // namespace
 
 TEST_CASE("gough-stewart.yaml: pkmdyn torques = gough-stewart.csv = the MuJoCo reference", "[shipped][gough-stewart]") {
@@ -84,56 +116,19 @@ TEST_CASE("gough-stewart.yaml: pkmdyn torques = gough-stewart.csv = the MuJoCo r
 }
 
 TEST_CASE("gough-stewart trajectory: inside the leg range, and pkmdyn = MuJoCo along it", "[shipped][gough-stewart]") {
-  const std::string config = source + "/configs/gough-stewart.yaml";
-  const std::string traj = source + "/configs/trajectories/gough-stewart.yaml";
-  const csv_table got = torques(config, traj, "gs_own.csv");
-  const auto mech = pkmdyn::gen::load_mechanism(config);
-  const auto tr = pkmdyn::gen::load_trajectory(traj);
-  pkmdyn::reference::mujoco_reference mj(mech);
-  double lo = 1e9, hi = -1e9, err = 0.0, scale = 0.0;
-  for (std::size_t k = 0; k < got.rows.size(); ++k) {
-    const auto s = mj.complete_state(pkmdyn::evaluate(tr, got.rows[k][got.column("t")]));
-    const auto lambda = mj.inverse_dynamics(s);
-    for (int leg = 0; leg < 6; ++leg) {
-      const std::string n = std::to_string(leg + 1);
-      lo = std::min(lo, s.legs[leg].q[2]);
-      hi = std::max(hi, s.legs[leg].q[2]);
-      CHECK(got.rows[k][got.column("q" + n + "_3")] == Approx(s.legs[leg].q[2]).margin(1e-12));
-      err = std::max(err, std::abs(got.rows[k][got.column("lambda" + n + "_3")] - lambda[leg]));
-      scale = std::max(scale, std::abs(lambda[leg]));
-    }
-  }
-  std::printf("gough-stewart own trajectory: leg lengths in [%.4f, %.4f] m, pkmdyn vs MuJoCo %.2e\n", lo, hi,
-              err / scale);
+  const own_trajectory o = along_own_trajectory("gough-stewart", 2);
+  std::printf("gough-stewart own trajectory: leg lengths in [%.4f, %.4f] m, pkmdyn vs MuJoCo %.2e\n", o.lo, o.hi,
+              o.lambda_error);
   // The config's comment states [0.41, 0.60] m; the range is [0.30, 0.65].
-  CHECK(lo > 0.41);
-  CHECK(hi < 0.60);
-  CHECK(err / scale < 1e-10);
+  CHECK(o.lo > 0.41);
+  CHECK(o.hi < 0.60);
+  CHECK(o.lambda_error < 1e-10);
 }
 
 TEST_CASE("hexa trajectory: cranks inside their range, and pkmdyn torques = MuJoCo along it", "[shipped][hexa]") {
-  const std::string config = source + "/configs/hexa.yaml";
-  const std::string traj = source + "/configs/trajectories/hexa.yaml";
-  const csv_table got = torques(config, traj, "hexa_own.csv");
-  const auto mech = pkmdyn::gen::load_mechanism(config);
-  const auto tr = pkmdyn::gen::load_trajectory(traj);
-  pkmdyn::reference::mujoco_reference mj(mech);
-  double lo = 1e9, hi = -1e9, err = 0.0, scale = 0.0;
-  for (std::size_t k = 0; k < got.rows.size(); ++k) {
-    const auto s = mj.complete_state(pkmdyn::evaluate(tr, got.rows[k][got.column("t")]));
-    const auto lambda = mj.inverse_dynamics(s);
-    for (int leg = 0; leg < 6; ++leg) {
-      const std::string n = std::to_string(leg + 1);
-      lo = std::min(lo, s.legs[leg].q[0]);
-      hi = std::max(hi, s.legs[leg].q[0]);
-      for (int j = 0; j < 3; ++j)
-        CHECK(got.rows[k][got.column("q" + n + "_" + std::to_string(j + 1))] == Approx(s.legs[leg].q[j]).margin(1e-12));
-      err = std::max(err, std::abs(got.rows[k][got.column("lambda" + n + "_1")] - lambda[leg]));
-      scale = std::max(scale, std::abs(lambda[leg]));
-    }
-  }
-  std::printf("hexa own trajectory: cranks in [%.4f, %.4f] rad, pkmdyn vs MuJoCo %.2e\n", lo, hi, err / scale);
-  CHECK(lo > -1.5707963267948966);
-  CHECK(hi < 1.5707963267948966);
-  CHECK(err / scale < 1e-10);
+  const own_trajectory o = along_own_trajectory("hexa", 0);
+  std::printf("hexa own trajectory: cranks in [%.4f, %.4f] rad, pkmdyn vs MuJoCo %.2e\n", o.lo, o.hi, o.lambda_error);
+  CHECK(o.lo > -1.5707963267948966);
+  CHECK(o.hi < 1.5707963267948966);
+  CHECK(o.lambda_error < 1e-10);
 }
