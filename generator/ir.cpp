@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <tuple>
@@ -85,7 +86,9 @@ class lowering {
       ir_ref r = convert(g.value);
       if (!g.absolute && r.negated) r = {emit(op_kind::neg, r.node), false};
       const int protects = g.protects.is_zero() ? -1 : convert(g.protects).node;
-      f_.guards.push_back({r.node, g.at_least, g.threshold, g.status, g.reason, g.absolute, protects});
+      f_.guards.push_back(
+          {r.node, g.at_least, g.threshold.value, g.status, g.reason, g.absolute, protects, g.threshold.home,
+           g.threshold.amplification});
     }
     for (const auto& o : p_.outputs()) {
       ir_array arr{o.name, o.doc, {}, o.values.size()};
@@ -533,6 +536,13 @@ ir_function lower(const program& p, const std::string& name, const std::string& 
   return lowering(p).run(name, doc);
 }
 
+double ir_guard::threshold_in(double epsilon) const {
+  if (!(home > 0.0)) return threshold;
+  const double a = guard_margin * guard_rounding * epsilon, b = guard_margin * amplification * epsilon;
+  const double r = 0.5 * (a + std::sqrt(a * a + 4.0 * b));  // the root of r^2 - a r - b
+  return std::max(threshold, r * home);
+}
+
 op_counts ir_function::counts() const {
   op_counts c;
   for (const auto& n : nodes) {
@@ -591,7 +601,8 @@ int ir_function::evaluate(const std::vector<std::vector<double>>& in, std::vecto
     }
     for (const ir_guard* g : guards_at[k]) {
       const double m = g->absolute ? std::fabs(v[k]) : v[k];
-      if (g->at_least ? !(m >= g->threshold) : !(m <= g->threshold)) return g->status;
+      const double t = g->threshold_in(std::numeric_limits<double>::epsilon());
+      if (g->at_least ? !(m >= t) : !(m <= t)) return g->status;
     }
   }
   out.assign(outputs.size(), {});

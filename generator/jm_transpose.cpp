@@ -58,7 +58,7 @@ vec3 times(const dvec3& a, const ex& s) { return {number(a[0]) * s, number(a[1])
 std::optional<structured_jm_transpose> structured_jm_transpose::build(program& p, const sym_mechanism& m,
                                                                      const std::vector<axis_jacobian>& J,
                                                                      const std::vector<vec3>& rho,
-                                                                     double det_threshold) {
+                                                                     guard_threshold det_threshold) {
   structured_jm_transpose s;
   for (const auto& j : J) s.J_.push_back(j.J);
   s.rho_ = rho;
@@ -183,7 +183,7 @@ std::optional<structured_jm_transpose> structured_jm_transpose::build(program& p
     }
   s.det_ = p.name(S[0] * s.adj_[0] + S[1] * s.adj_[3] + S[2] * s.adj_[6]);
   s.inv_det_ = p.name(pow(s.det_, -1));
-  if (det_threshold > 0)
+  if (det_threshold.value > 0)
     p.guard(s.det_, true, det_threshold, status_parallel_singular,
             "parallel singularity: the legs' forces cannot balance every platform wrench", true, s.inv_det_);
   return s;

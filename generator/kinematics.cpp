@@ -97,7 +97,7 @@ axis_jacobian leg_jacobian_in_axis_frame(program& p, const sym_leg& leg, const j
 }
 
 leg_inverse invert_leg_jacobian_in_axis_frame(program& p, const sym_leg& leg, const joint_values& q,
-                                              std::optional<double> threshold, int leg_index) {
+                                              std::optional<guard_threshold> threshold, int leg_index) {
   const axis_jacobian a = leg_jacobian_in_axis_frame(p, leg, q);
   leg_inverse inv = invert_leg_jacobian(p, a.J, threshold, leg_index);
   // J_3i^-1 = J_A^-1 B_R_A^T: rows into B.
@@ -105,7 +105,7 @@ leg_inverse invert_leg_jacobian_in_axis_frame(program& p, const sym_leg& leg, co
   return inv;
 }
 
-leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg,
+leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<guard_threshold> threshold, int leg,
                                 const ex* inv_det) {
   const vec3 c1 = column(J, 0), c2 = column(J, 1), c3 = column(J, 2);
   const vec3 a1 = p.name(cross(c2, c3)), a2 = p.name(cross(c3, c1)), a3 = p.name(cross(c1, c2));
@@ -256,7 +256,8 @@ pivot_order choose_pivots(const std::vector<double>& B, double parallel_conditio
   pivot_order o;
   o.length_scale = length_scale;
   const std::array<double, 6> d = ldlt_pivots(M);
-  for (int j = 0; j < 6; ++j) o.threshold[j] = std::fabs(d[j]) / (parallel_condition * parallel_condition);
+  for (int j = 0; j < 6; ++j)
+    o.threshold[j] = {std::fabs(d[j]) / (parallel_condition * parallel_condition), std::fabs(d[j])};
   return o;
 }
 

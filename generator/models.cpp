@@ -88,7 +88,7 @@ std::vector<ex> motor_torques(const mechanism_description& m, const std::vector<
 namespace {
 
 // I_M at the home pose, from its joint values, numerically.
-std::array<double, 6> home_inertia_thresholds(const mechanism_description& m, const reference_values& ref,
+std::array<guard_threshold, 6> home_inertia_thresholds(const mechanism_description& m, const reference_values& ref,
                                               const platform_state& home) {
   program p;
   mechanism_motion x;
@@ -104,9 +104,9 @@ std::array<double, 6> home_inertia_thresholds(const mechanism_description& m, co
                                                   std::vector<double>(home.p.begin(), home.p.end())},
                                                  out) != 0)
     throw input_error(m.source + ": I_M cannot be evaluated at the home pose");
-  std::array<double, 6> t{};
+  std::array<guard_threshold, 6> t{};
   const std::array<double, 6> d = ldlt_pivots(out[0]);
-  for (int k = 0; k < 6; ++k) t[k] = std::fabs(d[k]) * 1e-12;
+  for (int k = 0; k < 6; ++k) t[k] = {std::fabs(d[k]) * 1e-12, std::fabs(d[k])};
   return t;
 }
 
@@ -115,7 +115,7 @@ std::array<double, 6> home_inertia_thresholds(const mechanism_description& m, co
 reference_values compute_reference_values(const mechanism_description& m) {
   reference_values ref;
   ref.pivots.length_scale = m.length_scale();
-  ref.det_threshold.assign(m.legs.size(), 0.0);
+  ref.det_threshold.assign(m.legs.size(), guard_threshold{});
   program p;
   const sym_mechanism s = make_symbolic(m, emission_mode::fixed, p);
   if (!m.home || !all_closed_form(s)) return ref;
@@ -148,18 +148,19 @@ reference_values compute_reference_values(const mechanism_description& m) {
   if (status != 0) throw input_error(m.source + ": the home pose is not assembled (status " +
                                                std::to_string(status) + ")");
   for (std::size_t i = 0; i < m.legs.size(); ++i)
-    ref.det_threshold[i] = std::fabs(out[0][i]) * m.limits.leg_condition;
+    ref.det_threshold[i] = {std::fabs(out[0][i]) * m.limits.leg_condition, std::fabs(out[0][i]),
+                            reference_values::leg_det_amplification};
   ref.pivots = choose_pivots(out[1], m.limits.parallel_condition, m.length_scale());
-  ref.wrench_det_threshold = std::fabs(out[2][0]) / m.limits.parallel_condition;
+  ref.wrench_det_threshold = {std::fabs(out[2][0]) / m.limits.parallel_condition, std::fabs(out[2][0])};
   // Thresholds are fractions of their home values: a singular home pose would
   // leave a guard at zero, which no state fails.
   for (std::size_t i = 0; i < m.legs.size(); ++i)
-    if (!(ref.det_threshold[i] > 0.0))
+    if (!(ref.det_threshold[i].value > 0.0))
       throw input_error(m.source + ": home: leg " + m.legs[i].name + " is singular at the home pose (det J_3i = " +
                         std::to_string(out[0][i]) + ")");
-  for (double t : ref.pivots.threshold)
-    if (!(t > 0.0)) throw input_error(m.source + ": home: the home pose is parallel singular (J_M^-1 is rank deficient)");
-  if (structured && !(ref.wrench_det_threshold > 0.0))
+  for (const guard_threshold& t : ref.pivots.threshold)
+    if (!(t.value > 0.0)) throw input_error(m.source + ": home: the home pose is parallel singular (J_M^-1 is rank deficient)");
+  if (structured && !(ref.wrench_det_threshold.value > 0.0))
     throw input_error(m.source + ": home: the home pose is parallel singular (the J_M^T solve's determinant is 0)");
   ref.inertia_threshold = home_inertia_thresholds(m, ref, st);
   return ref;

@@ -57,11 +57,12 @@ void program::output(const std::string& name, std::vector<ex> values, const std:
   outputs_.push_back({name, doc, std::move(values)});
 }
 
-void program::guard(const ex& value, bool at_least, double threshold, int status, const std::string& reason,
+void program::guard(const ex& value, bool at_least, guard_threshold threshold, int status, const std::string& reason,
                     bool absolute, const ex& protects) {
   // A derivation repeated on shared temporaries (regressor columns) asks for the same check again.
   for (const auto& g : guards_)
-    if (g.at_least == at_least && g.threshold == threshold && g.status == status && g.absolute == absolute &&
+    if (g.at_least == at_least && g.threshold.value == threshold.value &&
+        g.threshold.home == threshold.home && g.threshold.amplification == threshold.amplification && g.status == status && g.absolute == absolute &&
         (g.value - value).is_zero())
       return;
   guards_.push_back({value, at_least, threshold, status, reason, absolute, protects});

@@ -32,7 +32,7 @@ class body_printer {
       }
       for (const ir_guard* g : guards_at[k]) {
         const std::string v = g->absolute ? d_.call("abs") + "(" + names_[k] + ")" : names_[k];
-        out_ += "  if (!(" + v + (g->at_least ? " >= " : " <= ") + d_.literal(g->threshold) + ")) return " +
+        out_ += "  if (!(" + v + (g->at_least ? " >= " : " <= ") + d_.threshold(*g) + ")) return " +
                 std::to_string(g->status) + ";  // " + g->reason + "\n";
       }
     }
@@ -84,6 +84,16 @@ std::string print_constant(double v) {
   std::string s = buf;
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   return s;
+}
+
+std::string print_float_constant(double v) {
+  const float x = static_cast<float>(v);
+  if (!std::isfinite(x)) throw std::logic_error("print: constant " + print_constant(v) + " overflows float");
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(x));
+  std::string s = buf;
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s + "f";
 }
 
 std::string print_finite_checks(const ir_function& f) {

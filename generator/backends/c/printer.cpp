@@ -1,8 +1,6 @@
 #include "pkmdyn/generator/backends/c.hpp"
 
-#include <cmath>
-#include <cstdio>
-#include <stdexcept>
+#include <limits>
 
 #include "options.hpp"
 #include "pkmdyn/generator/backends/body.hpp"
@@ -17,17 +15,10 @@ class c_dialect final : public dialect {
  public:
   explicit c_dialect(bool single) : single_(single) {}
   std::string scalar() const override { return single_ ? "float" : "double"; }
-  // A float literal is the float the C++ backend's T(v) makes, printed so it
-  // reads back exactly (9 digits).
-  std::string literal(double v) const override {
-    if (!single_) return print_constant(v);
-    const float x = static_cast<float>(v);
-    if (!std::isfinite(x)) throw std::logic_error("print: constant " + print_constant(v) + " overflows float");
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(x));
-    std::string s = buf;
-    if (s.find_first_of(".e") == std::string::npos) s += ".0";
-    return s + "f";
+  // A float literal is the float the C++ backend's T(v) makes.
+  std::string literal(double v) const override { return single_ ? print_float_constant(v) : print_constant(v); }
+  std::string threshold(const ir_guard& g) const override {
+    return literal(g.threshold_in(single_ ? std::numeric_limits<float>::epsilon() : std::numeric_limits<double>::epsilon()));
   }
   std::string call(const std::string& fn) const override {
     const std::string name = fn == "abs" ? "fabs" : fn;

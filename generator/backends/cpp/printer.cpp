@@ -1,5 +1,7 @@
 #include "pkmdyn/generator/backends/cpp.hpp"
 
+#include <limits>
+
 #include "options.hpp"
 #include "pkmdyn/generator/backends/text.hpp"
 #include "templates.hpp"
@@ -13,6 +15,14 @@ class cpp_dialect final : public dialect {
   std::string scalar() const override { return "T"; }
   std::string literal(double v) const override { return "T(" + print_constant(v) + ")"; }
   std::string call(const std::string& fn) const override { return fn; }
+  // A fixed limit is one literal; a relative one names both precisions' and
+  // lets common.hpp's guard_threshold pick T's.
+  std::string threshold(const ir_guard& g) const override {
+    const double d = g.threshold_in(std::numeric_limits<double>::epsilon());
+    if (!(g.home > 0.0)) return literal(d);
+    return "guard_threshold<T>(" + print_constant(d) + ", " +
+           print_float_constant(g.threshold_in(std::numeric_limits<float>::epsilon())) + ")";
+  }
 };
 
 std::string join(const std::vector<std::string>& items) {

@@ -36,14 +36,29 @@ struct ir_array {
   std::size_t size = 0;
 };
 
+// A relative guard's threshold in a precision is never below the value at
+// which the guarded quantity's rounding error is 1/guard_margin of it, the
+// error being at most eps * home * (guard_rounding + amplification * home / |value|)
+// (docs/conventions.md; tests/precision_thresholds_test.cpp measures both terms).
+inline constexpr double guard_margin = 64.0;
+inline constexpr double guard_rounding = 64.0;
+
 struct ir_guard {
   int node = -1;
   bool at_least = true;
-  double threshold = 0.0;
+  double threshold = 0.0;  // the criterion's, in exact arithmetic
   int status = 0;
   std::string reason;
   bool absolute = true;
   int protects = -1;  // node the check guards; the check is dropped with it
+  double home = 0.0;  // |home value| of a relative criterion; 0: a fixed limit
+  double amplification = 0.0;  // guard_threshold::amplification
+
+  // The threshold the code in a precision of machine epsilon `epsilon`
+  // compares with: max(threshold, home * r) where r solves
+  // r = guard_margin * epsilon * (guard_rounding + amplification / r), i.e.
+  // about max(guard_margin guard_rounding epsilon, sqrt(guard_margin amplification epsilon)).
+  double threshold_in(double epsilon) const;
 };
 
 struct op_counts {
@@ -65,7 +80,8 @@ struct ir_function {
   op_counts counts() const;
   // Elements of all input arrays: the isfinite checks every function opens with.
   std::size_t input_elements() const;
-  // Runs the program; returns the status, fills outputs (one vector per output
+  // Runs the program in double (the guards at threshold_in(double's epsilon));
+  // returns the status, fills outputs (one vector per output
   // array) only on success. A non-finite input element returns
   // status_non_finite before anything is computed.
   int evaluate(const std::vector<std::vector<double>>& in, std::vector<std::vector<double>>& out) const;

@@ -30,10 +30,10 @@ class structured_jm_transpose {
   // nullopt unless every leg has one passive joint whose column of J_3i
   // (in the leg's axis frame, `J`) is a constant and the mechanism has six
   // active joints.
-  // det_threshold > 0 guards |det| with status_parallel_singular.
+  // det_threshold.value > 0 guards |det| with status_parallel_singular.
   static std::optional<structured_jm_transpose> build(program& p, const sym_mechanism& m,
                                                       const std::vector<axis_jacobian>& J,
-                                                      const std::vector<vec3>& rho, double det_threshold);
+                                                      const std::vector<vec3>& rho, guard_threshold det_threshold);
   // J_M^T y (active joints, legs in order, KK order).
   std::array<ex, 6> apply(program& p, const std::array<ex, 6>& y) const;
   // The determinant of the reduced 3 x 3 system.

@@ -60,13 +60,13 @@ struct leg_inverse {
   ex det, inv_det;
 };
 // `inv_det` reuses 1/det J of the same Jacobian in another frame.
-leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<double> threshold, int leg,
+leg_inverse invert_leg_jacobian(program& p, const mat3& J, std::optional<guard_threshold> threshold, int leg,
                                 const ex* inv_det = nullptr);
 
 // The same inverse (rows in B, the same determinant), formed from
 // leg_jacobian_in_axis_frame, where J_3i has its zeros.
 leg_inverse invert_leg_jacobian_in_axis_frame(program& p, const sym_leg& leg, const joint_values& q,
-                                              std::optional<double> threshold, int leg_index);
+                                              std::optional<guard_threshold> threshold, int leg_index);
 
 // rho_i = B_R_P b_i.
 vec3 vertex_offset(program& p, const platform_motion& m, const sym_leg& leg);
@@ -92,7 +92,7 @@ joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& ve
 // its condition number is the square of the scaled one of J_M^-1 (the one the
 // limits speak of), small enough for float.
 struct pivot_order {
-  std::array<double, 6> threshold{};
+  std::array<guard_threshold, 6> threshold{};
   double length_scale = 1.0;
 };
 struct lu_factors {
@@ -135,17 +135,22 @@ platform_motion declare_platform_inputs(program& p, platform_inputs what, std::a
 std::array<ex, 6> declare_wrench_input(program& p);
 
 // Values fixed at generation time from a numeric evaluation at the reference
-// pose: thresholds of the singularity guards and the LU pivot order.
+// pose: thresholds of the singularity guards, each with the home value it is
+// a fraction of (guard_threshold), and the LU pivot order.
 struct reference_values {
-  std::vector<double> det_threshold;  // per leg, |det J_3i| below: leg singular
-  pivot_order pivots;                 // for the solve with (J_M^-1)^T
+  // The rounding error of |det J_3i| grows as the leg nears its singularity:
+  // a 2R-P leg's closed-form geometry takes acos of a cosine near 1 there, so
+  // its det carries about 4 eps |home| |home| / |det| (guard_threshold).
+  static constexpr double leg_det_amplification = 16.0;
+  std::vector<guard_threshold> det_threshold;  // per leg, |det J_3i| below: leg singular
+  pivot_order pivots;                          // for the solve with (J_M^-1)^T
   // Pivots of the LDL^T of I_M below these (their home values times 1e-12)
   // mean I_M is singular or indefinite: only nonphysical inertial parameters
   // get there, since the J_M^-1 guards catch the singular poses first.
-  std::array<double, 6> inertia_threshold{};
+  std::array<guard_threshold, 6> inertia_threshold{};
   // |det| of the structured solve's 3 x 3 system (jm_transpose.hpp) below this
-  // (its home value over parallel_condition): parallel singular. 0: unguarded.
-  double wrench_det_threshold = 0.0;
+  // (its home value over parallel_condition): parallel singular. value 0: unguarded.
+  guard_threshold wrench_det_threshold;
 };
 
 // Everything the kinematics gives from a platform motion: joint values,

@@ -20,7 +20,7 @@ struct ldlt_factors {
 // Guard of every pivot: d_k below threshold[k] (signed: a negative pivot too)
 // returns `status`.
 struct ldlt_guard {
-  std::array<double, 6> threshold{};
+  std::array<guard_threshold, 6> threshold{};
   int status = 0;
   std::string what;  // e.g. "parallel singularity: J_M^-1 loses rank"
 };

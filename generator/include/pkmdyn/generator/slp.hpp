@@ -34,13 +34,28 @@ struct slp_output {
   std::vector<ex> values;
 };
 
+// The limit of a check. `value`: the criterion's threshold (a fraction of the
+// guarded quantity's home value, or a fixed limit). `home`: that home value's
+// magnitude, for a relative criterion (0 for a fixed limit such as |cos| <= 1
+// or a range): each precision raises the threshold to at least a multiple of
+// its epsilon times `home` (ir_guard::threshold_in). `amplification`: how
+// much more rounding error the quantity carries close to zero (epsilons of
+// `home` times home / |value|), 0 where it stays bounded.
+struct guard_threshold {
+  double value = 0.0;
+  double home = 0.0;
+  double amplification = 0.0;
+  // Implicit from a number: a fixed limit.
+  guard_threshold(double v = 0.0, double h = 0.0, double a = 0.0) : value(v), home(h), amplification(a) {}
+};
+
 // A runtime check the generated code performs before it goes on: returns
 // `status` unless |value| >= threshold (at_least) or |value| <= threshold
 // (at most); without `absolute`, the signed value is compared.
 struct slp_guard {
   ex value;
   bool at_least = true;
-  double threshold = 0.0;
+  guard_threshold threshold;
   int status = 0;
   std::string reason;
   bool absolute = true;
@@ -76,7 +91,7 @@ class program {
   mat3 name(const mat3& m);
 
   void output(const std::string& name, std::vector<ex> values, const std::string& doc);
-  void guard(const ex& value, bool at_least, double threshold, int status, const std::string& reason,
+  void guard(const ex& value, bool at_least, guard_threshold threshold, int status, const std::string& reason,
              bool absolute = true, const ex& protects = 0);
 
   // Time derivative of e along the motion: d/dt of every symbol it holds.

@@ -14,10 +14,15 @@ class dialect {
   virtual std::string scalar() const = 0;           // "T", "double", "float"
   virtual std::string literal(double v) const = 0;  // "T(0.5)", "0.5", "0.5f"
   virtual std::string call(const std::string& fn) const = 0;  // "sin" -> "sin" or "sinf"
+  // What a guard compares with in this precision (ir_guard::threshold_in).
+  virtual std::string threshold(const ir_guard& g) const = 0;
 };
 
 // "%.17g", always with a '.' or an exponent; refuses a non-finite value.
 std::string print_constant(double v);
+// v rounded to float, printed so it reads back exactly ("%.9g") with an 'f';
+// refuses a value that overflows float.
+std::string print_float_constant(double v);
 
 // The non-finite input check that opens every function: one isfinite per
 // input element, status_non_finite before anything is computed or written.
