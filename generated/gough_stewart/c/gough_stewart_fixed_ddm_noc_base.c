@@ -9664,7 +9664,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t66 = t63 + t65;
   const float t67 = t52 * t66;
   const float t68 = t62 + t67;
-  if (!(fabsf(t68) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t68) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t69 = 1.0f / t68;
   const float t70 = t0 + t1;
   const float t71 = p[0] + t70;
@@ -9731,7 +9731,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t130 = t128 + t129;
   const float t131 = t115 * t130;
   const float t132 = t126 + t131;
-  if (!(fabsf(t132) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t132) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t133 = 1.0f / t132;
   const float t134 = R[0] * 0.0684040263f;
   const float t135 = R[1] * 0.187938526f;
@@ -9803,7 +9803,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t199 = t196 + t198;
   const float t200 = t185 * t199;
   const float t201 = t195 + t200;
-  if (!(fabsf(t201) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = R[4] * 0.0347296372f;
   const float t204 = R[3] * 0.196961552f;
@@ -9875,7 +9875,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t268 = t266 + t267;
   const float t269 = t258 * t268;
   const float t270 = t264 + t269;
-  if (!(fabsf(t270) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t270) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t271 = 1.0f / t270;
   const float t272 = t203 + t204;
   const float t273 = p[1] - t272;
@@ -9942,7 +9942,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t332 = t330 + t331;
   const float t333 = t323 * t332;
   const float t334 = t328 + t333;
-  if (!(fabsf(t334) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t334) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t335 = 1.0f / t334;
   const float t336 = t134 - t135;
   const float t337 = p[0] + t336;
@@ -10009,7 +10009,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t396 = t393 + t395;
   const float t397 = t386 * t396;
   const float t398 = t392 + t397;
-  if (!(fabsf(t398) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t398) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t399 = 1.0f / t398;
   const float t400 = t45 * t55;
   const float t401 = t69 * t400;
@@ -10046,7 +10046,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t432 = t428 + t429;
   const float t433 = t430 + t432;
   const float t434 = t431 + t433;
-  if (!(t434 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t434 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t435 = 1.0f / t434;
   const float t436 = t115 * t123;
   const float t437 = t133 * t436;
@@ -10099,7 +10099,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t484 = t481 + t483;
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
-  if (!(t486 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -10170,7 +10170,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t554 = t551 + t553;
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
-  if (!(t556 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -10261,7 +10261,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t644 = t643 - t610;
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
-  if (!(t646 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -10374,7 +10374,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t756 = t755 - t738;
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
-  if (!(t758 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -10511,7 +10511,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t892 = t891 - t873;
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
-  if (!(t894 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t895 = 1.0f / t894;
   const float t896 = t471 * t608;
   const float t897 = t471 * t540;
@@ -11772,7 +11772,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t2152 = t1071 + t2151;
   const float t2153 = t1075 + t2152;
   const float t2154 = t2148 + t2153;
-  if (!(t2154 >= 7.44342175e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2154 >= 0.00363448309f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2155 = 1.0f / t2154;
   const float t2156 = t540 * t716;
   const float t2157 = t540 * t627;
@@ -12557,7 +12557,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t2936 = t2842 + t2935;
   const float t2937 = t2931 + t2936;
   const float t2938 = t2937 - t2834;
-  if (!(t2938 >= 7.42115917e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2938 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t2939 = 1.0f / t2938;
   const float t2940 = t627 * t734;
   const float t2941 = t2940 - t716;
@@ -13431,7 +13431,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t3809 = t3803 + t3808;
   const float t3810 = t3809 - t3588;
   const float t3811 = t3810 - t3706;
-  if (!(t3811 >= 3.04810192e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3811 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t3812 = 1.0f / t3811;
   const float t3813 = t734 * t867;
   const float t3814 = t3813 - t847;
@@ -14400,7 +14400,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t4777 = t4776 - t4446;
   const float t4778 = t4777 - t4671;
   const float t4779 = t4778 - t4673;
-  if (!(t4779 >= 5.64666066e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4779 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t4780 = 1.0f / t4779;
   const float t4781 = t867 * t895;
   const float t4782 = t847 * t4781;
@@ -15468,7 +15468,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t5844 = t5843 - t5621;
   const float t5845 = t5844 - t5623;
   const float t5846 = t5845 - t5739;
-  if (!(t5846 >= 2.81104458e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5846 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t5847 = 1.0f / t5846;
   const float t5848 = t847 * t895;
   const float t5849 = t734 * t4781;
@@ -16638,7 +16638,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t7013 = t7012 - t6793;
   const float t7014 = t7013 - t6905;
   const float t7015 = t7014 - t6907;
-  if (!(t7015 >= 2.75163291e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7015 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t7016 = 1.0f / t7015;
   const float t7017 = t16 * omega[0];
   const float t7018 = t2 * omega[2];

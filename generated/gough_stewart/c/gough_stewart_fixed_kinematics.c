@@ -1633,7 +1633,7 @@ int gough_stewart_fixed_kinematics_f(const float* R, const float* p, const float
   const float t66 = t63 + t65;
   const float t67 = t52 * t66;
   const float t68 = t62 + t67;
-  if (!(fabsf(t68) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t68) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t69 = 1.0f / t68;
   const float t70 = t0 + t1;
   const float t71 = p[0] + t70;
@@ -1700,7 +1700,7 @@ int gough_stewart_fixed_kinematics_f(const float* R, const float* p, const float
   const float t130 = t128 + t129;
   const float t131 = t115 * t130;
   const float t132 = t126 + t131;
-  if (!(fabsf(t132) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t132) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t133 = 1.0f / t132;
   const float t134 = R[0] * 0.0684040263f;
   const float t135 = R[1] * 0.187938526f;
@@ -1772,7 +1772,7 @@ int gough_stewart_fixed_kinematics_f(const float* R, const float* p, const float
   const float t199 = t196 + t198;
   const float t200 = t185 * t199;
   const float t201 = t195 + t200;
-  if (!(fabsf(t201) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = R[4] * 0.0347296372f;
   const float t204 = R[3] * 0.196961552f;
@@ -1844,7 +1844,7 @@ int gough_stewart_fixed_kinematics_f(const float* R, const float* p, const float
   const float t268 = t266 + t267;
   const float t269 = t258 * t268;
   const float t270 = t264 + t269;
-  if (!(fabsf(t270) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t270) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t271 = 1.0f / t270;
   const float t272 = t203 + t204;
   const float t273 = p[1] - t272;
@@ -1911,7 +1911,7 @@ int gough_stewart_fixed_kinematics_f(const float* R, const float* p, const float
   const float t332 = t330 + t331;
   const float t333 = t323 * t332;
   const float t334 = t328 + t333;
-  if (!(fabsf(t334) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t334) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t335 = 1.0f / t334;
   const float t336 = t134 - t135;
   const float t337 = p[0] + t336;
@@ -1978,7 +1978,7 @@ int gough_stewart_fixed_kinematics_f(const float* R, const float* p, const float
   const float t396 = t393 + t395;
   const float t397 = t386 * t396;
   const float t398 = t392 + t397;
-  if (!(fabsf(t398) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t398) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t399 = 1.0f / t398;
   const float t400 = t66 * t69;
   const float t401 = t8 * omega[0];

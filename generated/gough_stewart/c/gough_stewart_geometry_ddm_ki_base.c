@@ -9166,7 +9166,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t72 = t70 + t71;
   const float t73 = t60 * t72;
   const float t74 = t68 + t73;
-  if (!(fabsf(t74) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t74) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t75 = 1.0f / t74;
   const float t76 = 0.28637132f * geometry[5];
   const float t77 = 0.958118737f * geometry[4];
@@ -9245,7 +9245,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t148 = t145 + t147;
   const float t149 = t133 * t148;
   const float t150 = t144 + t149;
-  if (!(fabsf(t150) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = geometry[9] * 0.686569452f;
   const float t153 = geometry[8] * 0.727064192f;
@@ -9323,7 +9323,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t223 = t221 + t222;
   const float t224 = t209 * t223;
   const float t225 = t219 + t224;
-  if (!(fabsf(t225) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t225) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t226 = 1.0f / t225;
   const float t227 = geometry[13] * 0.231054515f;
   const float t228 = geometry[12] * 0.972940803f;
@@ -9401,7 +9401,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t298 = t296 + t297;
   const float t299 = t288 * t298;
   const float t300 = t294 + t299;
-  if (!(fabsf(t300) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t300) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t301 = 1.0f / t300;
   const float t302 = geometry[17] * 0.231054515f;
   const float t303 = geometry[16] * 0.972940803f;
@@ -9480,7 +9480,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t374 = t372 + t373;
   const float t375 = t363 * t374;
   const float t376 = t370 + t375;
-  if (!(fabsf(t376) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t376) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t377 = 1.0f / t376;
   const float t378 = 0.686569452f * geometry[21];
   const float t379 = 0.727064192f * geometry[20];
@@ -9559,7 +9559,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t450 = t448 + t449;
   const float t451 = t441 * t450;
   const float t452 = t446 + t451;
-  if (!(fabsf(t452) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t452) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t453 = 1.0f / t452;
   const float t454 = t60 * t69;
   const float t455 = t49 * t63;
@@ -9596,7 +9596,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t486 = t482 + t483;
   const float t487 = t484 + t486;
   const float t488 = t485 + t487;
-  if (!(t488 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t488 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t489 = 1.0f / t488;
   const float t490 = t139 * t141;
   const float t491 = t151 * t490;
@@ -9649,7 +9649,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t538 = t535 + t537;
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
-  if (!(t540 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t212;
   const float t543 = t226 * t542;
@@ -9720,7 +9720,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t608 = t605 + t607;
   const float t609 = t608 - t594;
   const float t610 = t609 - t596;
-  if (!(t610 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t611 = 1.0f / t610;
   const float t612 = t276 * t291;
   const float t613 = t301 * t612;
@@ -9811,7 +9811,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t698 = t697 - t681;
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
-  if (!(t700 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t701 = 1.0f / t700;
   const float t702 = t365 * t367;
   const float t703 = t377 * t702;
@@ -9924,7 +9924,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t810 = t809 - t792;
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
-  if (!(t812 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t813 = 1.0f / t812;
   const float t814 = t441 * t447;
   const float t815 = t428 * t432;
@@ -10061,7 +10061,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t946 = t945 - t906;
   const float t947 = t946 - t929;
   const float t948 = t947 - t931;
-  if (!(t948 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t949 = 1.0f / t948;
   const float t950 = t525 * t592;
   const float t951 = t950 - t577;
@@ -11287,7 +11287,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t2171 = chi_base[11] * t1807;
   const float t2172 = t2170 + t2171;
   const float t2173 = t2169 - t2172;
-  if (!(t2173 >= 7.44342175e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2173 >= 0.00363448309f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2174 = 1.0f / t2173;
   const float t2175 = t592 * t884;
   const float t2176 = t592 * t769;
@@ -12231,7 +12231,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t3114 = t3112 + t3113;
   const float t3115 = t3093 - t3114;
   const float t3116 = t3115 - t3111;
-  if (!(t3116 >= 7.42115917e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3116 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t3117 = 1.0f / t3116;
   const float t3118 = t679 * t788;
   const float t3119 = t3118 - t769;
@@ -13177,7 +13177,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t4059 = t4020 - t4058;
   const float t4060 = t4059 - t4053;
   const float t4061 = t4060 - t4055;
-  if (!(t4061 >= 3.04810192e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4061 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t4062 = 1.0f / t4061;
   const float t4063 = t788 * t927;
   const float t4064 = t4063 - t902;
@@ -14150,7 +14150,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t5031 = t5030 - t5022;
   const float t5032 = t5031 - t5024;
   const float t5033 = t5032 - t5026;
-  if (!(t5033 >= 5.64666066e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5033 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t5034 = 1.0f / t5033;
   const float t5035 = t927 * t949;
   const float t5036 = t902 * t5035;
@@ -15113,7 +15113,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t5993 = t5992 - t5972;
   const float t5994 = t5993 - t5985;
   const float t5995 = t5994 - t5987;
-  if (!(t5995 >= 2.81104458e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5995 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t5996 = 1.0f / t5995;
   const float t5997 = t828 * t949;
   const float t5998 = t788 * t5035;
@@ -16088,7 +16088,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t6967 = t6966 - t6956;
   const float t6968 = t6967 - t6958;
   const float t6969 = t6968 - t6960;
-  if (!(t6969 >= 2.75163291e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6969 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t6970 = 1.0f / t6969;
   const float t6971 = t22 * omega[0];
   const float t6972 = t4 * omega[2];

@@ -10447,7 +10447,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t72 = t70 + t71;
   const float t73 = t58 * t72;
   const float t74 = t68 + t73;
-  if (!(fabsf(t74) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t74) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t75 = 1.0f / t74;
   const float t76 = 0.28637132f * geometry[5];
   const float t77 = 0.958118737f * geometry[4];
@@ -10526,7 +10526,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t148 = t146 + t147;
   const float t149 = t137 * t148;
   const float t150 = t144 + t149;
-  if (!(fabsf(t150) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = geometry[9] * 0.686569452f;
   const float t153 = geometry[8] * 0.727064192f;
@@ -10604,7 +10604,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t223 = t220 + t222;
   const float t224 = t201 * t223;
   const float t225 = t219 + t224;
-  if (!(fabsf(t225) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t225) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t226 = 1.0f / t225;
   const float t227 = geometry[13] * 0.231054515f;
   const float t228 = geometry[12] * 0.972940803f;
@@ -10682,7 +10682,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t298 = t296 + t297;
   const float t299 = t284 * t298;
   const float t300 = t294 + t299;
-  if (!(fabsf(t300) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t300) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t301 = 1.0f / t300;
   const float t302 = geometry[17] * 0.231054515f;
   const float t303 = geometry[16] * 0.972940803f;
@@ -10761,7 +10761,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t374 = t371 + t373;
   const float t375 = t359 * t374;
   const float t376 = t370 + t375;
-  if (!(fabsf(t376) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t376) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t377 = 1.0f / t376;
   const float t378 = 0.686569452f * geometry[21];
   const float t379 = 0.727064192f * geometry[20];
@@ -10840,7 +10840,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t450 = t448 + t449;
   const float t451 = t437 * t450;
   const float t452 = t446 + t451;
-  if (!(fabsf(t452) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t452) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t453 = 1.0f / t452;
   const float t454 = t58 * t69;
   const float t455 = t49 * t63;
@@ -10877,7 +10877,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t486 = t482 + t483;
   const float t487 = t484 + t486;
   const float t488 = t485 + t487;
-  if (!(t488 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t488 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t489 = 1.0f / t488;
   const float t490 = t125 * t139;
   const float t491 = t137 * t145;
@@ -10930,7 +10930,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t538 = t535 + t537;
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
-  if (!(t540 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t221;
   const float t543 = t209 * t216;
@@ -11001,7 +11001,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t608 = t605 + t607;
   const float t609 = t608 - t579;
   const float t610 = t609 - t596;
-  if (!(t610 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t611 = 1.0f / t610;
   const float t612 = t284 * t295;
   const float t613 = t277 * t291;
@@ -11092,7 +11092,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t698 = t697 - t681;
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
-  if (!(t700 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t701 = 1.0f / t700;
   const float t702 = t352 * t367;
   const float t703 = t359 * t372;
@@ -11205,7 +11205,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t810 = t809 - t792;
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
-  if (!(t812 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t813 = 1.0f / t812;
   const float t814 = t437 * t447;
   const float t815 = t428 * t443;
@@ -11342,7 +11342,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t946 = t945 - t887;
   const float t947 = t946 - t908;
   const float t948 = t947 - t931;
-  if (!(t948 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t949 = 1.0f / t948;
   const float t950 = t57 * t58;
   const float t951 = t62 * t63;
@@ -12751,7 +12751,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t2354 = t2353 - t2349;
   const float t2355 = t2354 - t2350;
   const float t2356 = t1162 + t2355;
-  if (!(t2356 >= 7.44342175e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2356 >= 0.00363448309f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2357 = 1.0f / t2356;
   const float t2358 = t594 * t885;
   const float t2359 = t594 * t679;
@@ -13842,7 +13842,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t3444 = t3443 - t3441;
   const float t3445 = t3423 + t3444;
   const float t3446 = t3445 - t3439;
-  if (!(t3446 >= 7.42115917e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3446 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t3447 = 1.0f / t3446;
   const float t3448 = t679 * t906;
   const float t3449 = t679 * t788;
@@ -14937,7 +14937,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t4538 = t4493 + t4537;
   const float t4539 = t4538 - t4530;
   const float t4540 = t4539 - t4532;
-  if (!(t4540 >= 3.04810192e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4540 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t4541 = 1.0f / t4540;
   const float t4542 = t788 * t813;
   const float t4543 = t788 * t929;
@@ -16048,7 +16048,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t5648 = t5647 - t5617;
   const float t5649 = t5648 - t5628;
   const float t5650 = t5649 - t5641;
-  if (!(t5650 >= 5.64666066e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5650 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t5651 = 1.0f / t5650;
   const float t5652 = t929 * t949;
   const float t5653 = t849 * t5652;
@@ -17162,7 +17162,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t6761 = t6760 - t6749;
   const float t6762 = t6761 - t6751;
   const float t6763 = t6762 - t6753;
-  if (!(t6763 >= 2.81104458e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6763 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t6764 = 1.0f / t6763;
   const float t6765 = t834 * t949;
   const float t6766 = t849 * t949;
@@ -18291,7 +18291,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t7889 = t7888 - t7848;
   const float t7890 = t7889 - t7863;
   const float t7891 = t7890 - t7880;
-  if (!(t7891 >= 2.75163291e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7891 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t7892 = 1.0f / t7891;
   const float t7893 = t22 * omega[1];
   const float t7894 = t13 * omega[2];

@@ -12241,7 +12241,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t72 = t70 + t71;
   const float t73 = t60 * t72;
   const float t74 = t68 + t73;
-  if (!(fabsf(t74) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t74) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t75 = 1.0f / t74;
   const float t76 = 0.28637132f * geometry[5];
   const float t77 = 0.958118737f * geometry[4];
@@ -12320,7 +12320,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t148 = t145 + t147;
   const float t149 = t133 * t148;
   const float t150 = t144 + t149;
-  if (!(fabsf(t150) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = geometry[9] * 0.686569452f;
   const float t153 = geometry[8] * 0.727064192f;
@@ -12398,7 +12398,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t223 = t221 + t222;
   const float t224 = t209 * t223;
   const float t225 = t219 + t224;
-  if (!(fabsf(t225) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t225) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t226 = 1.0f / t225;
   const float t227 = geometry[13] * 0.231054515f;
   const float t228 = geometry[12] * 0.972940803f;
@@ -12476,7 +12476,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t298 = t296 + t297;
   const float t299 = t288 * t298;
   const float t300 = t294 + t299;
-  if (!(fabsf(t300) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t300) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t301 = 1.0f / t300;
   const float t302 = geometry[17] * 0.231054515f;
   const float t303 = geometry[16] * 0.972940803f;
@@ -12555,7 +12555,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t374 = t372 + t373;
   const float t375 = t363 * t374;
   const float t376 = t370 + t375;
-  if (!(fabsf(t376) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t376) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t377 = 1.0f / t376;
   const float t378 = 0.686569452f * geometry[21];
   const float t379 = 0.727064192f * geometry[20];
@@ -12634,7 +12634,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t450 = t448 + t449;
   const float t451 = t441 * t450;
   const float t452 = t446 + t451;
-  if (!(fabsf(t452) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t452) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t453 = 1.0f / t452;
   const float t454 = t60 * t69;
   const float t455 = t49 * t63;
@@ -12671,7 +12671,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t486 = t482 + t483;
   const float t487 = t484 + t486;
   const float t488 = t485 + t487;
-  if (!(t488 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t488 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t489 = 1.0f / t488;
   const float t490 = t139 * t141;
   const float t491 = t151 * t490;
@@ -12724,7 +12724,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t538 = t535 + t537;
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
-  if (!(t540 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t212;
   const float t543 = t226 * t542;
@@ -12795,7 +12795,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t608 = t605 + t607;
   const float t609 = t608 - t594;
   const float t610 = t609 - t596;
-  if (!(t610 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t611 = 1.0f / t610;
   const float t612 = t276 * t291;
   const float t613 = t301 * t612;
@@ -12886,7 +12886,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t698 = t697 - t681;
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
-  if (!(t700 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t701 = 1.0f / t700;
   const float t702 = t365 * t367;
   const float t703 = t377 * t702;
@@ -12999,7 +12999,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t810 = t809 - t792;
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
-  if (!(t812 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t813 = 1.0f / t812;
   const float t814 = t441 * t447;
   const float t815 = t428 * t432;
@@ -13136,7 +13136,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t946 = t945 - t906;
   const float t947 = t946 - t929;
   const float t948 = t947 - t931;
-  if (!(t948 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t949 = 1.0f / t948;
   const float t950 = t525 * t592;
   const float t951 = t950 - t577;
@@ -14669,7 +14669,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t2478 = t1151 + t2477;
   const float t2479 = t1157 + t2478;
   const float t2480 = t2474 + t2479;
-  if (!(t2480 >= 7.44342175e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2480 >= 0.00363448309f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2481 = 1.0f / t2480;
   const float t2482 = t592 * t884;
   const float t2483 = t592 * t769;
@@ -15726,7 +15726,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t3534 = t3410 + t3533;
   const float t3535 = t3529 + t3534;
   const float t3536 = t3535 - t3404;
-  if (!(t3536 >= 7.42115917e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3536 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t3537 = 1.0f / t3536;
   const float t3538 = t679 * t788;
   const float t3539 = t3538 - t769;
@@ -16912,7 +16912,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t4719 = t4713 + t4718;
   const float t4720 = t4719 - t4586;
   const float t4721 = t4720 - t4588;
-  if (!(t4721 >= 3.04810192e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4721 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t4722 = 1.0f / t4721;
   const float t4723 = t788 * t813;
   const float t4724 = t788 * t927;
@@ -18241,7 +18241,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t6047 = t6046 - t5641;
   const float t6048 = t6047 - t5777;
   const float t6049 = t6048 - t5915;
-  if (!(t6049 >= 5.64666066e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6049 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t6050 = 1.0f / t6049;
   const float t6051 = t927 * t949;
   const float t6052 = t902 * t6051;
@@ -19696,7 +19696,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t7501 = t7500 - t7364;
   const float t7502 = t7501 - t7366;
   const float t7503 = t7502 - t7368;
-  if (!(t7503 >= 2.81104458e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7503 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t7504 = 1.0f / t7503;
   const float t7505 = t788 * t6051;
   const float t7506 = t902 * t949;
@@ -21291,7 +21291,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t9095 = t9094 - t8957;
   const float t9096 = t9095 - t8959;
   const float t9097 = t9096 - t8961;
-  if (!(t9097 >= 2.75163291e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9097 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t9098 = 1.0f / t9097;
   const float t9099 = 0.899426877f * t429;
   const float t9100 = t431 * t9099;

@@ -1826,7 +1826,7 @@ int gough_stewart_geometry_idm_ki_base_lu_f(const float* q, const float* qd, con
   const float t30 = t27 + t29;
   const float t31 = t16 * t30;
   const float t32 = t26 + t31;
-  if (!(fabsf(t32) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t32) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t33 = 1.0f / t32;
   const float t34 = sinf(q[3]);
   const float t35 = cosf(q[4]);
@@ -1861,7 +1861,7 @@ int gough_stewart_geometry_idm_ki_base_lu_f(const float* q, const float* qd, con
   const float t64 = t62 + t63;
   const float t65 = t51 * t64;
   const float t66 = t60 + t65;
-  if (!(fabsf(t66) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t66) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t67 = 1.0f / t66;
   const float t68 = sinf(q[6]);
   const float t69 = cosf(q[7]);
@@ -1896,7 +1896,7 @@ int gough_stewart_geometry_idm_ki_base_lu_f(const float* q, const float* qd, con
   const float t98 = t95 + t97;
   const float t99 = t85 * t98;
   const float t100 = t94 + t99;
-  if (!(fabsf(t100) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = sinf(q[10]);
   const float t103 = t102 * q[11];
@@ -1931,7 +1931,7 @@ int gough_stewart_geometry_idm_ki_base_lu_f(const float* q, const float* qd, con
   const float t132 = t130 + t131;
   const float t133 = t117 * t132;
   const float t134 = t128 + t133;
-  if (!(fabsf(t134) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t134) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t135 = 1.0f / t134;
   const float t136 = sinf(q[12]);
   const float t137 = 0.437071294f * t136;
@@ -1966,7 +1966,7 @@ int gough_stewart_geometry_idm_ki_base_lu_f(const float* q, const float* qd, con
   const float t166 = t163 + t165;
   const float t167 = t145 * t166;
   const float t168 = t162 + t167;
-  if (!(fabsf(t168) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t168) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t169 = 1.0f / t168;
   const float t170 = sinf(q[15]);
   const float t171 = cosf(q[16]);
@@ -2001,7 +2001,7 @@ int gough_stewart_geometry_idm_ki_base_lu_f(const float* q, const float* qd, con
   const float t200 = t198 + t199;
   const float t201 = t190 * t200;
   const float t202 = t196 + t201;
-  if (!(fabsf(t202) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t202) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t203 = 1.0f / t202;
   const float t204 = t21 * qd[0];
   const float t205 = chi_base[10] * t204;

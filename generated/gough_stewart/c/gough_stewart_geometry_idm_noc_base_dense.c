@@ -29828,7 +29828,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t30 = t27 + t29;
   const float t31 = t16 * t30;
   const float t32 = t26 + t31;
-  if (!(fabsf(t32) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t32) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t33 = 1.0f / t32;
   const float t34 = sinf(q[3]);
   const float t35 = cosf(q[4]);
@@ -29863,7 +29863,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t64 = t62 + t63;
   const float t65 = t51 * t64;
   const float t66 = t60 + t65;
-  if (!(fabsf(t66) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t66) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t67 = 1.0f / t66;
   const float t68 = sinf(q[6]);
   const float t69 = cosf(q[7]);
@@ -29898,7 +29898,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t98 = t95 + t97;
   const float t99 = t85 * t98;
   const float t100 = t94 + t99;
-  if (!(fabsf(t100) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = sinf(q[10]);
   const float t103 = t102 * q[11];
@@ -29933,7 +29933,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t132 = t130 + t131;
   const float t133 = t117 * t132;
   const float t134 = t128 + t133;
-  if (!(fabsf(t134) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t134) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t135 = 1.0f / t134;
   const float t136 = sinf(q[12]);
   const float t137 = 0.437071294f * t136;
@@ -29968,7 +29968,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t166 = t163 + t165;
   const float t167 = t145 * t166;
   const float t168 = t162 + t167;
-  if (!(fabsf(t168) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t168) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t169 = 1.0f / t168;
   const float t170 = sinf(q[15]);
   const float t171 = cosf(q[16]);
@@ -30003,7 +30003,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t200 = t198 + t199;
   const float t201 = t190 * t200;
   const float t202 = t196 + t201;
-  if (!(fabsf(t202) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t202) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t203 = 1.0f / t202;
   const float t204 = t8 * t23;
   const float t205 = t16 * t28;
@@ -30049,7 +30049,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t245 = t241 + t242;
   const float t246 = t243 + t245;
   const float t247 = t244 + t246;
-  if (!(t247 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t247 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t248 = 1.0f / t247;
   const float t249 = t51 * t53;
   const float t250 = t67 * t249;
@@ -30111,7 +30111,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t306 = t303 + t305;
   const float t307 = t304 + t306;
   const float t308 = t307 - t295;
-  if (!(t308 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t309 = 1.0f / t308;
   const float t310 = R[3] * geometry[10];
   const float t311 = R[4] * geometry[11];
@@ -30191,7 +30191,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t385 = t382 + t384;
   const float t386 = t385 - t356;
   const float t387 = t386 - t373;
-  if (!(t387 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t388 = 1.0f / t387;
   const float t389 = t117 * t125;
   const float t390 = t135 * t389;
@@ -30291,7 +30291,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t484 = t483 - t435;
   const float t485 = t484 - t452;
   const float t486 = t485 - t471;
-  if (!(t486 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t487 = 1.0f / t486;
   const float t488 = t153 * t155;
   const float t489 = t169 * t488;
@@ -30413,7 +30413,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t605 = t604 - t587;
   const float t606 = t605 - t589;
   const float t607 = t606 - t591;
-  if (!(t607 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t608 = 1.0f / t607;
   const float t609 = t178 * t193;
   const float t610 = t203 * t609;
@@ -30559,7 +30559,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
   const float t750 = t749 - t691;
   const float t751 = t750 - t712;
   const float t752 = t751 - t735;
-  if (!(t752 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t753 = 1.0f / t752;
   const float t754 = t293 * t371;
   const float t755 = t754 - t354;

@@ -1702,7 +1702,7 @@ int gough_stewart_geometry_kinematics_f(const float* R, const float* p, const fl
   const float t72 = t70 + t71;
   const float t73 = t60 * t72;
   const float t74 = t68 + t73;
-  if (!(fabsf(t74) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t74) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t75 = 1.0f / t74;
   const float t76 = 0.28637132f * geometry[5];
   const float t77 = 0.958118737f * geometry[4];
@@ -1781,7 +1781,7 @@ int gough_stewart_geometry_kinematics_f(const float* R, const float* p, const fl
   const float t148 = t145 + t147;
   const float t149 = t133 * t148;
   const float t150 = t144 + t149;
-  if (!(fabsf(t150) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = geometry[9] * 0.686569452f;
   const float t153 = geometry[8] * 0.727064192f;
@@ -1859,7 +1859,7 @@ int gough_stewart_geometry_kinematics_f(const float* R, const float* p, const fl
   const float t223 = t221 + t222;
   const float t224 = t209 * t223;
   const float t225 = t219 + t224;
-  if (!(fabsf(t225) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t225) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t226 = 1.0f / t225;
   const float t227 = geometry[13] * 0.231054515f;
   const float t228 = geometry[12] * 0.972940803f;
@@ -1937,7 +1937,7 @@ int gough_stewart_geometry_kinematics_f(const float* R, const float* p, const fl
   const float t298 = t296 + t297;
   const float t299 = t288 * t298;
   const float t300 = t294 + t299;
-  if (!(fabsf(t300) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t300) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t301 = 1.0f / t300;
   const float t302 = geometry[17] * 0.231054515f;
   const float t303 = geometry[16] * 0.972940803f;
@@ -2016,7 +2016,7 @@ int gough_stewart_geometry_kinematics_f(const float* R, const float* p, const fl
   const float t374 = t372 + t373;
   const float t375 = t363 * t374;
   const float t376 = t370 + t375;
-  if (!(fabsf(t376) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t376) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t377 = 1.0f / t376;
   const float t378 = 0.686569452f * geometry[21];
   const float t379 = 0.727064192f * geometry[20];
@@ -2095,7 +2095,7 @@ int gough_stewart_geometry_kinematics_f(const float* R, const float* p, const fl
   const float t450 = t448 + t449;
   const float t451 = t441 * t450;
   const float t452 = t446 + t451;
-  if (!(fabsf(t452) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t452) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t453 = 1.0f / t452;
   const float t454 = t22 * omega[0];
   const float t455 = t4 * omega[2];

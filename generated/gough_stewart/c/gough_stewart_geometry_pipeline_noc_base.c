@@ -4473,7 +4473,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t72 = t70 + t71;
   const float t73 = t58 * t72;
   const float t74 = t68 + t73;
-  if (!(fabsf(t74) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t74) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t75 = 1.0f / t74;
   const float t76 = 0.28637132f * geometry[5];
   const float t77 = 0.958118737f * geometry[4];
@@ -4552,7 +4552,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t148 = t146 + t147;
   const float t149 = t137 * t148;
   const float t150 = t144 + t149;
-  if (!(fabsf(t150) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = geometry[9] * 0.686569452f;
   const float t153 = geometry[8] * 0.727064192f;
@@ -4630,7 +4630,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t223 = t220 + t222;
   const float t224 = t201 * t223;
   const float t225 = t219 + t224;
-  if (!(fabsf(t225) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t225) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t226 = 1.0f / t225;
   const float t227 = geometry[13] * 0.231054515f;
   const float t228 = geometry[12] * 0.972940803f;
@@ -4708,7 +4708,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t298 = t296 + t297;
   const float t299 = t284 * t298;
   const float t300 = t294 + t299;
-  if (!(fabsf(t300) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t300) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t301 = 1.0f / t300;
   const float t302 = geometry[17] * 0.231054515f;
   const float t303 = geometry[16] * 0.972940803f;
@@ -4787,7 +4787,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t374 = t371 + t373;
   const float t375 = t359 * t374;
   const float t376 = t370 + t375;
-  if (!(fabsf(t376) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t376) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t377 = 1.0f / t376;
   const float t378 = 0.686569452f * geometry[21];
   const float t379 = 0.727064192f * geometry[20];
@@ -4866,7 +4866,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t450 = t448 + t449;
   const float t451 = t437 * t450;
   const float t452 = t446 + t451;
-  if (!(fabsf(t452) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t452) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t453 = 1.0f / t452;
   const float t454 = t58 * t69;
   const float t455 = t49 * t63;
@@ -4903,7 +4903,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t486 = t482 + t483;
   const float t487 = t484 + t486;
   const float t488 = t485 + t487;
-  if (!(t488 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t488 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t489 = 1.0f / t488;
   const float t490 = t125 * t139;
   const float t491 = t137 * t145;
@@ -4956,7 +4956,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t538 = t535 + t537;
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
-  if (!(t540 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t221;
   const float t543 = t209 * t216;
@@ -5027,7 +5027,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t608 = t605 + t607;
   const float t609 = t608 - t579;
   const float t610 = t609 - t596;
-  if (!(t610 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t611 = 1.0f / t610;
   const float t612 = t284 * t295;
   const float t613 = t277 * t291;
@@ -5118,7 +5118,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t698 = t697 - t681;
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
-  if (!(t700 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t701 = 1.0f / t700;
   const float t702 = t352 * t367;
   const float t703 = t359 * t372;
@@ -5231,7 +5231,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t810 = t809 - t792;
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
-  if (!(t812 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t813 = 1.0f / t812;
   const float t814 = t437 * t447;
   const float t815 = t428 * t443;
@@ -5368,7 +5368,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
   const float t946 = t945 - t887;
   const float t947 = t946 - t908;
   const float t948 = t947 - t931;
-  if (!(t948 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t949 = 1.0f / t948;
   const float t950 = t445 * t453;
   const float t951 = 0.686569452f * t950;

@@ -10353,7 +10353,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t66 = t63 + t65;
   const float t67 = t52 * t66;
   const float t68 = t62 + t67;
-  if (!(fabsf(t68) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t68) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t69 = 1.0f / t68;
   const float t70 = t0 + t1;
   const float t71 = p[0] + t70;
@@ -10420,7 +10420,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t130 = t128 + t129;
   const float t131 = t115 * t130;
   const float t132 = t126 + t131;
-  if (!(fabsf(t132) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t132) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t133 = 1.0f / t132;
   const float t134 = R[0] * 0.0684040263f;
   const float t135 = R[1] * 0.187938526f;
@@ -10492,7 +10492,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t199 = t196 + t198;
   const float t200 = t185 * t199;
   const float t201 = t195 + t200;
-  if (!(fabsf(t201) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = R[4] * 0.0347296372f;
   const float t204 = R[3] * 0.196961552f;
@@ -10564,7 +10564,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t268 = t266 + t267;
   const float t269 = t258 * t268;
   const float t270 = t264 + t269;
-  if (!(fabsf(t270) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t270) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t271 = 1.0f / t270;
   const float t272 = t203 + t204;
   const float t273 = p[1] - t272;
@@ -10631,7 +10631,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t332 = t330 + t331;
   const float t333 = t323 * t332;
   const float t334 = t328 + t333;
-  if (!(fabsf(t334) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t334) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t335 = 1.0f / t334;
   const float t336 = t134 - t135;
   const float t337 = p[0] + t336;
@@ -10698,7 +10698,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t396 = t393 + t395;
   const float t397 = t386 * t396;
   const float t398 = t392 + t397;
-  if (!(fabsf(t398) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t398) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t399 = 1.0f / t398;
   const float t400 = t45 * t55;
   const float t401 = t69 * t400;
@@ -10735,7 +10735,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t432 = t428 + t429;
   const float t433 = t430 + t432;
   const float t434 = t431 + t433;
-  if (!(t434 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t434 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t435 = 1.0f / t434;
   const float t436 = t115 * t123;
   const float t437 = t133 * t436;
@@ -10788,7 +10788,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t484 = t481 + t483;
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
-  if (!(t486 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -10859,7 +10859,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t554 = t551 + t553;
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
-  if (!(t556 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -10950,7 +10950,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t644 = t643 - t610;
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
-  if (!(t646 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -11063,7 +11063,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t756 = t755 - t738;
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
-  if (!(t758 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -11200,7 +11200,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t892 = t891 - t873;
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
-  if (!(t894 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t895 = 1.0f / t894;
   const float t896 = t396 * t399;
   const float t897 = t336 * t896;
@@ -12584,7 +12584,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t2275 = t2274 - t2272;
   const float t2276 = t2275 - t2273;
   const float t2277 = t2271 + t2276;
-  if (!(t2277 >= 7.44342175e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2277 >= 0.00363448309f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2278 = 1.0f / t2277;
   const float t2279 = t540 * t716;
   const float t2280 = t540 * t627;
@@ -13676,7 +13676,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t3366 = t3365 - t3363;
   const float t3367 = t3346 + t3366;
   const float t3368 = t3367 - t3361;
-  if (!(t3368 >= 7.42115917e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3368 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t3369 = 1.0f / t3368;
   const float t3370 = t627 * t734;
   const float t3371 = t3370 - t716;
@@ -14775,7 +14775,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t4464 = t4425 + t4463;
   const float t4465 = t4464 - t4456;
   const float t4466 = t4465 - t4458;
-  if (!(t4466 >= 3.04810192e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4466 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t4467 = 1.0f / t4466;
   const float t4468 = t734 * t867;
   const float t4469 = t4468 - t847;
@@ -15879,7 +15879,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t5567 = t5566 - t5545;
   const float t5568 = t5567 - t5547;
   const float t5569 = t5568 - t5560;
-  if (!(t5569 >= 5.64666066e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5569 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t5570 = 1.0f / t5569;
   const float t5571 = t867 * t895;
   const float t5572 = t847 * t5571;
@@ -16998,7 +16998,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t6685 = t6684 - t6649;
   const float t6686 = t6685 - t6675;
   const float t6687 = t6686 - t6677;
-  if (!(t6687 >= 2.81104458e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6687 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t6688 = 1.0f / t6687;
   const float t6689 = t847 * t895;
   const float t6690 = t734 * t5571;
@@ -18136,7 +18136,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t7822 = t7821 - t7794;
   const float t7823 = t7822 - t7796;
   const float t7824 = t7823 - t7813;
-  if (!(t7824 >= 2.75163291e-12f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7824 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t7825 = 1.0f / t7824;
   const float t7826 = t16 * omega[0];
   const float t7827 = t2 * omega[2];

@@ -7690,7 +7690,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t30 = t27 + t29;
   const float t31 = t16 * t30;
   const float t32 = t26 + t31;
-  if (!(fabsf(t32) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t32) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t33 = 1.0f / t32;
   const float t34 = sinf(q[3]);
   const float t35 = cosf(q[4]);
@@ -7725,7 +7725,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t64 = t62 + t63;
   const float t65 = t51 * t64;
   const float t66 = t60 + t65;
-  if (!(fabsf(t66) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t66) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t67 = 1.0f / t66;
   const float t68 = sinf(q[6]);
   const float t69 = cosf(q[7]);
@@ -7760,7 +7760,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t98 = t95 + t97;
   const float t99 = t85 * t98;
   const float t100 = t94 + t99;
-  if (!(fabsf(t100) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = sinf(q[10]);
   const float t103 = t102 * q[11];
@@ -7795,7 +7795,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t132 = t130 + t131;
   const float t133 = t117 * t132;
   const float t134 = t128 + t133;
-  if (!(fabsf(t134) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t134) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t135 = 1.0f / t134;
   const float t136 = sinf(q[12]);
   const float t137 = 0.437071294f * t136;
@@ -7830,7 +7830,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t166 = t163 + t165;
   const float t167 = t145 * t166;
   const float t168 = t162 + t167;
-  if (!(fabsf(t168) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t168) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t169 = 1.0f / t168;
   const float t170 = sinf(q[15]);
   const float t171 = cosf(q[16]);
@@ -7865,7 +7865,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t200 = t198 + t199;
   const float t201 = t190 * t200;
   const float t202 = t196 + t201;
-  if (!(fabsf(t202) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t202) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t203 = 1.0f / t202;
   const float t204 = t8 * t23;
   const float t205 = t16 * t28;
@@ -7911,7 +7911,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t245 = t241 + t242;
   const float t246 = t243 + t245;
   const float t247 = t244 + t246;
-  if (!(t247 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t247 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t248 = 1.0f / t247;
   const float t249 = t51 * t53;
   const float t250 = t67 * t249;
@@ -7967,7 +7967,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t300 = t297 + t299;
   const float t301 = t298 + t300;
   const float t302 = t301 - t289;
-  if (!(t302 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t303 = 1.0f / t302;
   const float t304 = R[6] * 0.0684040263f;
   const float t305 = R[7] * 0.187938526f;
@@ -8047,7 +8047,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t379 = t376 + t378;
   const float t380 = t379 - t350;
   const float t381 = t380 - t367;
-  if (!(t381 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t382 = 1.0f / t381;
   const float t383 = t117 * t125;
   const float t384 = t135 * t383;
@@ -8147,7 +8147,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t478 = t477 - t444;
   const float t479 = t478 - t463;
   const float t480 = t479 - t465;
-  if (!(t480 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t481 = 1.0f / t480;
   const float t482 = t153 * t155;
   const float t483 = t169 * t482;
@@ -8263,7 +8263,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t593 = t592 - t575;
   const float t594 = t593 - t577;
   const float t595 = t594 - t579;
-  if (!(t595 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t596 = 1.0f / t595;
   const float t597 = t317 - t318;
   const float t598 = t178 * t182;
@@ -8403,7 +8403,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t732 = t731 - t713;
   const float t733 = t732 - t715;
   const float t734 = t733 - t717;
-  if (!(t734 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t735 = 1.0f / t734;
   const float t736 = t200 * t203;
   const float t737 = t195 * t203;

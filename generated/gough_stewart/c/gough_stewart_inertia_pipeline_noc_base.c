@@ -4419,7 +4419,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t66 = t63 + t65;
   const float t67 = t52 * t66;
   const float t68 = t62 + t67;
-  if (!(fabsf(t68) >= 2.5031872e-07f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t68) >= 0.00282744528f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t69 = 1.0f / t68;
   const float t70 = t0 + t1;
   const float t71 = p[0] + t70;
@@ -4486,7 +4486,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t130 = t128 + t129;
   const float t131 = t115 * t130;
   const float t132 = t126 + t131;
-  if (!(fabsf(t132) >= 2.5031872e-07f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t132) >= 0.00282744528f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t133 = 1.0f / t132;
   const float t134 = R[0] * 0.0684040263f;
   const float t135 = R[1] * 0.187938526f;
@@ -4558,7 +4558,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t199 = t196 + t198;
   const float t200 = t185 * t199;
   const float t201 = t195 + t200;
-  if (!(fabsf(t201) >= 2.5031872e-07f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 0.00282744528f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = R[4] * 0.0347296372f;
   const float t204 = R[3] * 0.196961552f;
@@ -4630,7 +4630,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t268 = t266 + t267;
   const float t269 = t258 * t268;
   const float t270 = t264 + t269;
-  if (!(fabsf(t270) >= 2.5031872e-07f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t270) >= 0.00282744528f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t271 = 1.0f / t270;
   const float t272 = t203 + t204;
   const float t273 = p[1] - t272;
@@ -4697,7 +4697,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t332 = t330 + t331;
   const float t333 = t323 * t332;
   const float t334 = t328 + t333;
-  if (!(fabsf(t334) >= 2.5031872e-07f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t334) >= 0.00282744528f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t335 = 1.0f / t334;
   const float t336 = t134 - t135;
   const float t337 = p[0] + t336;
@@ -4764,7 +4764,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t396 = t393 + t395;
   const float t397 = t386 * t396;
   const float t398 = t392 + t397;
-  if (!(fabsf(t398) >= 2.5031872e-07f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t398) >= 0.00282744528f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t399 = 1.0f / t398;
   const float t400 = t45 * t55;
   const float t401 = t69 * t400;
@@ -4801,7 +4801,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t432 = t428 + t429;
   const float t433 = t430 + t432;
   const float t434 = t431 + t433;
-  if (!(t434 >= 1.96996846e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t434 >= 0.000961898651f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t435 = 1.0f / t434;
   const float t436 = t115 * t123;
   const float t437 = t133 * t436;
@@ -4854,7 +4854,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t484 = t481 + t483;
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
-  if (!(t486 >= 1.74400295e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -4925,7 +4925,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t554 = t551 + t553;
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
-  if (!(t556 >= 1.19108965e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -5016,7 +5016,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t644 = t643 - t610;
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
-  if (!(t646 >= 1.73124319e-12f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -5129,7 +5129,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t756 = t755 - t738;
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
-  if (!(t758 >= 9.63926204e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -5266,7 +5266,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
   const float t892 = t891 - t873;
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
-  if (!(t894 >= 9.43421881e-13f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t895 = 1.0f / t894;
   const float t896 = t391 * t399;
   const float t897 = 0.686569452f * t896;

@@ -103,7 +103,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t30 = t27 + t29;
   const T t31 = t16 * t30;
   const T t32 = t26 + t31;
-  if (!(abs(t32) >= T(2.50318713799541e-07))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t32) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t33 = T(1.0) / t32;
   const T t34 = sin(q[3]);
   const T t35 = cos(q[4]);
@@ -138,7 +138,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t64 = t62 + t63;
   const T t65 = t51 * t64;
   const T t66 = t60 + t65;
-  if (!(abs(t66) >= T(2.50318713799541e-07))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t66) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t67 = T(1.0) / t66;
   const T t68 = sin(q[6]);
   const T t69 = cos(q[7]);
@@ -173,7 +173,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t98 = t95 + t97;
   const T t99 = t85 * t98;
   const T t100 = t94 + t99;
-  if (!(abs(t100) >= T(2.50318713799541e-07))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = sin(q[10]);
   const T t103 = t102 * q[11];
@@ -208,7 +208,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t132 = t130 + t131;
   const T t133 = t117 * t132;
   const T t134 = t128 + t133;
-  if (!(abs(t134) >= T(2.5031871379954105e-07))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t134) >= guard_threshold<T>(2.5031871379954105e-07, 0.00282744528f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t135 = T(1.0) / t134;
   const T t136 = sin(q[12]);
   const T t137 = T(0.43707129616286844) * t136;
@@ -243,7 +243,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t166 = t163 + t165;
   const T t167 = t145 * t166;
   const T t168 = t162 + t167;
-  if (!(abs(t168) >= T(2.50318713799541e-07))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t168) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t169 = T(1.0) / t168;
   const T t170 = sin(q[15]);
   const T t171 = cos(q[16]);
@@ -278,7 +278,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t200 = t198 + t199;
   const T t201 = t190 * t200;
   const T t202 = t196 + t201;
-  if (!(abs(t202) >= T(2.503187137995411e-07))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t202) >= guard_threshold<T>(2.503187137995411e-07, 0.00282744528f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t203 = T(1.0) / t202;
   const T t204 = R[6] * T(0.068404028665133745);
   const T t205 = R[7] * T(0.18793852415718168);

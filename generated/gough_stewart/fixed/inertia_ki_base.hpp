@@ -79,7 +79,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t30 = t27 + t29;
   const T t31 = t16 * t30;
   const T t32 = t26 + t31;
-  if (!(abs(t32) >= T(2.50318713799541e-07))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t32) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t33 = T(1.0) / t32;
   const T t34 = sin(q[3]);
   const T t35 = cos(q[4]);
@@ -114,7 +114,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t64 = t62 + t63;
   const T t65 = t51 * t64;
   const T t66 = t60 + t65;
-  if (!(abs(t66) >= T(2.50318713799541e-07))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t66) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t67 = T(1.0) / t66;
   const T t68 = sin(q[6]);
   const T t69 = cos(q[7]);
@@ -149,7 +149,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t98 = t95 + t97;
   const T t99 = t85 * t98;
   const T t100 = t94 + t99;
-  if (!(abs(t100) >= T(2.50318713799541e-07))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = sin(q[10]);
   const T t103 = t102 * q[11];
@@ -184,7 +184,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t132 = t130 + t131;
   const T t133 = t117 * t132;
   const T t134 = t128 + t133;
-  if (!(abs(t134) >= T(2.5031871379954105e-07))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t134) >= guard_threshold<T>(2.5031871379954105e-07, 0.00282744528f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t135 = T(1.0) / t134;
   const T t136 = sin(q[12]);
   const T t137 = T(0.43707129616286844) * t136;
@@ -219,7 +219,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t166 = t163 + t165;
   const T t167 = t145 * t166;
   const T t168 = t162 + t167;
-  if (!(abs(t168) >= T(2.50318713799541e-07))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t168) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t169 = T(1.0) / t168;
   const T t170 = sin(q[15]);
   const T t171 = cos(q[16]);
@@ -254,7 +254,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t200 = t198 + t199;
   const T t201 = t190 * t200;
   const T t202 = t196 + t201;
-  if (!(abs(t202) >= T(2.503187137995411e-07))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t202) >= guard_threshold<T>(2.503187137995411e-07, 0.00282744528f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t203 = T(1.0) / t202;
   const T t204 = t8 * t23;
   const T t205 = t16 * t28;
@@ -300,7 +300,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t245 = t241 + t242;
   const T t246 = t243 + t245;
   const T t247 = t244 + t246;
-  if (!(t247 >= T(1.9699684955066599e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t247 >= guard_threshold<T>(1.9699684955066599e-12, 0.000961898651f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t248 = T(1.0) / t247;
   const T t249 = t51 * t53;
   const T t250 = t67 * t249;
@@ -356,7 +356,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t300 = t297 + t299;
   const T t301 = t298 + t300;
   const T t302 = t301 - t289;
-  if (!(t302 >= T(1.7440029701018207e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t303 = T(1.0) / t302;
   const T t304 = R[6] * T(0.068404028665133745);
   const T t305 = R[7] * T(0.18793852415718168);
@@ -436,7 +436,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t379 = t376 + t378;
   const T t380 = t379 - t350;
   const T t381 = t380 - t367;
-  if (!(t381 >= T(1.1910896588006362e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t382 = T(1.0) / t381;
   const T t383 = t117 * t125;
   const T t384 = t135 * t383;
@@ -536,7 +536,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t478 = t477 - t444;
   const T t479 = t478 - t463;
   const T t480 = t479 - t465;
-  if (!(t480 >= T(1.731243148742052e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t481 = T(1.0) / t480;
   const T t482 = t153 * t155;
   const T t483 = t169 * t482;
@@ -652,7 +652,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t593 = t592 - t575;
   const T t594 = t593 - t577;
   const T t595 = t594 - t579;
-  if (!(t595 >= T(9.6392622319913668e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t596 = T(1.0) / t595;
   const T t597 = t317 - t318;
   const T t598 = t178 * t182;
@@ -792,7 +792,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t732 = t731 - t713;
   const T t733 = t732 - t715;
   const T t734 = t733 - t717;
-  if (!(t734 >= T(9.4342188531869374e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t735 = T(1.0) / t734;
   const T t736 = t182 * t189;
   const T t737 = t177 * t197;

@@ -128,7 +128,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t66 = t63 + t65;
   const T t67 = t52 * t66;
   const T t68 = t62 + t67;
-  if (!(abs(t68) >= T(2.50318713799541e-07))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t68) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t69 = T(1.0) / t68;
   const T t70 = t0 + t1;
   const T t71 = p[0] + t70;
@@ -195,7 +195,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t130 = t128 + t129;
   const T t131 = t115 * t130;
   const T t132 = t126 + t131;
-  if (!(abs(t132) >= T(2.50318713799541e-07))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t132) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t133 = T(1.0) / t132;
   const T t134 = R[0] * T(0.068404028665133745);
   const T t135 = R[1] * T(0.18793852415718168);
@@ -267,7 +267,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t199 = t196 + t198;
   const T t200 = t185 * t199;
   const T t201 = t195 + t200;
-  if (!(abs(t201) >= T(2.50318713799541e-07))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t201) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t202 = T(1.0) / t201;
   const T t203 = R[4] * T(0.034729635533386073);
   const T t204 = R[3] * T(0.19696155060244161);
@@ -339,7 +339,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t268 = t266 + t267;
   const T t269 = t258 * t268;
   const T t270 = t264 + t269;
-  if (!(abs(t270) >= T(2.5031871379954105e-07))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t270) >= guard_threshold<T>(2.5031871379954105e-07, 0.00282744528f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t271 = T(1.0) / t270;
   const T t272 = t203 + t204;
   const T t273 = p[1] - t272;
@@ -406,7 +406,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t332 = t330 + t331;
   const T t333 = t323 * t332;
   const T t334 = t328 + t333;
-  if (!(abs(t334) >= T(2.50318713799541e-07))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t334) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t335 = T(1.0) / t334;
   const T t336 = t134 - t135;
   const T t337 = p[0] + t336;
@@ -473,7 +473,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t396 = t393 + t395;
   const T t397 = t386 * t396;
   const T t398 = t392 + t397;
-  if (!(abs(t398) >= T(2.503187137995411e-07))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t398) >= guard_threshold<T>(2.503187137995411e-07, 0.00282744528f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t399 = T(1.0) / t398;
   const T t400 = t66 * t69;
   const T t401 = t8 * omega[0];

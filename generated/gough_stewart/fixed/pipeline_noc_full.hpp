@@ -131,7 +131,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t66 = t63 + t65;
   const T t67 = t52 * t66;
   const T t68 = t62 + t67;
-  if (!(abs(t68) >= T(2.50318713799541e-07))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t68) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t69 = T(1.0) / t68;
   const T t70 = t0 + t1;
   const T t71 = p[0] + t70;
@@ -198,7 +198,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t130 = t128 + t129;
   const T t131 = t115 * t130;
   const T t132 = t126 + t131;
-  if (!(abs(t132) >= T(2.50318713799541e-07))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t132) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t133 = T(1.0) / t132;
   const T t134 = R[0] * T(0.068404028665133745);
   const T t135 = R[1] * T(0.18793852415718168);
@@ -270,7 +270,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t199 = t196 + t198;
   const T t200 = t185 * t199;
   const T t201 = t195 + t200;
-  if (!(abs(t201) >= T(2.50318713799541e-07))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t201) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t202 = T(1.0) / t201;
   const T t203 = R[4] * T(0.034729635533386073);
   const T t204 = R[3] * T(0.19696155060244161);
@@ -342,7 +342,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t268 = t266 + t267;
   const T t269 = t258 * t268;
   const T t270 = t264 + t269;
-  if (!(abs(t270) >= T(2.5031871379954105e-07))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t270) >= guard_threshold<T>(2.5031871379954105e-07, 0.00282744528f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t271 = T(1.0) / t270;
   const T t272 = t203 + t204;
   const T t273 = p[1] - t272;
@@ -409,7 +409,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t332 = t330 + t331;
   const T t333 = t323 * t332;
   const T t334 = t328 + t333;
-  if (!(abs(t334) >= T(2.50318713799541e-07))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t334) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t335 = T(1.0) / t334;
   const T t336 = t134 - t135;
   const T t337 = p[0] + t336;
@@ -476,7 +476,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t396 = t393 + t395;
   const T t397 = t386 * t396;
   const T t398 = t392 + t397;
-  if (!(abs(t398) >= T(2.503187137995411e-07))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t398) >= guard_threshold<T>(2.503187137995411e-07, 0.00282744528f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t399 = T(1.0) / t398;
   const T t400 = t45 * t55;
   const T t401 = t69 * t400;
@@ -513,7 +513,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t432 = t428 + t429;
   const T t433 = t430 + t432;
   const T t434 = t431 + t433;
-  if (!(t434 >= T(1.9699684955066599e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t434 >= guard_threshold<T>(1.9699684955066599e-12, 0.000961898651f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t435 = T(1.0) / t434;
   const T t436 = t115 * t123;
   const T t437 = t133 * t436;
@@ -566,7 +566,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t484 = t481 + t483;
   const T t485 = t482 + t484;
   const T t486 = t485 - t473;
-  if (!(t486 >= T(1.7440029701018207e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t487 = T(1.0) / t486;
   const T t488 = t177 * t188;
   const T t489 = t202 * t488;
@@ -637,7 +637,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t554 = t551 + t553;
   const T t555 = t554 - t525;
   const T t556 = t555 - t542;
-  if (!(t556 >= T(1.1910896588006362e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t557 = T(1.0) / t556;
   const T t558 = t258 * t265;
   const T t559 = t246 * t250;
@@ -728,7 +728,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t644 = t643 - t610;
   const T t645 = t644 - t629;
   const T t646 = t645 - t631;
-  if (!(t646 >= T(1.731243148742052e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t647 = T(1.0) / t646;
   const T t648 = t323 * t329;
   const T t649 = t310 * t314;
@@ -841,7 +841,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t756 = t755 - t738;
   const T t757 = t756 - t740;
   const T t758 = t757 - t742;
-  if (!(t758 >= T(9.6392622319913668e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t759 = T(1.0) / t758;
   const T t760 = t374 * t389;
   const T t761 = t399 * t760;
@@ -978,7 +978,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t892 = t891 - t873;
   const T t893 = t892 - t875;
   const T t894 = t893 - t877;
-  if (!(t894 >= T(9.4342188531869374e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t895 = T(1.0) / t894;
   const T t896 = t391 * t399;
   const T t897 = T(0.68656947846475613) * t896;

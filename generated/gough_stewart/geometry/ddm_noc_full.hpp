@@ -139,7 +139,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t72 = t70 + t71;
   const T t73 = t58 * t72;
   const T t74 = t68 + t73;
-  if (!(abs(t74) >= T(2.50318713799541e-07))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t74) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t75 = T(1.0) / t74;
   const T t76 = T(0.2863713283398121) * geometry[5];
   const T t77 = T(0.95811870992319714) * geometry[4];
@@ -218,7 +218,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t148 = t146 + t147;
   const T t149 = t137 * t148;
   const T t150 = t144 + t149;
-  if (!(abs(t150) >= T(2.50318713799541e-07))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t150) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t151 = T(1.0) / t150;
   const T t152 = geometry[9] * T(0.68656947846475613);
   const T t153 = geometry[8] * T(0.72706420021937046);
@@ -296,7 +296,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t223 = t220 + t222;
   const T t224 = t201 * t223;
   const T t225 = t219 + t224;
-  if (!(abs(t225) >= T(2.50318713799541e-07))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t225) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t226 = T(1.0) / t225;
   const T t227 = geometry[13] * T(0.23105450970382652);
   const T t228 = geometry[12] * T(0.97294080680456829);
@@ -374,7 +374,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t298 = t296 + t297;
   const T t299 = t284 * t298;
   const T t300 = t294 + t299;
-  if (!(abs(t300) >= T(2.5031871379954105e-07))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t300) >= guard_threshold<T>(2.5031871379954105e-07, 0.00282744528f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t301 = T(1.0) / t300;
   const T t302 = geometry[17] * T(0.23105450970382693);
   const T t303 = geometry[16] * T(0.97294080680456818);
@@ -453,7 +453,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t374 = t371 + t373;
   const T t375 = t359 * t374;
   const T t376 = t370 + t375;
-  if (!(abs(t376) >= T(2.50318713799541e-07))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t376) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t377 = T(1.0) / t376;
   const T t378 = T(0.68656947846475613) * geometry[21];
   const T t379 = T(0.72706420021937046) * geometry[20];
@@ -532,7 +532,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t450 = t448 + t449;
   const T t451 = t437 * t450;
   const T t452 = t446 + t451;
-  if (!(abs(t452) >= T(2.503187137995411e-07))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t452) >= guard_threshold<T>(2.503187137995411e-07, 0.00282744528f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t453 = T(1.0) / t452;
   const T t454 = t58 * t69;
   const T t455 = t49 * t63;
@@ -569,7 +569,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t486 = t482 + t483;
   const T t487 = t484 + t486;
   const T t488 = t485 + t487;
-  if (!(t488 >= T(1.9699684955066599e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t488 >= guard_threshold<T>(1.9699684955066599e-12, 0.000961898651f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t489 = T(1.0) / t488;
   const T t490 = t125 * t139;
   const T t491 = t137 * t145;
@@ -622,7 +622,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t538 = t535 + t537;
   const T t539 = t536 + t538;
   const T t540 = t539 - t527;
-  if (!(t540 >= T(1.7440029701018207e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t541 = T(1.0) / t540;
   const T t542 = t201 * t221;
   const T t543 = t209 * t216;
@@ -693,7 +693,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t608 = t605 + t607;
   const T t609 = t608 - t579;
   const T t610 = t609 - t596;
-  if (!(t610 >= T(1.1910896588006362e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t611 = T(1.0) / t610;
   const T t612 = t284 * t295;
   const T t613 = t277 * t291;
@@ -784,7 +784,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t698 = t697 - t681;
   const T t699 = t698 - t683;
   const T t700 = t699 - t685;
-  if (!(t700 >= T(1.731243148742052e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t701 = T(1.0) / t700;
   const T t702 = t352 * t367;
   const T t703 = t359 * t372;
@@ -897,7 +897,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t810 = t809 - t792;
   const T t811 = t810 - t794;
   const T t812 = t811 - t796;
-  if (!(t812 >= T(9.6392622319913668e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t813 = T(1.0) / t812;
   const T t814 = t437 * t447;
   const T t815 = t428 * t443;
@@ -1034,7 +1034,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t946 = t945 - t887;
   const T t947 = t946 - t908;
   const T t948 = t947 - t931;
-  if (!(t948 >= T(9.4342188531869374e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t949 = T(1.0) / t948;
   const T t950 = t525 * t594;
   const T t951 = t950 - t577;
@@ -2738,7 +2738,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2649 = t1151 + t2648;
   const T t2650 = t1157 + t2649;
   const T t2651 = t2645 + t2650;
-  if (!(t2651 >= T(7.4434215298820174e-12))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2651 >= guard_threshold<T>(7.4434215298820174e-12, 0.00363448309f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t2652 = T(1.0) / t2651;
   const T t2653 = t594 * t885;
   const T t2654 = t594 * t679;
@@ -3950,7 +3950,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3860 = t3736 + t3859;
   const T t3861 = t3855 + t3860;
   const T t3862 = t3861 - t3730;
-  if (!(t3862 >= T(7.4211592601337435e-12))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3862 >= guard_threshold<T>(7.4211592601337435e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t3863 = T(1.0) / t3862;
   const T t3864 = t679 * t906;
   const T t3865 = t679 * t788;
@@ -5291,7 +5291,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5200 = t5194 + t5199;
   const T t5201 = t5200 - t5067;
   const T t5202 = t5201 - t5069;
-  if (!(t5202 >= T(3.0481019984427184e-12))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5202 >= guard_threshold<T>(3.0481019984427184e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t5203 = T(1.0) / t5202;
   const T t5204 = t788 * t813;
   const T t5205 = t788 * t929;
@@ -6769,7 +6769,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6677 = t6676 - t6405;
   const T t6678 = t6677 - t6407;
   const T t6679 = t6678 - t6545;
-  if (!(t6679 >= T(5.6466606067196446e-12))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6679 >= guard_threshold<T>(5.6466606067196446e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t6680 = T(1.0) / t6679;
   const T t6681 = t929 * t949;
   const T t6682 = t929 * t6681;
@@ -8379,7 +8379,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t8286 = t8285 - t7875;
   const T t8287 = t8286 - t8013;
   const T t8288 = t8287 - t8153;
-  if (!(t8288 >= T(2.8110446850194844e-12))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8288 >= guard_threshold<T>(2.8110446850194844e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t8289 = T(1.0) / t8288;
   const T t8290 = t838 * t949;
   const T t8291 = t722 * t6681;
@@ -10129,7 +10129,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t10035 = t10034 - t9897;
   const T t10036 = t10035 - t9899;
   const T t10037 = t10036 - t9901;
-  if (!(t10037 >= T(2.7516330141162178e-12))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t10037 >= guard_threshold<T>(2.7516330141162178e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t10038 = T(1.0) / t10037;
   const T t10039 = t22 * omega[1];
   const T t10040 = t13 * omega[2];

@@ -85,7 +85,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t30 = t27 + t29;
   const T t31 = t16 * t30;
   const T t32 = t26 + t31;
-  if (!(abs(t32) >= T(2.50318713799541e-07))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t32) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t33 = T(1.0) / t32;
   const T t34 = sin(q[3]);
   const T t35 = cos(q[4]);
@@ -120,7 +120,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t64 = t62 + t63;
   const T t65 = t51 * t64;
   const T t66 = t60 + t65;
-  if (!(abs(t66) >= T(2.50318713799541e-07))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t66) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t67 = T(1.0) / t66;
   const T t68 = sin(q[6]);
   const T t69 = cos(q[7]);
@@ -155,7 +155,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t98 = t95 + t97;
   const T t99 = t85 * t98;
   const T t100 = t94 + t99;
-  if (!(abs(t100) >= T(2.50318713799541e-07))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = sin(q[10]);
   const T t103 = t102 * q[11];
@@ -190,7 +190,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t132 = t130 + t131;
   const T t133 = t117 * t132;
   const T t134 = t128 + t133;
-  if (!(abs(t134) >= T(2.5031871379954105e-07))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t134) >= guard_threshold<T>(2.5031871379954105e-07, 0.00282744528f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t135 = T(1.0) / t134;
   const T t136 = sin(q[12]);
   const T t137 = T(0.43707129616286844) * t136;
@@ -225,7 +225,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t166 = t163 + t165;
   const T t167 = t145 * t166;
   const T t168 = t162 + t167;
-  if (!(abs(t168) >= T(2.50318713799541e-07))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t168) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t169 = T(1.0) / t168;
   const T t170 = sin(q[15]);
   const T t171 = cos(q[16]);
@@ -260,7 +260,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t200 = t198 + t199;
   const T t201 = t190 * t200;
   const T t202 = t196 + t201;
-  if (!(abs(t202) >= T(2.503187137995411e-07))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t202) >= guard_threshold<T>(2.503187137995411e-07, 0.00282744528f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t203 = T(1.0) / t202;
   const T t204 = t16 * t19;
   const T t205 = t33 * t204;
@@ -306,7 +306,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t245 = t241 + t242;
   const T t246 = t243 + t245;
   const T t247 = t244 + t246;
-  if (!(t247 >= T(1.9699684955066599e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t247 >= guard_threshold<T>(1.9699684955066599e-12, 0.000961898651f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t248 = T(1.0) / t247;
   const T t249 = t51 * t53;
   const T t250 = t67 * t249;
@@ -368,7 +368,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t306 = t303 + t305;
   const T t307 = t304 + t306;
   const T t308 = t307 - t295;
-  if (!(t308 >= T(1.7440029701018207e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t309 = T(1.0) / t308;
   const T t310 = R[6] * geometry[10];
   const T t311 = R[7] * geometry[11];
@@ -448,7 +448,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t385 = t382 + t384;
   const T t386 = t385 - t371;
   const T t387 = t386 - t373;
-  if (!(t387 >= T(1.1910896588006362e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t388 = T(1.0) / t387;
   const T t389 = R[3] * geometry[14];
   const T t390 = R[4] * geometry[15];
@@ -548,7 +548,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t484 = t483 - t467;
   const T t485 = t484 - t469;
   const T t486 = t485 - t471;
-  if (!(t486 >= T(1.731243148742052e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t487 = T(1.0) / t486;
   const T t488 = t153 * t159;
   const T t489 = t145 * t164;
@@ -670,7 +670,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t605 = t604 - t587;
   const T t606 = t605 - t589;
   const T t607 = t606 - t591;
-  if (!(t607 >= T(9.6392622319913668e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t608 = T(1.0) / t607;
   const T t609 = R[3] * geometry[22];
   const T t610 = R[4] * geometry[23];
@@ -816,7 +816,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t750 = t749 - t731;
   const T t751 = t750 - t733;
   const T t752 = t751 - t735;
-  if (!(t752 >= T(9.4342188531869374e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t753 = T(1.0) / t752;
   const T t754 = t293 * t369;
   const T t755 = t754 - t354;

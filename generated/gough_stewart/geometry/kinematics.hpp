@@ -137,7 +137,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t72 = t70 + t71;
   const T t73 = t60 * t72;
   const T t74 = t68 + t73;
-  if (!(abs(t74) >= T(2.50318713799541e-07))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t74) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t75 = T(1.0) / t74;
   const T t76 = T(0.2863713283398121) * geometry[5];
   const T t77 = T(0.95811870992319714) * geometry[4];
@@ -216,7 +216,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t148 = t145 + t147;
   const T t149 = t133 * t148;
   const T t150 = t144 + t149;
-  if (!(abs(t150) >= T(2.50318713799541e-07))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t150) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t151 = T(1.0) / t150;
   const T t152 = geometry[9] * T(0.68656947846475613);
   const T t153 = geometry[8] * T(0.72706420021937046);
@@ -294,7 +294,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t223 = t221 + t222;
   const T t224 = t209 * t223;
   const T t225 = t219 + t224;
-  if (!(abs(t225) >= T(2.50318713799541e-07))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t225) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t226 = T(1.0) / t225;
   const T t227 = geometry[13] * T(0.23105450970382652);
   const T t228 = geometry[12] * T(0.97294080680456829);
@@ -372,7 +372,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t298 = t296 + t297;
   const T t299 = t288 * t298;
   const T t300 = t294 + t299;
-  if (!(abs(t300) >= T(2.5031871379954105e-07))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t300) >= guard_threshold<T>(2.5031871379954105e-07, 0.00282744528f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t301 = T(1.0) / t300;
   const T t302 = geometry[17] * T(0.23105450970382693);
   const T t303 = geometry[16] * T(0.97294080680456818);
@@ -451,7 +451,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t374 = t372 + t373;
   const T t375 = t363 * t374;
   const T t376 = t370 + t375;
-  if (!(abs(t376) >= T(2.50318713799541e-07))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t376) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t377 = T(1.0) / t376;
   const T t378 = T(0.68656947846475613) * geometry[21];
   const T t379 = T(0.72706420021937046) * geometry[20];
@@ -530,7 +530,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t450 = t448 + t449;
   const T t451 = t441 * t450;
   const T t452 = t446 + t451;
-  if (!(abs(t452) >= T(2.503187137995411e-07))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t452) >= guard_threshold<T>(2.503187137995411e-07, 0.00282744528f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t453 = T(1.0) / t452;
   const T t454 = t22 * omega[0];
   const T t455 = t4 * omega[2];

@@ -143,7 +143,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t72 = t69 + t71;
   const T t73 = t59 * t72;
   const T t74 = t68 + t73;
-  if (!(abs(t74) >= T(2.50318713799541e-07))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t74) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t75 = T(1.0) / t74;
   const T t76 = T(0.2863713283398121) * geometry[5];
   const T t77 = T(0.95811870992319714) * geometry[4];
@@ -222,7 +222,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t148 = t146 + t147;
   const T t149 = t138 * t148;
   const T t150 = t144 + t149;
-  if (!(abs(t150) >= T(2.50318713799541e-07))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t150) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t151 = T(1.0) / t150;
   const T t152 = geometry[9] * T(0.68656947846475613);
   const T t153 = geometry[8] * T(0.72706420021937046);
@@ -300,7 +300,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t223 = t221 + t222;
   const T t224 = t213 * t223;
   const T t225 = t219 + t224;
-  if (!(abs(t225) >= T(2.50318713799541e-07))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t225) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t226 = T(1.0) / t225;
   const T t227 = geometry[13] * T(0.23105450970382652);
   const T t228 = geometry[12] * T(0.97294080680456829);
@@ -378,7 +378,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t298 = t295 + t297;
   const T t299 = t289 * t298;
   const T t300 = t294 + t299;
-  if (!(abs(t300) >= T(2.5031871379954105e-07))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t300) >= guard_threshold<T>(2.5031871379954105e-07, 0.00282744528f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t301 = T(1.0) / t300;
   const T t302 = geometry[17] * T(0.23105450970382693);
   const T t303 = geometry[16] * T(0.97294080680456818);
@@ -457,7 +457,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t374 = t372 + t373;
   const T t375 = t360 * t374;
   const T t376 = t370 + t375;
-  if (!(abs(t376) >= T(2.50318713799541e-07))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t376) >= guard_threshold<T>(2.50318713799541e-07, 0.00282744528f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t377 = T(1.0) / t376;
   const T t378 = T(0.68656947846475613) * geometry[21];
   const T t379 = T(0.72706420021937046) * geometry[20];
@@ -536,7 +536,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t450 = t447 + t449;
   const T t451 = t438 * t450;
   const T t452 = t446 + t451;
-  if (!(abs(t452) >= T(2.503187137995411e-07))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t452) >= guard_threshold<T>(2.503187137995411e-07, 0.00282744528f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t453 = T(1.0) / t452;
   const T t454 = t59 * t61;
   const T t455 = t75 * t454;
@@ -573,7 +573,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t486 = t482 + t483;
   const T t487 = t484 + t486;
   const T t488 = t485 + t487;
-  if (!(t488 >= T(1.9699684955066599e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t488 >= guard_threshold<T>(1.9699684955066599e-12, 0.000961898651f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t489 = T(1.0) / t488;
   const T t490 = t138 * t141;
   const T t491 = t151 * t490;
@@ -626,7 +626,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t538 = t535 + t537;
   const T t539 = t536 + t538;
   const T t540 = t539 - t527;
-  if (!(t540 >= T(1.7440029701018207e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t541 = T(1.0) / t540;
   const T t542 = t213 * t216;
   const T t543 = t226 * t542;
@@ -697,7 +697,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t608 = t605 + t607;
   const T t609 = t608 - t579;
   const T t610 = t609 - t596;
-  if (!(t610 >= T(1.1910896588006362e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t611 = T(1.0) / t610;
   const T t612 = t276 * t280;
   const T t613 = t289 * t296;
@@ -788,7 +788,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t698 = t697 - t664;
   const T t699 = t698 - t683;
   const T t700 = t699 - t685;
-  if (!(t700 >= T(1.731243148742052e-12))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t701 = T(1.0) / t700;
   const T t702 = t352 * t367;
   const T t703 = t360 * t371;
@@ -901,7 +901,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t810 = t809 - t792;
   const T t811 = t810 - t794;
   const T t812 = t811 - t796;
-  if (!(t812 >= T(9.6392622319913668e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t813 = T(1.0) / t812;
   const T t814 = t438 * t448;
   const T t815 = t427 * t441;
@@ -1038,7 +1038,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t946 = t945 - t906;
   const T t947 = t946 - t908;
   const T t948 = t947 - t931;
-  if (!(t948 >= T(9.4342188531869374e-13))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t949 = T(1.0) / t948;
   const T t950 = t427 * t437;
   const T t951 = t432 * t448;

@@ -2257,7 +2257,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -2319,7 +2319,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -2373,7 +2373,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -2388,7 +2388,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t32 * t43;
   const float t167 = t156 * t162;
@@ -2641,7 +2641,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t414 = t40 * t413;
   const float t415 = t414 - t366;
   const float t416 = t264 + t415;
-  if (!(t416 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t416 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t417 = 1.0f / t416;
   const float t418 = t37 * t178;
   const float t419 = t166 * t418;
@@ -2801,7 +2801,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t573 = t571 - t572;
   const float t574 = t451 + t573;
   const float t575 = t574 - t570;
-  if (!(t575 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t575 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t576 = 1.0f / t575;
   const float t577 = t91 * t171;
   const float t578 = 0.199100003f * t577;
@@ -3035,7 +3035,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t806 = t800 + t805;
   const float t807 = t806 - t730;
   const float t808 = t807 - t739;
-  if (!(t808 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t808 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t809 = 1.0f / t808;
   const float t810 = t90 * t171;
   const float t811 = t166 * t810;
@@ -3250,7 +3250,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t1020 = t1019 - t1011;
   const float t1021 = t1020 - t1013;
   const float t1022 = t1021 - t1015;
-  if (!(t1022 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1022 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1023 = 1.0f / t1022;
   const float t1024 = t148 * t281;
   const float t1025 = t144 * t270;
@@ -3541,7 +3541,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t1310 = t1309 - t1238;
   const float t1311 = t1310 - t1240;
   const float t1312 = t1311 - t1242;
-  if (!(t1312 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1312 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1313 = 1.0f / t1312;
   const float t1314 = t145 * t176;
   const float t1315 = t166 * t1314;
@@ -3818,7 +3818,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t1586 = t1585 - t1575;
   const float t1587 = t1586 - t1577;
   const float t1588 = t1587 - t1579;
-  if (!(t1588 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1588 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t1589 = 1.0f / t1588;
   const float t1590 = t0 * omega[1];
   const float t1591 = t4 * omega[0];

@@ -2981,7 +2981,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -3043,7 +3043,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -3097,7 +3097,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -3112,7 +3112,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t32 * t43;
   const float t167 = t156 * t162;
@@ -3464,7 +3464,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t513 = t40 * t512;
   const float t514 = t513 - t455;
   const float t515 = t283 + t514;
-  if (!(t515 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t515 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t516 = 1.0f / t515;
   const float t517 = t37 * t178;
   const float t518 = t166 * t517;
@@ -3703,7 +3703,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t751 = t749 - t750;
   const float t752 = t574 + t751;
   const float t753 = t752 - t748;
-  if (!(t753 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t753 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t754 = 1.0f / t753;
   const float t755 = t91 * t171;
   const float t756 = t166 * t755;
@@ -4033,7 +4033,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1080 = t998 + t1079;
   const float t1081 = t1080 - t984;
   const float t1082 = t1081 - t993;
-  if (!(t1082 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1082 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t1083 = 1.0f / t1082;
   const float t1084 = t90 * t171;
   const float t1085 = t166 * t1084;
@@ -4346,7 +4346,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1392 = t1391 - t1383;
   const float t1393 = t1392 - t1385;
   const float t1394 = t1393 - t1387;
-  if (!(t1394 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1394 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1395 = 1.0f / t1394;
   const float t1396 = t148 * t176;
   const float t1397 = t166 * t1396;
@@ -4754,7 +4754,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1799 = t1798 - t1697;
   const float t1800 = t1799 - t1699;
   const float t1801 = t1800 - t1712;
-  if (!(t1801 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1801 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1802 = 1.0f / t1801;
   const float t1803 = t145 * t302;
   const float t1804 = t143 * t291;
@@ -5153,7 +5153,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t2197 = t2196 - t2117;
   const float t2198 = t2197 - t2188;
   const float t2199 = t2198 - t2190;
-  if (!(t2199 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2199 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t2200 = 1.0f / t2199;
   const float t2201 = t0 * omega[1];
   const float t2202 = t4 * omega[0];

@@ -2027,7 +2027,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -2089,7 +2089,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -2143,7 +2143,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -2158,7 +2158,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t161 * t165;
   const float t167 = t158 * t165;
@@ -2339,7 +2339,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t342 = t317 + t341;
   const float t343 = t323 + t342;
   const float t344 = t338 + t343;
-  if (!(t344 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t344 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t345 = 1.0f / t344;
   const float t346 = t37 * t168;
   const float t347 = R[2] * t346;
@@ -2453,7 +2453,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t455 = t450 + t454;
   const float t456 = 0.000243796996f + t455;
   const float t457 = t456 - t444;
-  if (!(t457 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t457 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t458 = 1.0f / t457;
   const float t459 = t91 * t167;
   const float t460 = R[2] * t459;
@@ -2646,7 +2646,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t647 = t641 + t646;
   const float t648 = t647 - t571;
   const float t649 = t648 - t573;
-  if (!(t649 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t649 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t650 = 1.0f / t649;
   const float t651 = t95 * t476;
   const float t652 = t90 * t228;
@@ -2797,7 +2797,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t797 = t796 - t780;
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
-  if (!(t799 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t799 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t800 = 1.0f / t799;
   const float t801 = t148 * t166;
   const float t802 = R[0] * t801;
@@ -3029,7 +3029,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t1028 = t1027 - t914;
   const float t1029 = t1028 - t932;
   const float t1030 = t1029 - t952;
-  if (!(t1030 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1030 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1031 = 1.0f / t1030;
   const float t1032 = t145 * t166;
   const float t1033 = R[2] * t1032;
@@ -3224,7 +3224,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t1222 = t1221 - t1181;
   const float t1223 = t1222 - t1183;
   const float t1224 = t1223 - t1207;
-  if (!(t1224 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1224 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t1225 = 1.0f / t1224;
   const float t1226 = 0.137500003f * t101;
   const float t1227 = t86 * t1226;

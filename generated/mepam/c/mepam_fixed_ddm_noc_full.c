@@ -3214,7 +3214,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -3276,7 +3276,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -3330,7 +3330,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -3345,7 +3345,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t161 * t165;
   const float t167 = t158 * t165;
@@ -3665,7 +3665,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t481 = t317 + t480;
   const float t482 = t323 + t481;
   const float t483 = t477 + t482;
-  if (!(t483 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t483 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t484 = 1.0f / t483;
   const float t485 = t32 * t211;
   const float t486 = t37 * t228;
@@ -3885,7 +3885,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t700 = t668 + t699;
   const float t701 = t695 + t700;
   const float t702 = t701 - t662;
-  if (!(t702 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t702 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t703 = 1.0f / t702;
   const float t704 = t91 * t167;
   const float t705 = R[1] * t704;
@@ -4246,7 +4246,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1060 = t1054 + t1059;
   const float t1061 = t1060 - t900;
   const float t1062 = t1061 - t933;
-  if (!(t1062 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1062 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t1063 = 1.0f / t1062;
   const float t1064 = t90 * t167;
   const float t1065 = R[1] * t1064;
@@ -4556,7 +4556,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1369 = t1368 - t1268;
   const float t1370 = t1369 - t1270;
   const float t1371 = t1370 - t1332;
-  if (!(t1371 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1371 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1372 = 1.0f / t1371;
   const float t1373 = t148 * t166;
   const float t1374 = R[1] * t1373;
@@ -4990,7 +4990,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1802 = t1801 - t1600;
   const float t1803 = t1802 - t1671;
   const float t1804 = t1803 - t1673;
-  if (!(t1804 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1804 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1805 = 1.0f / t1804;
   const float t1806 = t145 * t166;
   const float t1807 = R[2] * t1806;
@@ -5379,7 +5379,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t2190 = t2189 - t2081;
   const float t2191 = t2190 - t2083;
   const float t2192 = t2191 - t2151;
-  if (!(t2192 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2192 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t2193 = 1.0f / t2192;
   const float t2194 = t32 * t43;
   const float t2195 = t0 * omega[1];

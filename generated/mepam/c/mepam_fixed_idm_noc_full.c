@@ -831,7 +831,7 @@ int mepam_fixed_idm_noc_full_f(const float* q, const float* qd, const float* qdd
   const float t16 = t13 + t15;
   const float t17 = t8 * t16;
   const float t18 = t17 - t14;
-  if (!(fabsf(t18) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t18) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t19 = 1.0f / t18;
   const float t20 = sinf(q[3]);
   const float t21 = 0.136999995f * t20;
@@ -852,7 +852,7 @@ int mepam_fixed_idm_noc_full_f(const float* q, const float* qd, const float* qdd
   const float t36 = t33 + t35;
   const float t37 = t28 * t36;
   const float t38 = t34 - t37;
-  if (!(fabsf(t38) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t38) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t39 = 1.0f / t38;
   const float t40 = sinf(q[6]);
   const float t41 = 0.136999995f * t40;
@@ -873,7 +873,7 @@ int mepam_fixed_idm_noc_full_f(const float* q, const float* qd, const float* qdd
   const float t56 = t53 + t55;
   const float t57 = t48 * t56;
   const float t58 = t54 - t57;
-  if (!(fabsf(t58) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t58) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t59 = 1.0f / t58;
   const float t60 = R[1] * 0.0450333208f;
   const float t61 = R[0] * 0.0780000016f;
@@ -890,7 +890,7 @@ int mepam_fixed_idm_noc_full_f(const float* q, const float* qd, const float* qdd
   const float t72 = t66 + t67;
   const float t73 = t71 * t72;
   const float t74 = t69 + t73;
-  if (!(fabsf(t74) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t74) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t75 = 1.0f / t74;
   const float t76 = vdot[2] + 9.81000042f;
   const float t77 = t76 * 0.0808999985f;

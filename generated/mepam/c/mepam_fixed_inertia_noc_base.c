@@ -1154,7 +1154,7 @@ int mepam_fixed_inertia_noc_base_f(const float* q, const float* R, const float* 
   const float t60 = t54 + t55;
   const float t61 = t59 * t60;
   const float t62 = t57 + t61;
-  if (!(fabsf(t62) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t62) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t63 = 1.0f / t62;
   const float t64 = t52 * t56;
   const float t65 = R[6] * 0.0260000005f;

@@ -614,7 +614,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t16 = t13 + t15;
   const float t17 = t8 * t16;
   const float t18 = t17 - t14;
-  if (!(fabsf(t18) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t18) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t19 = 1.0f / t18;
   const float t20 = sinf(q[3]);
   const float t21 = 0.136999995f * t20;
@@ -635,7 +635,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t36 = t33 + t35;
   const float t37 = t28 * t36;
   const float t38 = t34 - t37;
-  if (!(fabsf(t38) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t38) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t39 = 1.0f / t38;
   const float t40 = sinf(q[6]);
   const float t41 = 0.136999995f * t40;
@@ -656,7 +656,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t56 = t53 + t55;
   const float t57 = t48 * t56;
   const float t58 = t54 - t57;
-  if (!(fabsf(t58) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t58) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t59 = 1.0f / t58;
   const float t60 = t13 * t19;
   const float t61 = R[0] * 0.0520000011f;
@@ -678,7 +678,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t77 = t60 * t60;
   const float t78 = t75 + t76;
   const float t79 = t77 + t78;
-  if (!(t79 >= 1.27195171e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t79 >= 0.0621070191f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t80 = 1.0f / t79;
   const float t81 = t16 * t19;
   const float t82 = t64 * t81;
@@ -711,7 +711,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t109 = t106 + t107;
   const float t110 = t108 + t109;
   const float t111 = t110 - t100;
-  if (!(t111 >= 1.05785124e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= 0.0516528934f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t112 = 1.0f / t111;
   const float t113 = t33 * t39;
   const float t114 = t113 * 0.5f;
@@ -778,7 +778,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t175 = t172 + t174;
   const float t176 = t175 - t147;
   const float t177 = t176 - t162;
-  if (!(t177 >= 1.19245475e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= 0.05822533f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t178 = 1.0f / t177;
   const float t179 = t36 * t39;
   const float t180 = 0.5f * t179;
@@ -857,7 +857,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t253 = t252 - t235;
   const float t254 = t253 - t237;
   const float t255 = t254 - t239;
-  if (!(t255 >= 9.91735513e-11f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= 0.0484245867f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t256 = 1.0f / t255;
   const float t257 = t53 * t59;
   const float t258 = 0.5f * t257;
@@ -961,7 +961,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t356 = t355 - t300;
   const float t357 = t356 - t320;
   const float t358 = t357 - t341;
-  if (!(t358 >= 1.14475658e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t358 >= 0.0558963194f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t359 = 1.0f / t358;
   const float t360 = t56 * t59;
   const float t361 = 0.5f * t360;
@@ -1086,7 +1086,7 @@ int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* j
   const float t480 = t479 - t420;
   const float t481 = t480 - t462;
   const float t482 = t481 - t464;
-  if (!(t482 >= 9.52066134e-11f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t482 >= 0.0464876033f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t483 = 1.0f / t482;
   jm_lu[0] = 0.0f;
   jm_lu[1] = -t66;

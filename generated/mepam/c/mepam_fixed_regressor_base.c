@@ -1104,7 +1104,7 @@ int mepam_fixed_regressor_base_f(const float* q, const float* qd, const float* q
   const float t60 = t54 + t55;
   const float t61 = t59 * t60;
   const float t62 = t57 + t61;
-  if (!(fabsf(t62) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t62) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t63 = 1.0f / t62;
   const float t64 = t0 * 9.81000042f;
   const float t65 = t2 * 9.81000042f;

@@ -2323,7 +2323,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t46 = t37 + t45;
   const float t47 = t42 * t46;
   const float t48 = t44 - t47;
-  if (!(fabsf(t48) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t48) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t49 = 1.0f / t48;
   const float t50 = geometry[6] * 0.866025388f;
   const float t51 = R[3] * geometry[9];
@@ -2393,7 +2393,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t112 = t109 + t111;
   const float t113 = t103 * t112;
   const float t114 = t110 - t113;
-  if (!(fabsf(t114) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t114) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t115 = 1.0f / t114;
   const float t116 = 0.866025388f * geometry[12];
   const float t117 = R[3] * geometry[15];
@@ -2461,7 +2461,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t176 = t167 + t175;
   const float t177 = t172 * t176;
   const float t178 = t177 - t174;
-  if (!(fabsf(t178) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t178) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t179 = 1.0f / t178;
   const float t180 = t0 - t126;
   const float t181 = 0.5f * t60;
@@ -2480,7 +2480,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t194 = t188 * t193;
   const float t195 = t192 * t194;
   const float t196 = t195 - t191;
-  if (!(fabsf(t196) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t196) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t197 = 1.0f / t196;
   const float t198 = t188 * t192;
   const float t199 = t70 * t198;
@@ -2738,7 +2738,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t451 = t445 + t449;
   const float t452 = t450 + t451;
   const float t453 = t407 + t452;
-  if (!(t453 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t453 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t454 = 1.0f / t453;
   const float t455 = t37 * t355;
   const float t456 = chi_base[27] * t455;
@@ -2899,7 +2899,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t611 = t609 - t610;
   const float t612 = t602 + t611;
   const float t613 = t612 - t608;
-  if (!(t613 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t613 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t614 = 1.0f / t613;
   const float t615 = t112 * t221;
   const float t616 = t238 - 1.15470052f;
@@ -3134,7 +3134,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t845 = t783 + t844;
   const float t846 = t845 - t769;
   const float t847 = t846 - t778;
-  if (!(t847 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t847 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t848 = 1.0f / t847;
   const float t849 = t109 * t221;
   const float t850 = t103 * t616;
@@ -3351,7 +3351,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1061 = t1060 - t1052;
   const float t1062 = t1061 - t1054;
   const float t1063 = t1062 - t1056;
-  if (!(t1063 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1063 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1064 = 1.0f / t1063;
   const float t1065 = t176 * t247;
   const float t1066 = t173 * t244;
@@ -3643,7 +3643,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1352 = t1351 - t1281;
   const float t1353 = t1352 - t1283;
   const float t1354 = t1353 - t1285;
-  if (!(t1354 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1354 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1355 = 1.0f / t1354;
   const float t1356 = t172 * t294;
   const float t1357 = R[0] * t1356;
@@ -3922,7 +3922,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1630 = t1629 - t1574;
   const float t1631 = t1630 - t1576;
   const float t1632 = t1631 - t1623;
-  if (!(t1632 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1632 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t1633 = 1.0f / t1632;
   const float t1634 = t254 * omega[0];
   const float t1635 = t292 * omega[1];

@@ -3189,7 +3189,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t46 = t37 + t45;
   const float t47 = t42 * t46;
   const float t48 = t44 - t47;
-  if (!(fabsf(t48) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t48) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t49 = 1.0f / t48;
   const float t50 = geometry[6] * 0.866025388f;
   const float t51 = R[3] * geometry[9];
@@ -3259,7 +3259,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t112 = t103 + t111;
   const float t113 = t108 * t112;
   const float t114 = t110 - t113;
-  if (!(fabsf(t114) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t114) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t115 = 1.0f / t114;
   const float t116 = 0.866025388f * geometry[12];
   const float t117 = R[3] * geometry[15];
@@ -3327,7 +3327,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t176 = t167 + t175;
   const float t177 = t172 * t176;
   const float t178 = t174 - t177;
-  if (!(fabsf(t178) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t178) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t179 = 1.0f / t178;
   const float t180 = 0.5f * t126;
   const float t181 = 0.5f * t60;
@@ -3346,7 +3346,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t194 = t53 - t10;
   const float t195 = t193 * t194;
   const float t196 = t191 - t195;
-  if (!(fabsf(t196) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t196) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t197 = 1.0f / t196;
   const float t198 = t192 * t194;
   const float t199 = t188 * t190;
@@ -3709,7 +3709,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t556 = t43 * t555;
   const float t557 = t552 - t556;
   const float t558 = t328 + t557;
-  if (!(t558 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t558 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t559 = 1.0f / t558;
   const float t560 = t42 * t352;
   const float t561 = t37 * t369;
@@ -3956,7 +3956,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t802 = t801 - t800;
   const float t803 = t792 + t802;
   const float t804 = t803 - t799;
-  if (!(t804 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t804 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t805 = 1.0f / t804;
   const float t806 = t351 - 1.15470052f;
   const float t807 = t109 * t806;
@@ -4303,7 +4303,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1148 = t1060 + t1147;
   const float t1149 = t1148 - t1053;
   const float t1150 = t1149 - t1055;
-  if (!(t1150 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1150 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t1151 = 1.0f / t1150;
   const float t1152 = t103 * t246;
   const float t1153 = t280 * t1152;
@@ -4637,7 +4637,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1481 = t1480 - t1398;
   const float t1482 = t1481 - t1474;
   const float t1483 = t1482 - t1476;
-  if (!(t1483 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1483 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1484 = 1.0f / t1483;
   const float t1485 = t176 * t362;
   const float t1486 = t173 * t351;
@@ -5071,7 +5071,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1914 = t1913 - t1733;
   const float t1915 = t1914 - t1820;
   const float t1916 = t1915 - t1822;
-  if (!(t1916 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1917 = 1.0f / t1916;
   const float t1918 = t167 * t247;
   const float t1919 = t252 * t1918;
@@ -5497,7 +5497,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t2339 = t2338 - t2328;
   const float t2340 = t2339 - t2330;
   const float t2341 = t2340 - t2332;
-  if (!(t2341 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2341 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t2342 = 1.0f / t2341;
   const float t2343 = t10 * omega[0];
   const float t2344 = t0 * omega[1];

@@ -2095,7 +2095,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t46 = t37 + t45;
   const float t47 = t42 * t46;
   const float t48 = t44 - t47;
-  if (!(fabsf(t48) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t48) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t49 = 1.0f / t48;
   const float t50 = geometry[6] * 0.866025388f;
   const float t51 = R[3] * geometry[9];
@@ -2165,7 +2165,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t112 = t109 + t111;
   const float t113 = t103 * t112;
   const float t114 = t110 - t113;
-  if (!(fabsf(t114) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t114) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t115 = 1.0f / t114;
   const float t116 = 0.866025388f * geometry[12];
   const float t117 = R[3] * geometry[15];
@@ -2233,7 +2233,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t176 = t167 + t175;
   const float t177 = t172 * t176;
   const float t178 = t177 - t174;
-  if (!(fabsf(t178) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t178) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t179 = 1.0f / t178;
   const float t180 = t0 - t126;
   const float t181 = 0.5f * t60;
@@ -2252,7 +2252,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t194 = t188 * t193;
   const float t195 = t192 * t194;
   const float t196 = t195 - t191;
-  if (!(fabsf(t196) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t196) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t197 = 1.0f / t196;
   const float t198 = t194 * t197;
   const float t199 = t189 * t197;
@@ -2438,7 +2438,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t379 = t350 + t378;
   const float t380 = t360 + t379;
   const float t381 = t375 + t380;
-  if (!(t381 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t381 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t382 = 1.0f / t381;
   const float t383 = t37 * t200;
   const float t384 = R[2] * t383;
@@ -2552,7 +2552,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t492 = t487 + t491;
   const float t493 = chi_base[3] + t492;
   const float t494 = t493 - t481;
-  if (!(t494 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t494 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t495 = 1.0f / t494;
   const float t496 = t112 * t199;
   const float t497 = R[1] * t496;
@@ -2748,7 +2748,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t687 = t681 + t686;
   const float t688 = t687 - t608;
   const float t689 = t688 - t610;
-  if (!(t689 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t689 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t690 = 1.0f / t689;
   const float t691 = t109 * t199;
   const float t692 = R[0] * t691;
@@ -2899,7 +2899,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t837 = t836 - t802;
   const float t838 = t837 - t822;
   const float t839 = t838 - t824;
-  if (!(t839 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t839 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t840 = 1.0f / t839;
   const float t841 = t173 * t198;
   const float t842 = R[2] * t841;
@@ -3134,7 +3134,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t1071 = t1070 - t988;
   const float t1072 = t1071 - t990;
   const float t1073 = t1072 - t992;
-  if (!(t1073 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1073 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1074 = 1.0f / t1073;
   const float t1075 = t172 * t198;
   const float t1076 = R[1] * t1075;
@@ -3329,7 +3329,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t1265 = t1264 - t1206;
   const float t1266 = t1265 - t1226;
   const float t1267 = t1266 - t1250;
-  if (!(t1267 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1267 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t1268 = 1.0f / t1267;
   const float t1269 = t37 * t49;
   const float t1270 = t6 * omega[0];

@@ -3407,7 +3407,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t46 = t37 + t45;
   const float t47 = t42 * t46;
   const float t48 = t44 - t47;
-  if (!(fabsf(t48) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t48) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t49 = 1.0f / t48;
   const float t50 = geometry[6] * 0.866025388f;
   const float t51 = R[3] * geometry[9];
@@ -3477,7 +3477,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t112 = t103 + t111;
   const float t113 = t108 * t112;
   const float t114 = t110 - t113;
-  if (!(fabsf(t114) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t114) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t115 = 1.0f / t114;
   const float t116 = 0.866025388f * geometry[12];
   const float t117 = R[3] * geometry[15];
@@ -3545,7 +3545,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t176 = t167 + t175;
   const float t177 = t172 * t176;
   const float t178 = t174 - t177;
-  if (!(fabsf(t178) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t178) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t179 = 1.0f / t178;
   const float t180 = 0.5f * t126;
   const float t181 = 0.5f * t60;
@@ -3564,7 +3564,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t194 = t53 - t10;
   const float t195 = t193 * t194;
   const float t196 = t191 - t195;
-  if (!(fabsf(t196) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t196) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t197 = 1.0f / t196;
   const float t198 = t193 * t197;
   const float t199 = t189 * t197;
@@ -3895,7 +3895,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t524 = t354 + t523;
   const float t525 = t360 + t524;
   const float t526 = t520 + t525;
-  if (!(t526 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t526 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t527 = 1.0f / t526;
   const float t528 = t37 * t200;
   const float t529 = R[0] * t528;
@@ -4113,7 +4113,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t741 = t717 + t740;
   const float t742 = t736 + t741;
   const float t743 = t742 - t711;
-  if (!(t743 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t743 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t744 = 1.0f / t743;
   const float t745 = t112 * t198;
   const float t746 = R[0] * t745;
@@ -4500,7 +4500,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1127 = t1121 + t1126;
   const float t1128 = t1127 - t950;
   const float t1129 = t1128 - t980;
-  if (!(t1129 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1129 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t1130 = 1.0f / t1129;
   const float t1131 = t103 * t198;
   const float t1132 = R[0] * t1131;
@@ -4818,7 +4818,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1444 = t1443 - t1341;
   const float t1445 = t1444 - t1410;
   const float t1446 = t1445 - t1412;
-  if (!(t1446 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1446 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1447 = 1.0f / t1446;
   const float t1448 = t176 * t199;
   const float t1449 = R[0] * t1448;
@@ -5289,7 +5289,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1914 = t1913 - t1761;
   const float t1915 = t1914 - t1763;
   const float t1916 = t1915 - t1765;
-  if (!(t1916 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1917 = 1.0f / t1916;
   const float t1918 = t167 * t199;
   const float t1919 = R[0] * t1918;
@@ -5702,7 +5702,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t2326 = t2325 - t2176;
   const float t2327 = t2326 - t2290;
   const float t2328 = t2327 - t2292;
-  if (!(t2328 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2328 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t2329 = 1.0f / t2328;
   const float t2330 = t10 * omega[0];
   const float t2331 = t0 * omega[1];

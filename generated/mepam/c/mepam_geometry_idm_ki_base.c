@@ -565,7 +565,7 @@ int mepam_geometry_idm_ki_base_f(const float* q, const float* qd, const float* q
   const float t76 = t60 - t71;
   const float t77 = t75 * t76;
   const float t78 = t77 - t73;
-  if (!(fabsf(t78) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t78) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t79 = 1.0f / t78;
   const float t80 = t1 * chi_base[4];
   const float t81 = t3 * chi_base[5];

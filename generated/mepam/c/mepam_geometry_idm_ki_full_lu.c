@@ -717,7 +717,7 @@ int mepam_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float
   const float t16 = t7 + t15;
   const float t17 = t12 * t16;
   const float t18 = t14 - t17;
-  if (!(fabsf(t18) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t18) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t19 = 1.0f / t18;
   const float t20 = sinf(q[3]);
   const float t21 = cosf(q[4]);
@@ -738,7 +738,7 @@ int mepam_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float
   const float t36 = t33 + t35;
   const float t37 = t27 * t36;
   const float t38 = t34 - t37;
-  if (!(fabsf(t38) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t38) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t39 = 1.0f / t38;
   const float t40 = sinf(q[6]);
   const float t41 = cosf(q[7]);
@@ -759,7 +759,7 @@ int mepam_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float
   const float t56 = t47 + t55;
   const float t57 = t51 * t56;
   const float t58 = t57 - t54;
-  if (!(fabsf(t58) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t58) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t59 = 1.0f / t58;
   const float t60 = geometry[15] * R[6];
   const float t61 = geometry[16] * R[7];

@@ -643,7 +643,7 @@ int mepam_geometry_idm_noc_base_f(const float* q, const float* qd, const float* 
   const float t16 = t7 + t15;
   const float t17 = t11 * t16;
   const float t18 = t14 - t17;
-  if (!(fabsf(t18) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t18) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t19 = 1.0f / t18;
   const float t20 = cosf(q[3]);
   const float t21 = geometry[7] * t20;
@@ -664,7 +664,7 @@ int mepam_geometry_idm_noc_base_f(const float* q, const float* qd, const float* 
   const float t36 = t33 + t35;
   const float t37 = t28 * t36;
   const float t38 = t37 - t34;
-  if (!(fabsf(t38) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t38) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t39 = 1.0f / t38;
   const float t40 = sinf(q[6]);
   const float t41 = sinf(q[7]);
@@ -685,7 +685,7 @@ int mepam_geometry_idm_noc_base_f(const float* q, const float* qd, const float* 
   const float t56 = t47 + t55;
   const float t57 = t52 * t56;
   const float t58 = t54 - t57;
-  if (!(fabsf(t58) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t58) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t59 = 1.0f / t58;
   const float t60 = geometry[15] * R[0];
   const float t61 = geometry[16] * R[1];
@@ -718,7 +718,7 @@ int mepam_geometry_idm_noc_base_f(const float* q, const float* qd, const float* 
   const float t88 = t72 - t83;
   const float t89 = t87 * t88;
   const float t90 = t89 - t85;
-  if (!(fabsf(t90) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t90) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t91 = 1.0f / t90;
   const float t92 = geometry[14] * t43;
   const float t93 = geometry[13] + t92;

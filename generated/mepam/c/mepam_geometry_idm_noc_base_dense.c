@@ -3941,7 +3941,7 @@ int mepam_geometry_idm_noc_base_dense_f(const float* q, const float* qd, const f
   const float t76 = t60 - t71;
   const float t77 = t75 * t76;
   const float t78 = t77 - t73;
-  if (!(fabsf(t78) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t78) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t79 = 1.0f / t78;
   const float t80 = geometry[10] * R[7];
   const float t81 = geometry[9] * R[6];

@@ -1203,7 +1203,7 @@ int mepam_geometry_inertia_noc_base_f(const float* q, const float* R, const floa
   const float t76 = t71 * t75;
   const float t77 = t74 * t76;
   const float t78 = t77 - t73;
-  if (!(fabsf(t78) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t78) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t79 = 1.0f / t78;
   const float t80 = t76 * t79;
   const float t81 = t72 * t79;

@@ -624,7 +624,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t16 = t7 + t15;
   const float t17 = t12 * t16;
   const float t18 = t17 - t14;
-  if (!(fabsf(t18) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t18) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t19 = 1.0f / t18;
   const float t20 = sinf(q[3]);
   const float t21 = cosf(q[4]);
@@ -645,7 +645,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t36 = t33 + t35;
   const float t37 = t27 * t36;
   const float t38 = t34 - t37;
-  if (!(fabsf(t38) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t38) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t39 = 1.0f / t38;
   const float t40 = sinf(q[6]);
   const float t41 = cosf(q[7]);
@@ -666,7 +666,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t56 = t47 + t55;
   const float t57 = t52 * t56;
   const float t58 = t57 - t54;
-  if (!(fabsf(t58) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t58) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t59 = 1.0f / t58;
   const float t60 = t12 * t19;
   const float t61 = R[0] * geometry[4];
@@ -688,7 +688,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t77 = t64 * t64;
   const float t78 = t75 + t76;
   const float t79 = t77 + t78;
-  if (!(t79 >= 1.27195171e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t79 >= 0.0621070191f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t80 = 1.0f / t79;
   const float t81 = t16 * t19;
   const float t82 = t69 * t81;
@@ -721,7 +721,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t109 = t106 + t107;
   const float t110 = t108 + t109;
   const float t111 = t110 - t100;
-  if (!(t111 >= 1.05785124e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= 0.0516528934f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t112 = 1.0f / t111;
   const float t113 = t33 * t39;
   const float t114 = t113 * 0.5f;
@@ -788,7 +788,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t175 = t172 + t174;
   const float t176 = t175 - t147;
   const float t177 = t176 - t162;
-  if (!(t177 >= 1.19245475e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= 0.05822533f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t178 = 1.0f / t177;
   const float t179 = t36 * t39;
   const float t180 = 0.5f * t179;
@@ -867,7 +867,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t253 = t252 - t204;
   const float t254 = t253 - t219;
   const float t255 = t254 - t239;
-  if (!(t255 >= 9.91735513e-11f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= 0.0484245867f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t256 = 1.0f / t255;
   const float t257 = t52 * t59;
   const float t258 = 0.5f * t257;
@@ -977,7 +977,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t362 = t361 - t343;
   const float t363 = t362 - t345;
   const float t364 = t363 - t347;
-  if (!(t364 >= 1.14475658e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t364 >= 0.0558963194f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t365 = 1.0f / t364;
   const float t366 = t53 * t59;
   const float t367 = 0.5f * t366;
@@ -1102,7 +1102,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t486 = t485 - t466;
   const float t487 = t486 - t468;
   const float t488 = t487 - t470;
-  if (!(t488 >= 9.52066134e-11f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t488 >= 0.0464876033f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t489 = 1.0f / t488;
   jm_lu[0] = 0.0f;
   jm_lu[1] = -t60;

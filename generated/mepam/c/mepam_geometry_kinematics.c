@@ -601,7 +601,7 @@ int mepam_geometry_kinematics_f(const float* R, const float* p, const float* v, 
   const float t46 = t37 + t45;
   const float t47 = t42 * t46;
   const float t48 = t44 - t47;
-  if (!(fabsf(t48) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t48) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t49 = 1.0f / t48;
   const float t50 = geometry[6] * 0.866025388f;
   const float t51 = R[3] * geometry[9];
@@ -671,7 +671,7 @@ int mepam_geometry_kinematics_f(const float* R, const float* p, const float* v, 
   const float t112 = t109 + t111;
   const float t113 = t103 * t112;
   const float t114 = t110 - t113;
-  if (!(fabsf(t114) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t114) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t115 = 1.0f / t114;
   const float t116 = 0.866025388f * geometry[12];
   const float t117 = R[3] * geometry[15];
@@ -739,7 +739,7 @@ int mepam_geometry_kinematics_f(const float* R, const float* p, const float* v, 
   const float t176 = t167 + t175;
   const float t177 = t172 * t176;
   const float t178 = t177 - t174;
-  if (!(fabsf(t178) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t178) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t179 = 1.0f / t178;
   const float t180 = t6 * omega[0];
   const float t181 = t0 * omega[1];

@@ -1299,7 +1299,7 @@ int mepam_geometry_pipeline_noc_full_f(const float* R, const float* p, const flo
   const float t46 = t37 + t45;
   const float t47 = t42 * t46;
   const float t48 = t44 - t47;
-  if (!(fabsf(t48) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t48) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t49 = 1.0f / t48;
   const float t50 = geometry[6] * 0.866025388f;
   const float t51 = R[3] * geometry[9];
@@ -1369,7 +1369,7 @@ int mepam_geometry_pipeline_noc_full_f(const float* R, const float* p, const flo
   const float t112 = t109 + t111;
   const float t113 = t104 * t112;
   const float t114 = t110 - t113;
-  if (!(fabsf(t114) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t114) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t115 = 1.0f / t114;
   const float t116 = 0.866025388f * geometry[12];
   const float t117 = R[3] * geometry[15];
@@ -1437,7 +1437,7 @@ int mepam_geometry_pipeline_noc_full_f(const float* R, const float* p, const flo
   const float t176 = t173 + t175;
   const float t177 = t167 * t176;
   const float t178 = t177 - t174;
-  if (!(fabsf(t178) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t178) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t179 = 1.0f / t178;
   const float t180 = t0 - t60;
   const float t181 = 0.5f * t126;
@@ -1456,7 +1456,7 @@ int mepam_geometry_pipeline_noc_full_f(const float* R, const float* p, const flo
   const float t194 = t53 - t10;
   const float t195 = t193 * t194;
   const float t196 = t191 - t195;
-  if (!(fabsf(t196) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t196) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t197 = 1.0f / t196;
   const float t198 = t167 * t179;
   const float t199 = t139 * omega[0];

@@ -1757,7 +1757,7 @@ int mepam_geometry_regressor_full_f(const float* q, const float* qd, const float
   const float t16 = t7 + t15;
   const float t17 = t12 * t16;
   const float t18 = t17 - t14;
-  if (!(fabsf(t18) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t18) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t19 = 1.0f / t18;
   const float t20 = cosf(q[3]);
   const float t21 = geometry[7] * t20;
@@ -1778,7 +1778,7 @@ int mepam_geometry_regressor_full_f(const float* q, const float* qd, const float
   const float t36 = t33 + t35;
   const float t37 = t28 * t36;
   const float t38 = t37 - t34;
-  if (!(fabsf(t38) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t38) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t39 = 1.0f / t38;
   const float t40 = cosf(q[6]);
   const float t41 = geometry[13] * t40;
@@ -1799,7 +1799,7 @@ int mepam_geometry_regressor_full_f(const float* q, const float* qd, const float
   const float t56 = t53 + t55;
   const float t57 = t48 * t56;
   const float t58 = t57 - t54;
-  if (!(fabsf(t58) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t58) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t59 = 1.0f / t58;
   const float t60 = R[0] * geometry[15];
   const float t61 = R[1] * geometry[16];
@@ -1832,7 +1832,7 @@ int mepam_geometry_regressor_full_f(const float* q, const float* qd, const float
   const float t88 = t80 * t87;
   const float t89 = t86 * t88;
   const float t90 = t89 - t85;
-  if (!(fabsf(t90) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t90) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t91 = 1.0f / t90;
   const float t92 = t4 * 9.81000042f;
   const float t93 = t0 * 9.81000042f;

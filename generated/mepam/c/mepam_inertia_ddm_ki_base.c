@@ -2269,7 +2269,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -2331,7 +2331,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -2385,7 +2385,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -2400,7 +2400,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t26 * chi_base[4];
   const float t167 = t28 * chi_base[5];
@@ -2653,7 +2653,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t414 = t40 * t413;
   const float t415 = t414 - t366;
   const float t416 = t264 + t415;
-  if (!(t416 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t416 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t417 = 1.0f / t416;
   const float t418 = t37 * t181;
   const float t419 = t169 * t418;
@@ -2813,7 +2813,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t573 = t571 - t572;
   const float t574 = t450 + t573;
   const float t575 = t574 - t570;
-  if (!(t575 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t575 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t576 = 1.0f / t575;
   const float t577 = t91 * t174;
   const float t578 = t169 * t577;
@@ -3047,7 +3047,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t806 = t744 + t805;
   const float t807 = t806 - t737;
   const float t808 = t807 - t739;
-  if (!(t808 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t808 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t809 = 1.0f / t808;
   const float t810 = t90 * t228;
   const float t811 = R[0] * t810;
@@ -3262,7 +3262,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1020 = t1019 - t962;
   const float t1021 = t1020 - t1013;
   const float t1022 = t1021 - t1015;
-  if (!(t1022 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1022 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1023 = 1.0f / t1022;
   const float t1024 = t148 * t179;
   const float t1025 = t169 * t1024;
@@ -3553,7 +3553,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1310 = t1309 - t1185;
   const float t1311 = t1310 - t1240;
   const float t1312 = t1311 - t1242;
-  if (!(t1312 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1312 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1313 = 1.0f / t1312;
   const float t1314 = t145 * t179;
   const float t1315 = t169 * t1314;
@@ -3831,7 +3831,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1587 = t1586 - t1519;
   const float t1588 = t1587 - t1578;
   const float t1589 = t1588 - t1580;
-  if (!(t1589 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1589 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t1590 = 1.0f / t1589;
   const float t1591 = t302 * omega[0];
   const float t1592 = t312 * omega[1];

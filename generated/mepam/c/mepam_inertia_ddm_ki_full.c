@@ -3134,7 +3134,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -3196,7 +3196,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -3250,7 +3250,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -3265,7 +3265,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t32 * t43;
   const float t167 = t156 * t162;
@@ -3623,7 +3623,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t519 = t33 * t518;
   const float t520 = t515 - t519;
   const float t521 = t291 + t520;
-  if (!(t521 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t521 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t522 = 1.0f / t521;
   const float t523 = t37 * t178;
   const float t524 = t166 * t523;
@@ -3871,7 +3871,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t766 = t764 - t765;
   const float t767 = t587 + t766;
   const float t768 = t767 - t763;
-  if (!(t768 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t768 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t769 = 1.0f / t768;
   const float t770 = t91 * t182;
   const float t771 = t365 * t770;
@@ -4219,7 +4219,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1113 = t1107 + t1112;
   const float t1114 = t1113 - t1009;
   const float t1115 = t1114 - t1018;
-  if (!(t1115 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1115 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t1116 = 1.0f / t1115;
   const float t1117 = t90 * t192;
   const float t1118 = t95 * t202;
@@ -4550,7 +4550,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1443 = t1442 - t1434;
   const float t1444 = t1443 - t1436;
   const float t1445 = t1444 - t1438;
-  if (!(t1445 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1445 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1446 = 1.0f / t1445;
   const float t1447 = t148 * t325;
   const float t1448 = t144 * t314;
@@ -4984,7 +4984,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1876 = t1875 - t1777;
   const float t1877 = t1876 - t1779;
   const float t1878 = t1877 - t1781;
-  if (!(t1878 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1878 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1879 = 1.0f / t1878;
   const float t1880 = t145 * t325;
   const float t1881 = t143 * t314;
@@ -5410,7 +5410,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t2301 = t2300 - t2290;
   const float t2302 = t2301 - t2292;
   const float t2303 = t2302 - t2294;
-  if (!(t2303 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2303 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t2304 = 1.0f / t2303;
   const float t2305 = t102 * omega[0];
   const float t2306 = t106 * omega[1];

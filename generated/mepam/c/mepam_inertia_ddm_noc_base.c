@@ -2043,7 +2043,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -2105,7 +2105,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -2159,7 +2159,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -2174,7 +2174,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t161 * t165;
   const float t167 = t158 * t165;
@@ -2355,7 +2355,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t342 = t317 + t341;
   const float t343 = t323 + t342;
   const float t344 = t338 + t343;
-  if (!(t344 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t344 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t345 = 1.0f / t344;
   const float t346 = t37 * t168;
   const float t347 = R[2] * t346;
@@ -2469,7 +2469,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t455 = t450 + t454;
   const float t456 = chi_base[3] + t455;
   const float t457 = t456 - t444;
-  if (!(t457 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t457 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t458 = 1.0f / t457;
   const float t459 = t91 * t167;
   const float t460 = R[0] * t459;
@@ -2664,7 +2664,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t649 = t643 + t648;
   const float t650 = t649 - t571;
   const float t651 = t650 - t573;
-  if (!(t651 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t651 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t652 = 1.0f / t651;
   const float t653 = t90 * t167;
   const float t654 = R[1] * t653;
@@ -2816,7 +2816,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t800 = t799 - t783;
   const float t801 = t800 - t785;
   const float t802 = t801 - t787;
-  if (!(t802 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t802 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t803 = 1.0f / t802;
   const float t804 = t148 * t166;
   const float t805 = R[0] * t804;
@@ -3050,7 +3050,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1033 = t1032 - t933;
   const float t1034 = t1033 - t953;
   const float t1035 = t1034 - t955;
-  if (!(t1035 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1035 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1036 = 1.0f / t1035;
   const float t1037 = t145 * t166;
   const float t1038 = R[0] * t1037;
@@ -3245,7 +3245,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1227 = t1226 - t1208;
   const float t1228 = t1227 - t1210;
   const float t1229 = t1228 - t1212;
-  if (!(t1229 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1229 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t1230 = 1.0f / t1229;
   const float t1231 = t102 * omega[0];
   const float t1232 = t106 * omega[1];

@@ -3358,7 +3358,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -3420,7 +3420,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -3474,7 +3474,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -3489,7 +3489,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t161 * t165;
   const float t167 = t158 * t165;
@@ -3815,7 +3815,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t487 = t313 + t486;
   const float t488 = t323 + t487;
   const float t489 = t483 + t488;
-  if (!(t489 >= 3.54577733e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t489 >= 1.73133662e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t490 = 1.0f / t489;
   const float t491 = t37 * t168;
   const float t492 = R[0] * t491;
@@ -4033,7 +4033,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t704 = t680 + t703;
   const float t705 = t699 + t704;
   const float t706 = t705 - t674;
-  if (!(t706 >= 1.08045056e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t706 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t707 = 1.0f / t706;
   const float t708 = t91 * t167;
   const float t709 = R[0] * t708;
@@ -4420,7 +4420,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1090 = t1084 + t1089;
   const float t1091 = t1090 - t941;
   const float t1092 = t1091 - t943;
-  if (!(t1092 >= 3.42081604e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1092 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t1093 = 1.0f / t1092;
   const float t1094 = t90 * t167;
   const float t1095 = R[0] * t1094;
@@ -4738,7 +4738,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1407 = t1406 - t1304;
   const float t1408 = t1407 - t1373;
   const float t1409 = t1408 - t1375;
-  if (!(t1409 >= 1.0722516e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1409 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t1410 = 1.0f / t1409;
   const float t1411 = t148 * t166;
   const float t1412 = R[0] * t1411;
@@ -5209,7 +5209,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1877 = t1876 - t1689;
   const float t1878 = t1877 - t1691;
   const float t1879 = t1878 - t1728;
-  if (!(t1879 >= 3.241579e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1879 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t1880 = 1.0f / t1879;
   const float t1881 = t145 * t166;
   const float t1882 = R[0] * t1881;
@@ -5622,7 +5622,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t2289 = t2288 - t2251;
   const float t2290 = t2289 - t2253;
   const float t2291 = t2290 - t2255;
-  if (!(t2291 >= 1.0671839e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2291 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t2292 = 1.0f / t2291;
   const float t2293 = R[3] * chi[96];
   const float t2294 = R[4] * chi[97];

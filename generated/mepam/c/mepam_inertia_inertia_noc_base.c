@@ -1163,7 +1163,7 @@ int mepam_inertia_inertia_noc_base_f(const float* q, const float* R, const float
   const float t60 = t54 + t55;
   const float t61 = t59 * t60;
   const float t62 = t57 + t61;
-  if (!(fabsf(t62) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t62) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t63 = 1.0f / t62;
   const float t64 = t53 * t63;
   const float t65 = t59 * t63;

@@ -1252,7 +1252,7 @@ int mepam_inertia_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t40 = t37 + t39;
   const float t41 = t32 * t40;
   const float t42 = t38 - t41;
-  if (!(fabsf(t42) >= 1.72417902e-08f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t42) >= 0.000194752603f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t43 = 1.0f / t42;
   const float t44 = R[3] * 0.0260000005f;
   const float t45 = R[4] * 0.0450333208f;
@@ -1314,7 +1314,7 @@ int mepam_inertia_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t98 = t95 + t97;
   const float t99 = t90 * t98;
   const float t100 = t99 - t96;
-  if (!(fabsf(t100) >= 1.72417902e-08f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 0.000194752603f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = t44 + t45;
   const float t103 = p[1] - t102;
@@ -1368,7 +1368,7 @@ int mepam_inertia_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t148 = t145 + t147;
   const float t149 = t143 * t148;
   const float t150 = t146 - t149;
-  if (!(fabsf(t150) >= 1.72417902e-08f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t150) >= 0.000194752603f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t151 = 1.0f / t150;
   const float t152 = R[3] * 0.0780000016f;
   const float t153 = t45 - t152;
@@ -1383,7 +1383,7 @@ int mepam_inertia_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t162 = t45 + t152;
   const float t163 = t161 * t162;
   const float t164 = t159 + t163;
-  if (!(fabsf(t164) >= 1.0959309e-09f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(fabsf(t164) >= 5.35122524e-07f)) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const float t165 = 1.0f / t164;
   const float t166 = t149 - t146;
   const float t167 = t151 * t166;

@@ -102,7 +102,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t40 = t37 + t39;
   const T t41 = t32 * t40;
   const T t42 = t38 - t41;
-  if (!(abs(t42) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t42) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t43 = T(1.0) / t42;
   const T t44 = R[3] * T(0.025999999999999999);
   const T t45 = R[4] * T(0.045033320996790811);
@@ -164,7 +164,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t98 = t95 + t97;
   const T t99 = t90 * t98;
   const T t100 = t99 - t96;
-  if (!(abs(t100) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = t44 + t45;
   const T t103 = p[1] - t102;
@@ -218,7 +218,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t148 = t145 + t147;
   const T t149 = t143 * t148;
   const T t150 = t146 - t149;
-  if (!(abs(t150) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t150) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t151 = T(1.0) / t150;
   const T t152 = R[3] * T(0.078);
   const T t153 = t45 - t152;
@@ -233,7 +233,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t162 = t45 + t152;
   const T t163 = t161 * t162;
   const T t164 = t159 + t163;
-  if (!(abs(t164) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t164) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t165 = T(1.0) / t164;
   const T t166 = t32 * t43;
   const T t167 = t156 * t162;
@@ -585,7 +585,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t513 = t40 * t512;
   const T t514 = t513 - t455;
   const T t515 = t283 + t514;
-  if (!(t515 >= T(3.5457774046891066e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t515 >= guard_threshold<T>(3.5457774046891066e-15, 1.73133662e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t516 = T(1.0) / t515;
   const T t517 = t37 * t178;
   const T t518 = t166 * t517;
@@ -824,7 +824,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t751 = t749 - t750;
   const T t752 = t574 + t751;
   const T t753 = t752 - t748;
-  if (!(t753 >= T(1.0804505967480974e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t753 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t754 = T(1.0) / t753;
   const T t755 = t91 * t171;
   const T t756 = t166 * t755;
@@ -1154,7 +1154,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1080 = t998 + t1079;
   const T t1081 = t1080 - t984;
   const T t1082 = t1081 - t993;
-  if (!(t1082 >= T(3.4208161365648659e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1082 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t1083 = T(1.0) / t1082;
   const T t1084 = t90 * t171;
   const T t1085 = t166 * t1084;
@@ -1467,7 +1467,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1392 = t1391 - t1383;
   const T t1393 = t1392 - t1385;
   const T t1394 = t1393 - t1387;
-  if (!(t1394 >= T(1.0722515999409257e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1394 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t1395 = T(1.0) / t1394;
   const T t1396 = t148 * t176;
   const T t1397 = t166 * t1396;
@@ -1875,7 +1875,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1799 = t1798 - t1697;
   const T t1800 = t1799 - t1699;
   const T t1801 = t1800 - t1712;
-  if (!(t1801 >= T(3.2415790058297226e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1801 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t1802 = T(1.0) / t1801;
   const T t1803 = t145 * t302;
   const T t1804 = t143 * t291;
@@ -2274,7 +2274,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2197 = t2196 - t2117;
   const T t2198 = t2197 - t2188;
   const T t2199 = t2198 - t2190;
-  if (!(t2199 >= T(1.0671838919543717e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2199 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t2200 = T(1.0) / t2199;
   const T t2201 = t0 * omega[1];
   const T t2202 = t4 * omega[0];

@@ -65,7 +65,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t16 = t13 + t15;
   const T t17 = t8 * t16;
   const T t18 = t17 - t14;
-  if (!(abs(t18) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t19 = T(1.0) / t18;
   const T t20 = sin(q[3]);
   const T t21 = T(0.13700000000000001) * t20;
@@ -86,7 +86,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t36 = t33 + t35;
   const T t37 = t28 * t36;
   const T t38 = t34 - t37;
-  if (!(abs(t38) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t39 = T(1.0) / t38;
   const T t40 = sin(q[6]);
   const T t41 = T(0.13700000000000001) * t40;
@@ -107,7 +107,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t56 = t53 + t55;
   const T t57 = t48 * t56;
   const T t58 = t54 - t57;
-  if (!(abs(t58) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t59 = T(1.0) / t58;
   const T t60 = R[1] * T(0.045033320996790811);
   const T t61 = R[0] * T(0.078);
@@ -124,7 +124,7 @@ int inertia_ki_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t72 = t66 + t67;
   const T t73 = t71 * t72;
   const T t74 = t69 + t73;
-  if (!(abs(t74) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t74) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t75 = T(1.0) / t74;
   const T t76 = t64 * t68;
   const T t77 = R[0] * T(0.051999999999999998);

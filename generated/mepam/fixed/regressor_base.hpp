@@ -127,7 +127,7 @@ int regressor_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t60 = t54 + t55;
   const T t61 = t59 * t60;
   const T t62 = t57 + t61;
-  if (!(abs(t62) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t62) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t63 = T(1.0) / t62;
   const T t64 = t0 * T(9.8100000000000005);
   const T t65 = t2 * T(9.8100000000000005);

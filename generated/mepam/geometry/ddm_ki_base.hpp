@@ -114,7 +114,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t46 = t37 + t45;
   const T t47 = t42 * t46;
   const T t48 = t44 - t47;
-  if (!(abs(t48) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t48) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t49 = T(1.0) / t48;
   const T t50 = geometry[6] * T(0.8660254037844386);
   const T t51 = R[3] * geometry[9];
@@ -184,7 +184,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t112 = t109 + t111;
   const T t113 = t103 * t112;
   const T t114 = t110 - t113;
-  if (!(abs(t114) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t114) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t115 = T(1.0) / t114;
   const T t116 = T(0.8660254037844386) * geometry[12];
   const T t117 = R[3] * geometry[15];
@@ -252,7 +252,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t176 = t167 + t175;
   const T t177 = t172 * t176;
   const T t178 = t177 - t174;
-  if (!(abs(t178) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t178) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t179 = T(1.0) / t178;
   const T t180 = t0 - t126;
   const T t181 = T(0.5) * t60;
@@ -271,7 +271,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t194 = t188 * t193;
   const T t195 = t192 * t194;
   const T t196 = t195 - t191;
-  if (!(abs(t196) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t196) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t197 = T(1.0) / t196;
   const T t198 = t188 * t192;
   const T t199 = t70 * t198;
@@ -529,7 +529,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t451 = t445 + t449;
   const T t452 = t450 + t451;
   const T t453 = t407 + t452;
-  if (!(t453 >= T(3.5457774046891066e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t453 >= guard_threshold<T>(3.5457774046891066e-15, 1.73133662e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t454 = T(1.0) / t453;
   const T t455 = t37 * t355;
   const T t456 = chi_base[27] * t455;
@@ -690,7 +690,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t611 = t609 - t610;
   const T t612 = t602 + t611;
   const T t613 = t612 - t608;
-  if (!(t613 >= T(1.0804505967480974e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t613 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t614 = T(1.0) / t613;
   const T t615 = t112 * t221;
   const T t616 = t238 - T(1.1547005383792517);
@@ -925,7 +925,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t845 = t783 + t844;
   const T t846 = t845 - t769;
   const T t847 = t846 - t778;
-  if (!(t847 >= T(3.4208161365648659e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t847 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t848 = T(1.0) / t847;
   const T t849 = t109 * t221;
   const T t850 = t103 * t616;
@@ -1142,7 +1142,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1061 = t1060 - t1052;
   const T t1062 = t1061 - t1054;
   const T t1063 = t1062 - t1056;
-  if (!(t1063 >= T(1.0722515999409257e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1063 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t1064 = T(1.0) / t1063;
   const T t1065 = t176 * t247;
   const T t1066 = t173 * t244;
@@ -1434,7 +1434,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1352 = t1351 - t1281;
   const T t1353 = t1352 - t1283;
   const T t1354 = t1353 - t1285;
-  if (!(t1354 >= T(3.2415790058297226e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1354 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t1355 = T(1.0) / t1354;
   const T t1356 = t172 * t294;
   const T t1357 = R[0] * t1356;
@@ -1713,7 +1713,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1630 = t1629 - t1574;
   const T t1631 = t1630 - t1576;
   const T t1632 = t1631 - t1623;
-  if (!(t1632 >= T(1.0671838919543717e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1632 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t1633 = T(1.0) / t1632;
   const T t1634 = t254 * omega[0];
   const T t1635 = t292 * omega[1];

@@ -114,7 +114,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t46 = t37 + t45;
   const T t47 = t42 * t46;
   const T t48 = t44 - t47;
-  if (!(abs(t48) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t48) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t49 = T(1.0) / t48;
   const T t50 = geometry[6] * T(0.8660254037844386);
   const T t51 = R[3] * geometry[9];
@@ -184,7 +184,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t112 = t103 + t111;
   const T t113 = t108 * t112;
   const T t114 = t110 - t113;
-  if (!(abs(t114) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t114) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t115 = T(1.0) / t114;
   const T t116 = T(0.8660254037844386) * geometry[12];
   const T t117 = R[3] * geometry[15];
@@ -252,7 +252,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t176 = t167 + t175;
   const T t177 = t172 * t176;
   const T t178 = t174 - t177;
-  if (!(abs(t178) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t178) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t179 = T(1.0) / t178;
   const T t180 = T(0.5) * t126;
   const T t181 = T(0.5) * t60;
@@ -271,7 +271,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t194 = t53 - t10;
   const T t195 = t193 * t194;
   const T t196 = t191 - t195;
-  if (!(abs(t196) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t196) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t197 = T(1.0) / t196;
   const T t198 = t192 * t194;
   const T t199 = t188 * t190;
@@ -634,7 +634,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t556 = t43 * t555;
   const T t557 = t552 - t556;
   const T t558 = t328 + t557;
-  if (!(t558 >= T(3.5457774046891066e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t558 >= guard_threshold<T>(3.5457774046891066e-15, 1.73133662e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t559 = T(1.0) / t558;
   const T t560 = t42 * t352;
   const T t561 = t37 * t369;
@@ -881,7 +881,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t802 = t801 - t800;
   const T t803 = t792 + t802;
   const T t804 = t803 - t799;
-  if (!(t804 >= T(1.0804505967480974e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t804 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t805 = T(1.0) / t804;
   const T t806 = t351 - T(1.1547005383792517);
   const T t807 = t109 * t806;
@@ -1228,7 +1228,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1148 = t1060 + t1147;
   const T t1149 = t1148 - t1053;
   const T t1150 = t1149 - t1055;
-  if (!(t1150 >= T(3.4208161365648659e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1150 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t1151 = T(1.0) / t1150;
   const T t1152 = t103 * t246;
   const T t1153 = t280 * t1152;
@@ -1562,7 +1562,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1481 = t1480 - t1398;
   const T t1482 = t1481 - t1474;
   const T t1483 = t1482 - t1476;
-  if (!(t1483 >= T(1.0722515999409257e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1483 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t1484 = T(1.0) / t1483;
   const T t1485 = t176 * t362;
   const T t1486 = t173 * t351;
@@ -1996,7 +1996,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1914 = t1913 - t1733;
   const T t1915 = t1914 - t1820;
   const T t1916 = t1915 - t1822;
-  if (!(t1916 >= T(3.2415790058297226e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t1917 = T(1.0) / t1916;
   const T t1918 = t167 * t247;
   const T t1919 = t252 * t1918;
@@ -2422,7 +2422,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2339 = t2338 - t2328;
   const T t2340 = t2339 - t2330;
   const T t2341 = t2340 - t2332;
-  if (!(t2341 >= T(1.0671838919543717e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2341 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t2342 = T(1.0) / t2341;
   const T t2343 = t10 * omega[0];
   const T t2344 = t0 * omega[1];

@@ -114,7 +114,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t46 = t37 + t45;
   const T t47 = t42 * t46;
   const T t48 = t44 - t47;
-  if (!(abs(t48) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t48) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t49 = T(1.0) / t48;
   const T t50 = geometry[6] * T(0.8660254037844386);
   const T t51 = R[3] * geometry[9];
@@ -184,7 +184,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t112 = t109 + t111;
   const T t113 = t103 * t112;
   const T t114 = t110 - t113;
-  if (!(abs(t114) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t114) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t115 = T(1.0) / t114;
   const T t116 = T(0.8660254037844386) * geometry[12];
   const T t117 = R[3] * geometry[15];
@@ -252,7 +252,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t176 = t167 + t175;
   const T t177 = t172 * t176;
   const T t178 = t177 - t174;
-  if (!(abs(t178) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t178) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t179 = T(1.0) / t178;
   const T t180 = t0 - t126;
   const T t181 = T(0.5) * t60;
@@ -271,7 +271,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t194 = t188 * t193;
   const T t195 = t192 * t194;
   const T t196 = t195 - t191;
-  if (!(abs(t196) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t196) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t197 = T(1.0) / t196;
   const T t198 = t194 * t197;
   const T t199 = t189 * t197;
@@ -457,7 +457,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t379 = t350 + t378;
   const T t380 = t360 + t379;
   const T t381 = t375 + t380;
-  if (!(t381 >= T(3.5457774046891066e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t381 >= guard_threshold<T>(3.5457774046891066e-15, 1.73133662e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t382 = T(1.0) / t381;
   const T t383 = t37 * t200;
   const T t384 = R[2] * t383;
@@ -571,7 +571,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t492 = t487 + t491;
   const T t493 = chi_base[3] + t492;
   const T t494 = t493 - t481;
-  if (!(t494 >= T(1.0804505967480974e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t494 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t495 = T(1.0) / t494;
   const T t496 = t112 * t199;
   const T t497 = R[1] * t496;
@@ -767,7 +767,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t687 = t681 + t686;
   const T t688 = t687 - t608;
   const T t689 = t688 - t610;
-  if (!(t689 >= T(3.4208161365648659e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t689 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t690 = T(1.0) / t689;
   const T t691 = t109 * t199;
   const T t692 = R[0] * t691;
@@ -918,7 +918,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t837 = t836 - t802;
   const T t838 = t837 - t822;
   const T t839 = t838 - t824;
-  if (!(t839 >= T(1.0722515999409257e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t839 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t840 = T(1.0) / t839;
   const T t841 = t173 * t198;
   const T t842 = R[2] * t841;
@@ -1153,7 +1153,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1071 = t1070 - t988;
   const T t1072 = t1071 - t990;
   const T t1073 = t1072 - t992;
-  if (!(t1073 >= T(3.2415790058297226e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1073 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t1074 = T(1.0) / t1073;
   const T t1075 = t172 * t198;
   const T t1076 = R[1] * t1075;
@@ -1348,7 +1348,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1265 = t1264 - t1206;
   const T t1266 = t1265 - t1226;
   const T t1267 = t1266 - t1250;
-  if (!(t1267 >= T(1.0671838919543717e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1267 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t1268 = T(1.0) / t1267;
   const T t1269 = t37 * t49;
   const T t1270 = t6 * omega[0];

@@ -114,7 +114,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t46 = t37 + t45;
   const T t47 = t42 * t46;
   const T t48 = t44 - t47;
-  if (!(abs(t48) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t48) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t49 = T(1.0) / t48;
   const T t50 = geometry[6] * T(0.8660254037844386);
   const T t51 = R[3] * geometry[9];
@@ -184,7 +184,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t112 = t103 + t111;
   const T t113 = t108 * t112;
   const T t114 = t110 - t113;
-  if (!(abs(t114) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t114) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t115 = T(1.0) / t114;
   const T t116 = T(0.8660254037844386) * geometry[12];
   const T t117 = R[3] * geometry[15];
@@ -252,7 +252,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t176 = t167 + t175;
   const T t177 = t172 * t176;
   const T t178 = t174 - t177;
-  if (!(abs(t178) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t178) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t179 = T(1.0) / t178;
   const T t180 = T(0.5) * t126;
   const T t181 = T(0.5) * t60;
@@ -271,7 +271,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t194 = t53 - t10;
   const T t195 = t193 * t194;
   const T t196 = t191 - t195;
-  if (!(abs(t196) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t196) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t197 = T(1.0) / t196;
   const T t198 = t193 * t197;
   const T t199 = t189 * t197;
@@ -602,7 +602,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t524 = t354 + t523;
   const T t525 = t360 + t524;
   const T t526 = t520 + t525;
-  if (!(t526 >= T(3.5457774046891066e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t526 >= guard_threshold<T>(3.5457774046891066e-15, 1.73133662e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t527 = T(1.0) / t526;
   const T t528 = t37 * t200;
   const T t529 = R[0] * t528;
@@ -820,7 +820,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t741 = t717 + t740;
   const T t742 = t736 + t741;
   const T t743 = t742 - t711;
-  if (!(t743 >= T(1.0804505967480974e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t743 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t744 = T(1.0) / t743;
   const T t745 = t112 * t198;
   const T t746 = R[0] * t745;
@@ -1207,7 +1207,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1127 = t1121 + t1126;
   const T t1128 = t1127 - t950;
   const T t1129 = t1128 - t980;
-  if (!(t1129 >= T(3.4208161365648659e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1129 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t1130 = T(1.0) / t1129;
   const T t1131 = t103 * t198;
   const T t1132 = R[0] * t1131;
@@ -1525,7 +1525,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1444 = t1443 - t1341;
   const T t1445 = t1444 - t1410;
   const T t1446 = t1445 - t1412;
-  if (!(t1446 >= T(1.0722515999409257e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1446 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t1447 = T(1.0) / t1446;
   const T t1448 = t176 * t199;
   const T t1449 = R[0] * t1448;
@@ -1996,7 +1996,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1914 = t1913 - t1761;
   const T t1915 = t1914 - t1763;
   const T t1916 = t1915 - t1765;
-  if (!(t1916 >= T(3.2415790058297226e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t1917 = T(1.0) / t1916;
   const T t1918 = t167 * t199;
   const T t1919 = R[0] * t1918;
@@ -2409,7 +2409,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2326 = t2325 - t2176;
   const T t2327 = t2326 - t2290;
   const T t2328 = t2327 - t2292;
-  if (!(t2328 >= T(1.0671838919543717e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2328 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t2329 = T(1.0) / t2328;
   const T t2330 = t10 * omega[0];
   const T t2331 = t0 * omega[1];

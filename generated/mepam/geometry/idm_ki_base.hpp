@@ -152,7 +152,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t76 = t60 - t71;
   const T t77 = t75 * t76;
   const T t78 = t77 - t73;
-  if (!(abs(t78) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t78) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t79 = T(1.0) / t78;
   const T t80 = t1 * chi_base[4];
   const T t81 = t3 * chi_base[5];

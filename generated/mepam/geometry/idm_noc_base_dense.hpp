@@ -152,7 +152,7 @@ int idm_noc_base_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t76 = t60 - t71;
   const T t77 = t75 * t76;
   const T t78 = t77 - t73;
-  if (!(abs(t78) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t78) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t79 = T(1.0) / t78;
   const T t80 = geometry[10] * R[7];
   const T t81 = geometry[9] * R[6];

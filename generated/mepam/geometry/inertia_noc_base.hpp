@@ -131,7 +131,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t76 = t71 * t75;
   const T t77 = t74 * t76;
   const T t78 = t77 - t73;
-  if (!(abs(t78) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t78) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t79 = T(1.0) / t78;
   const T t80 = t76 * t79;
   const T t81 = t72 * t79;

@@ -118,7 +118,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t46 = t37 + t45;
   const T t47 = t42 * t46;
   const T t48 = t44 - t47;
-  if (!(abs(t48) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t48) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t49 = T(1.0) / t48;
   const T t50 = geometry[6] * T(0.8660254037844386);
   const T t51 = R[3] * geometry[9];
@@ -188,7 +188,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t112 = t103 + t111;
   const T t113 = t108 * t112;
   const T t114 = t110 - t113;
-  if (!(abs(t114) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t114) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t115 = T(1.0) / t114;
   const T t116 = T(0.8660254037844386) * geometry[12];
   const T t117 = R[3] * geometry[15];
@@ -256,7 +256,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t176 = t167 + t175;
   const T t177 = t172 * t176;
   const T t178 = t174 - t177;
-  if (!(abs(t178) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t178) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t179 = T(1.0) / t178;
   const T t180 = T(0.5) * t126;
   const T t181 = T(0.5) * t60;
@@ -275,7 +275,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t194 = t53 - t10;
   const T t195 = t193 * t194;
   const T t196 = t191 - t195;
-  if (!(abs(t196) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t196) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t197 = T(1.0) / t196;
   const T t198 = R[3] * chi_base[24];
   const T t199 = R[4] * chi_base[25];

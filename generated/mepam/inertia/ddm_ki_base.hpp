@@ -105,7 +105,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t40 = t37 + t39;
   const T t41 = t32 * t40;
   const T t42 = t38 - t41;
-  if (!(abs(t42) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t42) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t43 = T(1.0) / t42;
   const T t44 = R[3] * T(0.025999999999999999);
   const T t45 = R[4] * T(0.045033320996790811);
@@ -167,7 +167,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t98 = t95 + t97;
   const T t99 = t90 * t98;
   const T t100 = t99 - t96;
-  if (!(abs(t100) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = t44 + t45;
   const T t103 = p[1] - t102;
@@ -221,7 +221,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t148 = t145 + t147;
   const T t149 = t143 * t148;
   const T t150 = t146 - t149;
-  if (!(abs(t150) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t150) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t151 = T(1.0) / t150;
   const T t152 = R[3] * T(0.078);
   const T t153 = t45 - t152;
@@ -236,7 +236,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t162 = t45 + t152;
   const T t163 = t161 * t162;
   const T t164 = t159 + t163;
-  if (!(abs(t164) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t164) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t165 = T(1.0) / t164;
   const T t166 = t26 * chi_base[4];
   const T t167 = t28 * chi_base[5];
@@ -489,7 +489,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t414 = t40 * t413;
   const T t415 = t414 - t366;
   const T t416 = t264 + t415;
-  if (!(t416 >= T(3.5457774046891066e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t416 >= guard_threshold<T>(3.5457774046891066e-15, 1.73133662e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t417 = T(1.0) / t416;
   const T t418 = t37 * t181;
   const T t419 = t169 * t418;
@@ -649,7 +649,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t573 = t571 - t572;
   const T t574 = t450 + t573;
   const T t575 = t574 - t570;
-  if (!(t575 >= T(1.0804505967480974e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t575 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t576 = T(1.0) / t575;
   const T t577 = t91 * t174;
   const T t578 = t169 * t577;
@@ -883,7 +883,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t806 = t744 + t805;
   const T t807 = t806 - t737;
   const T t808 = t807 - t739;
-  if (!(t808 >= T(3.4208161365648659e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t808 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t809 = T(1.0) / t808;
   const T t810 = t90 * t228;
   const T t811 = R[0] * t810;
@@ -1098,7 +1098,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1020 = t1019 - t962;
   const T t1021 = t1020 - t1013;
   const T t1022 = t1021 - t1015;
-  if (!(t1022 >= T(1.0722515999409257e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1022 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t1023 = T(1.0) / t1022;
   const T t1024 = t148 * t179;
   const T t1025 = t169 * t1024;
@@ -1389,7 +1389,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1310 = t1309 - t1185;
   const T t1311 = t1310 - t1240;
   const T t1312 = t1311 - t1242;
-  if (!(t1312 >= T(3.2415790058297226e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1312 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t1313 = T(1.0) / t1312;
   const T t1314 = t145 * t179;
   const T t1315 = t169 * t1314;
@@ -1667,7 +1667,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1587 = t1586 - t1519;
   const T t1588 = t1587 - t1578;
   const T t1589 = t1588 - t1580;
-  if (!(t1589 >= T(1.0671838919543717e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1589 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t1590 = T(1.0) / t1589;
   const T t1591 = t302 * omega[0];
   const T t1592 = t312 * omega[1];

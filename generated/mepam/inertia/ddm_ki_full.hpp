@@ -105,7 +105,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t40 = t37 + t39;
   const T t41 = t32 * t40;
   const T t42 = t38 - t41;
-  if (!(abs(t42) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t42) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t43 = T(1.0) / t42;
   const T t44 = R[3] * T(0.025999999999999999);
   const T t45 = R[4] * T(0.045033320996790811);
@@ -167,7 +167,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t98 = t95 + t97;
   const T t99 = t90 * t98;
   const T t100 = t99 - t96;
-  if (!(abs(t100) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = t44 + t45;
   const T t103 = p[1] - t102;
@@ -221,7 +221,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t148 = t145 + t147;
   const T t149 = t143 * t148;
   const T t150 = t146 - t149;
-  if (!(abs(t150) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t150) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t151 = T(1.0) / t150;
   const T t152 = R[3] * T(0.078);
   const T t153 = t45 - t152;
@@ -236,7 +236,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t162 = t45 + t152;
   const T t163 = t161 * t162;
   const T t164 = t159 + t163;
-  if (!(abs(t164) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t164) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t165 = T(1.0) / t164;
   const T t166 = t32 * t43;
   const T t167 = t156 * t162;
@@ -594,7 +594,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t519 = t33 * t518;
   const T t520 = t515 - t519;
   const T t521 = t291 + t520;
-  if (!(t521 >= T(3.5457774046891066e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t521 >= guard_threshold<T>(3.5457774046891066e-15, 1.73133662e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t522 = T(1.0) / t521;
   const T t523 = t37 * t178;
   const T t524 = t166 * t523;
@@ -842,7 +842,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t766 = t764 - t765;
   const T t767 = t587 + t766;
   const T t768 = t767 - t763;
-  if (!(t768 >= T(1.0804505967480974e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t768 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t769 = T(1.0) / t768;
   const T t770 = t91 * t182;
   const T t771 = t365 * t770;
@@ -1190,7 +1190,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1113 = t1107 + t1112;
   const T t1114 = t1113 - t1009;
   const T t1115 = t1114 - t1018;
-  if (!(t1115 >= T(3.4208161365648659e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1115 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t1116 = T(1.0) / t1115;
   const T t1117 = t90 * t192;
   const T t1118 = t95 * t202;
@@ -1521,7 +1521,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1443 = t1442 - t1434;
   const T t1444 = t1443 - t1436;
   const T t1445 = t1444 - t1438;
-  if (!(t1445 >= T(1.0722515999409257e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1445 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t1446 = T(1.0) / t1445;
   const T t1447 = t148 * t325;
   const T t1448 = t144 * t314;
@@ -1955,7 +1955,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1876 = t1875 - t1777;
   const T t1877 = t1876 - t1779;
   const T t1878 = t1877 - t1781;
-  if (!(t1878 >= T(3.2415790058297226e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1878 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t1879 = T(1.0) / t1878;
   const T t1880 = t145 * t325;
   const T t1881 = t143 * t314;
@@ -2381,7 +2381,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2301 = t2300 - t2290;
   const T t2302 = t2301 - t2292;
   const T t2303 = t2302 - t2294;
-  if (!(t2303 >= T(1.0671838919543717e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2303 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t2304 = T(1.0) / t2303;
   const T t2305 = t102 * omega[0];
   const T t2306 = t106 * omega[1];

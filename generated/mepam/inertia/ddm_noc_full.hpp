@@ -105,7 +105,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t40 = t37 + t39;
   const T t41 = t32 * t40;
   const T t42 = t38 - t41;
-  if (!(abs(t42) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t42) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t43 = T(1.0) / t42;
   const T t44 = R[3] * T(0.025999999999999999);
   const T t45 = R[4] * T(0.045033320996790811);
@@ -167,7 +167,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t98 = t95 + t97;
   const T t99 = t90 * t98;
   const T t100 = t99 - t96;
-  if (!(abs(t100) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = t44 + t45;
   const T t103 = p[1] - t102;
@@ -221,7 +221,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t148 = t145 + t147;
   const T t149 = t143 * t148;
   const T t150 = t146 - t149;
-  if (!(abs(t150) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t150) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t151 = T(1.0) / t150;
   const T t152 = R[3] * T(0.078);
   const T t153 = t45 - t152;
@@ -236,7 +236,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t162 = t45 + t152;
   const T t163 = t161 * t162;
   const T t164 = t159 + t163;
-  if (!(abs(t164) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t164) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t165 = T(1.0) / t164;
   const T t166 = t161 * t165;
   const T t167 = t158 * t165;
@@ -562,7 +562,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t487 = t313 + t486;
   const T t488 = t323 + t487;
   const T t489 = t483 + t488;
-  if (!(t489 >= T(3.5457774046891066e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t489 >= guard_threshold<T>(3.5457774046891066e-15, 1.73133662e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t490 = T(1.0) / t489;
   const T t491 = t37 * t168;
   const T t492 = R[0] * t491;
@@ -780,7 +780,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t704 = t680 + t703;
   const T t705 = t699 + t704;
   const T t706 = t705 - t674;
-  if (!(t706 >= T(1.0804505967480974e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t706 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t707 = T(1.0) / t706;
   const T t708 = t91 * t167;
   const T t709 = R[0] * t708;
@@ -1167,7 +1167,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1090 = t1084 + t1089;
   const T t1091 = t1090 - t941;
   const T t1092 = t1091 - t943;
-  if (!(t1092 >= T(3.4208161365648659e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1092 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t1093 = T(1.0) / t1092;
   const T t1094 = t90 * t167;
   const T t1095 = R[0] * t1094;
@@ -1485,7 +1485,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1407 = t1406 - t1304;
   const T t1408 = t1407 - t1373;
   const T t1409 = t1408 - t1375;
-  if (!(t1409 >= T(1.0722515999409257e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1409 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t1410 = T(1.0) / t1409;
   const T t1411 = t148 * t166;
   const T t1412 = R[0] * t1411;
@@ -1956,7 +1956,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1877 = t1876 - t1689;
   const T t1878 = t1877 - t1691;
   const T t1879 = t1878 - t1728;
-  if (!(t1879 >= T(3.2415790058297226e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1879 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t1880 = T(1.0) / t1879;
   const T t1881 = t145 * t166;
   const T t1882 = R[0] * t1881;
@@ -2369,7 +2369,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2289 = t2288 - t2251;
   const T t2290 = t2289 - t2253;
   const T t2291 = t2290 - t2255;
-  if (!(t2291 >= T(1.0671838919543717e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2291 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t2292 = T(1.0) / t2291;
   const T t2293 = R[3] * chi[96];
   const T t2294 = R[4] * chi[97];

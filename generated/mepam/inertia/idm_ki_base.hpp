@@ -133,7 +133,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t60 = t54 + t55;
   const T t61 = t59 * t60;
   const T t62 = t57 + t61;
-  if (!(abs(t62) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t62) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t63 = T(1.0) / t62;
   const T t64 = R[0] * omegadot[0];
   const T t65 = R[3] * omegadot[1];

@@ -112,7 +112,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, const T* chi_base, T* i
   const T t60 = t54 + t55;
   const T t61 = t59 * t60;
   const T t62 = t57 + t61;
-  if (!(abs(t62) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t62) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t63 = T(1.0) / t62;
   const T t64 = t53 * t63;
   const T t65 = t59 * t63;

@@ -109,7 +109,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t40 = t37 + t39;
   const T t41 = t32 * t40;
   const T t42 = t38 - t41;
-  if (!(abs(t42) >= T(1.7241790890431748e-08))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t42) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t43 = T(1.0) / t42;
   const T t44 = R[3] * T(0.025999999999999999);
   const T t45 = R[4] * T(0.045033320996790811);
@@ -171,7 +171,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t98 = t95 + t97;
   const T t99 = t90 * t98;
   const T t100 = t99 - t96;
-  if (!(abs(t100) >= T(1.7241790890431741e-08))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = t44 + t45;
   const T t103 = p[1] - t102;
@@ -225,7 +225,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t148 = t145 + t147;
   const T t149 = t143 * t148;
   const T t150 = t146 - t149;
-  if (!(abs(t150) >= T(1.7241790890431745e-08))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t150) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t151 = T(1.0) / t150;
   const T t152 = R[3] * T(0.078);
   const T t153 = t45 - t152;
@@ -240,7 +240,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t162 = t45 + t152;
   const T t163 = t161 * t162;
   const T t164 = t159 + t163;
-  if (!(abs(t164) >= T(1.0959308997779012e-09))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
+  if (!(abs(t164) >= guard_threshold<T>(1.0959308997779012e-09, 5.35122524e-07f))) return -3;  // parallel singularity: the legs' forces cannot balance every platform wrench
   const T t165 = T(1.0) / t164;
   const T t166 = t33 * t43;
   const T t167 = t0 * omega[1];
