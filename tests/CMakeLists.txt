@@ -21,7 +21,7 @@ foreach(source ${test_sources})
   if(TARGET generated_mepam)
     target_link_libraries(${name} PRIVATE generated_mepam)
   endif()
-  if(TARGET generated_mepam_c AND name STREQUAL "generated_code_test")
+  if(TARGET generated_mepam_c AND name MATCHES "^(generated_code|precision_thresholds)_test$")
     target_link_libraries(${name} PRIVATE generated_mepam_c)
   endif()
   target_compile_definitions(${name} PRIVATE
