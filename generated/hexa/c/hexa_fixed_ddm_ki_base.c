@@ -6842,7 +6842,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t91 = t76 * t84;
   const float t92 = t90 * t91;
   const float t93 = t92 - t88;
-  if (!(fabsf(t93) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t93) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t94 = 1.0f / t93;
   const float t95 = t0 + t1;
   const float t96 = p[0] + t95;
@@ -6935,7 +6935,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t180 = t173 + t179;
   const float t181 = t178 * t180;
   const float t182 = t181 - t177;
-  if (!(fabsf(t182) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t182) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t183 = 1.0f / t182;
   const float t184 = R[3] * 0.0342020132f;
   const float t185 = R[4] * 0.0939692631f;
@@ -7033,7 +7033,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t274 = t259 + t273;
   const float t275 = t272 * t274;
   const float t276 = t271 - t275;
-  if (!(fabsf(t276) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t276) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t277 = 1.0f / t276;
   const float t278 = R[4] * 0.0173648186f;
   const float t279 = R[3] * 0.098480776f;
@@ -7130,7 +7130,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t367 = t358 * t360;
   const float t368 = t366 * t367;
   const float t369 = t364 - t368;
-  if (!(fabsf(t369) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t369) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t370 = 1.0f / t369;
   const float t371 = t293 + t294;
   const float t372 = p[2] - t371;
@@ -7220,7 +7220,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t453 = t439 * t448;
   const float t454 = t452 * t453;
   const float t455 = t450 - t454;
-  if (!(fabsf(t455) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t455) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t456 = 1.0f / t455;
   const float t457 = t190 - t191;
   const float t458 = p[0] + t457;
@@ -7312,7 +7312,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t541 = t533 + t540;
   const float t542 = t539 * t541;
   const float t543 = t542 - t538;
-  if (!(fabsf(t543) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t543) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t544 = 1.0f / t543;
   const float t545 = t91 * t94;
   const float t546 = t8 * t545;
@@ -7352,7 +7352,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t580 = t576 + t577;
   const float t581 = t578 + t580;
   const float t582 = t579 + t581;
-  if (!(t582 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t582 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t583 = 1.0f / t582;
   const float t584 = sinf(t163);
   const float t585 = 0.300000012f * t584;
@@ -7407,7 +7407,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t634 = t631 + t633;
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
-  if (!(t636 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -7480,7 +7480,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t706 = t703 + t705;
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
-  if (!(t708 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -7572,7 +7572,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t797 = t796 - t748;
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
-  if (!(t799 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -7686,7 +7686,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t910 = t909 - t873;
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
-  if (!(t912 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -7826,7 +7826,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t1049 = t1048 - t1009;
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
-  if (!(t1051 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1052 = 1.0f / t1051;
   const float t1053 = t528 * t536;
   const float t1054 = t544 * t1053;
@@ -8722,7 +8722,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t1944 = t1572 * 0.00112999999f;
   const float t1945 = t1610 + t1944;
   const float t1946 = t1943 + t1945;
-  if (!(t1946 >= 1.05414885e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t1946 >= 5.14721114e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t1947 = 1.0f / t1946;
   const float t1948 = t690 * t869;
   const float t1949 = t690 * t780;
@@ -9400,7 +9400,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t2621 = t2303 + t2620;
   const float t2622 = t2608 + t2621;
   const float t2623 = t2622 - t2619;
-  if (!(t2623 >= 1.04397183e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2623 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t2624 = 1.0f / t2623;
   const float t2625 = t780 * t894;
   const float t2626 = t2625 - t869;
@@ -10083,7 +10083,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t3303 = t3269 + t3302;
   const float t3304 = t3303 - t3292;
   const float t3305 = t3304 - t3300;
-  if (!(t3305 >= 7.60657017e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3305 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t3306 = 1.0f / t3305;
   const float t3307 = t894 * t1030;
   const float t3308 = t3307 - t1007;
@@ -10774,7 +10774,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t3993 = t3992 - t3977;
   const float t3994 = t3993 - t3979;
   const float t3995 = t3994 - t3989;
-  if (!(t3995 >= 8.06549262e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3995 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t3996 = 1.0f / t3995;
   const float t3997 = t1030 * t1052;
   const float t3998 = t932 * t3997;
@@ -11458,7 +11458,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t4676 = t4675 - t4649;
   const float t4677 = t4676 - t4659;
   const float t4678 = t4677 - t4671;
-  if (!(t4678 >= 6.70653032e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4678 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t4679 = 1.0f / t4678;
   const float t4680 = t967 * t1052;
   const float t4681 = t852 * t3997;
@@ -12154,7 +12154,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t5371 = t5370 - t5349;
   const float t5372 = t5371 - t5351;
   const float t5373 = t5372 - t5365;
-  if (!(t5373 >= 6.61880269e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5373 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t5374 = 1.0f / t5373;
   const float t5375 = t17 * omega[0];
   const float t5376 = t2 * omega[2];

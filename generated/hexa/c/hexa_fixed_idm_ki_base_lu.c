@@ -982,7 +982,7 @@ int hexa_fixed_idm_ki_base_lu_f(const float* q, const float* qd, const float* qd
   const float t24 = t9 * t17;
   const float t25 = t23 * t24;
   const float t26 = t25 - t21;
-  if (!(fabsf(t26) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t26) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t27 = 1.0f / t26;
   const float t28 = cosf(q[3]);
   const float t29 = 0.0799999982f * t28;
@@ -1011,7 +1011,7 @@ int hexa_fixed_idm_ki_base_lu_f(const float* q, const float* qd, const float* qd
   const float t52 = t44 + t51;
   const float t53 = t50 * t52;
   const float t54 = t49 - t53;
-  if (!(fabsf(t54) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t54) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t55 = 1.0f / t54;
   const float t56 = cosf(q[8]);
   const float t57 = sinf(q[6]);
@@ -1040,7 +1040,7 @@ int hexa_fixed_idm_ki_base_lu_f(const float* q, const float* qd, const float* qd
   const float t80 = t71 + t79;
   const float t81 = t78 * t80;
   const float t82 = t77 - t81;
-  if (!(fabsf(t82) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t82) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t83 = 1.0f / t82;
   const float t84 = cosf(q[11]);
   const float t85 = sinf(q[10]);
@@ -1069,7 +1069,7 @@ int hexa_fixed_idm_ki_base_lu_f(const float* q, const float* qd, const float* qd
   const float t108 = t99 + t107;
   const float t109 = t106 * t108;
   const float t110 = t109 - t105;
-  if (!(fabsf(t110) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t110) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t111 = 1.0f / t110;
   const float t112 = sinf(q[12]);
   const float t113 = 0.0799999982f * t112;
@@ -1098,7 +1098,7 @@ int hexa_fixed_idm_ki_base_lu_f(const float* q, const float* qd, const float* qd
   const float t136 = t122 * t131;
   const float t137 = t135 * t136;
   const float t138 = t137 - t133;
-  if (!(fabsf(t138) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t138) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t139 = 1.0f / t138;
   const float t140 = sinf(q[15]);
   const float t141 = 0.0799999982f * t140;
@@ -1127,7 +1127,7 @@ int hexa_fixed_idm_ki_base_lu_f(const float* q, const float* qd, const float* qd
   const float t164 = t150 * t159;
   const float t165 = t163 * t164;
   const float t166 = t165 - t161;
-  if (!(fabsf(t166) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t166) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t167 = 1.0f / t166;
   const float t168 = qdd[0] + qdd[1];
   const float t169 = t168 * 0.00224759988f;

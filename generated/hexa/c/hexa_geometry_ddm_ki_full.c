@@ -9771,7 +9771,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t98 = t84 * t93;
   const float t99 = t97 * t98;
   const float t100 = t95 - t99;
-  if (!(fabsf(t100) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = geometry[6] * geometry[6];
   const float t103 = 0.5f * t102;
@@ -9876,7 +9876,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t199 = t191 + t198;
   const float t200 = t197 * t199;
   const float t201 = t196 - t200;
-  if (!(fabsf(t201) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = R[6] * geometry[12];
   const float t204 = R[7] * geometry[13];
@@ -9981,7 +9981,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t300 = t285 + t299;
   const float t301 = t298 * t300;
   const float t302 = t301 - t297;
-  if (!(fabsf(t302) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t302) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t303 = 1.0f / t302;
   const float t304 = geometry[16] * geometry[16];
   const float t305 = 0.5f * t304;
@@ -10083,7 +10083,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t398 = t383 + t397;
   const float t399 = t396 * t398;
   const float t400 = t395 - t399;
-  if (!(fabsf(t400) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t400) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t401 = 1.0f / t400;
   const float t402 = geometry[21] * geometry[21];
   const float t403 = 0.5f * t402;
@@ -10185,7 +10185,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t496 = t487 + t495;
   const float t497 = t494 * t496;
   const float t498 = t497 - t493;
-  if (!(fabsf(t498) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t498) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t499 = 1.0f / t498;
   const float t500 = geometry[26] * geometry[26];
   const float t501 = 0.5f * t500;
@@ -10290,7 +10290,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t597 = t582 * t590;
   const float t598 = t596 * t597;
   const float t599 = t598 - t594;
-  if (!(fabsf(t599) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t599) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t600 = 1.0f / t599;
   const float t601 = sinf(t72);
   const float t602 = geometry[4] * t601;
@@ -10329,7 +10329,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t635 = t631 + t632;
   const float t636 = t633 + t635;
   const float t637 = t634 + t636;
-  if (!(t637 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t638 = 1.0f / t637;
   const float t639 = sinf(t181);
   const float t640 = geometry[9] * t639;
@@ -10384,7 +10384,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t689 = t686 + t688;
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
-  if (!(t691 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t692 = 1.0f / t691;
   const float t693 = t298 * t303;
   const float t694 = t219 * t693;
@@ -10457,7 +10457,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t761 = t758 + t760;
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
-  if (!(t763 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t764 = 1.0f / t763;
   const float t765 = sinf(t380);
   const float t766 = geometry[19] * t765;
@@ -10548,7 +10548,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t851 = t850 - t802;
   const float t852 = t851 - t836;
   const float t853 = t852 - t838;
-  if (!(t853 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t854 = 1.0f / t853;
   const float t855 = sinf(t468);
   const float t856 = geometry[24] * t855;
@@ -10661,7 +10661,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t963 = t962 - t926;
   const float t964 = t963 - t947;
   const float t965 = t964 - t949;
-  if (!(t965 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t966 = 1.0f / t965;
   const float t967 = t591 * t600;
   const float t968 = 0.965925813f * t967;
@@ -10800,7 +10800,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1101 = t1100 - t1082;
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
-  if (!(t1103 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1104 = 1.0f / t1103;
   const float t1105 = t596 * t973;
   const float t1106 = t593 * t971;
@@ -11963,7 +11963,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t2263 = t1915 + t2261;
   const float t2264 = t2262 + t2263;
   const float t2265 = t2231 + t2264;
-  if (!(t2265 >= 1.05414885e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2265 >= 5.14721114e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2266 = 1.0f / t2265;
   const float t2267 = t747 * t924;
   const float t2268 = t747 * t834;
@@ -12948,7 +12948,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t3247 = t3245 + t3246;
   const float t3248 = t3202 + t3247;
   const float t3249 = t3248 - t3214;
-  if (!(t3249 >= 1.04397183e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3249 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t3250 = 1.0f / t3249;
   const float t3251 = t834 * t945;
   const float t3252 = t3251 - t924;
@@ -13969,7 +13969,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t4267 = t4173 + t4266;
   const float t4268 = t4267 - t4231;
   const float t4269 = t4268 - t4233;
-  if (!(t4269 >= 7.60657017e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4269 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t4270 = 1.0f / t4269;
   const float t4271 = t945 * t1076;
   const float t4272 = t4271 - t1055;
@@ -15016,7 +15016,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t5313 = t5312 - t5274;
   const float t5314 = t5313 - t5276;
   const float t5315 = t5314 - t5278;
-  if (!(t5315 >= 8.06549262e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5315 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t5316 = 1.0f / t5315;
   const float t5317 = t1076 * t1104;
   const float t5318 = t1076 * t5317;
@@ -16102,7 +16102,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t6398 = t6397 - t6317;
   const float t6399 = t6398 - t6319;
   const float t6400 = t6399 - t6362;
-  if (!(t6400 >= 6.70653032e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6400 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t6401 = 1.0f / t6400;
   const float t6402 = t924 * t5317;
   const float t6403 = t945 * t5317;
@@ -17231,7 +17231,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t7526 = t7525 - t7442;
   const float t7527 = t7526 - t7487;
   const float t7528 = t7527 - t7489;
-  if (!(t7528 >= 6.61880269e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7528 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t7529 = 1.0f / t7528;
   const float t7530 = t10 * omega[0];
   const float t7531 = t3 * omega[1];

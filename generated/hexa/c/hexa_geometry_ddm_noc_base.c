@@ -9203,7 +9203,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t98 = t89 * t91;
   const float t99 = t97 * t98;
   const float t100 = t99 - t95;
-  if (!(fabsf(t100) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = geometry[6] * geometry[6];
   const float t103 = 0.5f * t102;
@@ -9308,7 +9308,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t199 = t184 * t194;
   const float t200 = t198 * t199;
   const float t201 = t196 - t200;
-  if (!(fabsf(t201) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = geometry[11] * geometry[11];
   const float t204 = 0.5f * t203;
@@ -9413,7 +9413,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t300 = t285 + t299;
   const float t301 = t298 * t300;
   const float t302 = t301 - t297;
-  if (!(fabsf(t302) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t302) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t303 = 1.0f / t302;
   const float t304 = geometry[15] * 0.707106769f;
   const float t305 = R[3] * geometry[17];
@@ -9515,7 +9515,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t398 = t391 + t397;
   const float t399 = t396 * t398;
   const float t400 = t399 - t395;
-  if (!(fabsf(t400) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t400) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t401 = 1.0f / t400;
   const float t402 = R[6] * geometry[22];
   const float t403 = R[7] * geometry[23];
@@ -9617,7 +9617,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t496 = t482 * t491;
   const float t497 = t495 * t496;
   const float t498 = t493 - t497;
-  if (!(fabsf(t498) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t498) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t499 = 1.0f / t498;
   const float t500 = 0.965925813f * geometry[25];
   const float t501 = R[3] * geometry[27];
@@ -9722,7 +9722,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t597 = t590 + t596;
   const float t598 = t595 * t597;
   const float t599 = t594 - t598;
-  if (!(fabsf(t599) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t599) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t600 = 1.0f / t599;
   const float t601 = sinf(t80);
   const float t602 = geometry[4] * t601;
@@ -9761,7 +9761,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t635 = t631 + t632;
   const float t636 = t633 + t635;
   const float t637 = t634 + t636;
-  if (!(t637 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t638 = 1.0f / t637;
   const float t639 = t199 * t202;
   const float t640 = 0.965925813f * t639;
@@ -9816,7 +9816,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t689 = t686 + t688;
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
-  if (!(t691 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t692 = 1.0f / t691;
   const float t693 = t294 * t303;
   const float t694 = 0.965925813f * t693;
@@ -9889,7 +9889,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t761 = t758 + t760;
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
-  if (!(t763 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t764 = 1.0f / t763;
   const float t765 = t394 * t401;
   const float t766 = 0.707106769f * t765;
@@ -9980,7 +9980,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t851 = t850 - t802;
   const float t852 = t851 - t819;
   const float t853 = t852 - t838;
-  if (!(t853 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t854 = 1.0f / t853;
   const float t855 = t496 * t499;
   const float t856 = 0.707106769f * t855;
@@ -10093,7 +10093,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t963 = t962 - t909;
   const float t964 = t963 - t928;
   const float t965 = t964 - t949;
-  if (!(t965 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t966 = 1.0f / t965;
   const float t967 = sinf(t569);
   const float t968 = geometry[29] * t967;
@@ -10232,7 +10232,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1101 = t1100 - t1082;
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
-  if (!(t1103 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1104 = 1.0f / t1103;
   const float t1105 = t676 * t747;
   const float t1106 = t1105 - t730;
@@ -11269,7 +11269,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t2137 = t1302 + t2136;
   const float t2138 = t1312 + t2137;
   const float t2139 = t2133 + t2138;
-  if (!(t2139 >= 1.05414885e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2139 >= 5.14721114e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2140 = 1.0f / t2139;
   const float t2141 = t747 * t836;
   const float t2142 = t2141 - t817;
@@ -12030,7 +12030,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t2897 = t2817 + t2896;
   const float t2898 = t2892 + t2897;
   const float t2899 = t2898 - t2811;
-  if (!(t2899 >= 1.04397183e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2899 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t2900 = 1.0f / t2899;
   const float t2901 = t836 * t947;
   const float t2902 = t2901 - t926;
@@ -12880,7 +12880,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t3746 = t3740 + t3745;
   const float t3747 = t3746 - t3562;
   const float t3748 = t3747 - t3659;
-  if (!(t3748 >= 7.60657017e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3748 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t3749 = 1.0f / t3748;
   const float t3750 = t947 * t1078;
   const float t3751 = t3750 - t1055;
@@ -13802,7 +13802,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t4667 = t4666 - t4396;
   const float t4668 = t4667 - t4489;
   const float t4669 = t4668 - t4584;
-  if (!(t4669 >= 8.06549262e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4669 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t4670 = 1.0f / t4669;
   const float t4671 = t1078 * t1104;
   const float t4672 = t1078 * t4671;
@@ -14771,7 +14771,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t5635 = t5634 - t5557;
   const float t5636 = t5635 - t5559;
   const float t5637 = t5636 - t5561;
-  if (!(t5637 >= 6.70653032e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5637 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t5638 = 1.0f / t5637;
   const float t5639 = t926 * t4671;
   const float t5640 = t947 * t4671;
@@ -15901,7 +15901,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t6764 = t6763 - t6670;
   const float t6765 = t6764 - t6672;
   const float t6766 = t6765 - t6674;
-  if (!(t6766 >= 6.61880269e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6766 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t6767 = 1.0f / t6766;
   const float t6768 = t16 * omega[0];
   const float t6769 = t9 * omega[1];

@@ -10935,7 +10935,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t98 = t84 * t93;
   const float t99 = t97 * t98;
   const float t100 = t95 - t99;
-  if (!(fabsf(t100) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = geometry[6] * geometry[6];
   const float t103 = 0.5f * t102;
@@ -11040,7 +11040,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t199 = t191 + t198;
   const float t200 = t197 * t199;
   const float t201 = t196 - t200;
-  if (!(fabsf(t201) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = R[6] * geometry[12];
   const float t204 = R[7] * geometry[13];
@@ -11145,7 +11145,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t300 = t285 + t299;
   const float t301 = t298 * t300;
   const float t302 = t301 - t297;
-  if (!(fabsf(t302) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t302) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t303 = 1.0f / t302;
   const float t304 = geometry[16] * geometry[16];
   const float t305 = 0.5f * t304;
@@ -11247,7 +11247,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t398 = t383 + t397;
   const float t399 = t396 * t398;
   const float t400 = t395 - t399;
-  if (!(fabsf(t400) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t400) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t401 = 1.0f / t400;
   const float t402 = geometry[21] * geometry[21];
   const float t403 = 0.5f * t402;
@@ -11349,7 +11349,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t496 = t487 + t495;
   const float t497 = t494 * t496;
   const float t498 = t497 - t493;
-  if (!(fabsf(t498) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t498) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t499 = 1.0f / t498;
   const float t500 = geometry[26] * geometry[26];
   const float t501 = 0.5f * t500;
@@ -11454,7 +11454,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t597 = t582 * t590;
   const float t598 = t596 * t597;
   const float t599 = t598 - t594;
-  if (!(fabsf(t599) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t599) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t600 = 1.0f / t599;
   const float t601 = sinf(t72);
   const float t602 = geometry[4] * t601;
@@ -11493,7 +11493,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t635 = t631 + t632;
   const float t636 = t633 + t635;
   const float t637 = t634 + t636;
-  if (!(t637 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t638 = 1.0f / t637;
   const float t639 = sinf(t181);
   const float t640 = geometry[9] * t639;
@@ -11548,7 +11548,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t689 = t686 + t688;
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
-  if (!(t691 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t692 = 1.0f / t691;
   const float t693 = t298 * t303;
   const float t694 = t219 * t693;
@@ -11621,7 +11621,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t761 = t758 + t760;
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
-  if (!(t763 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t764 = 1.0f / t763;
   const float t765 = sinf(t380);
   const float t766 = geometry[19] * t765;
@@ -11712,7 +11712,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t851 = t850 - t802;
   const float t852 = t851 - t836;
   const float t853 = t852 - t838;
-  if (!(t853 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t854 = 1.0f / t853;
   const float t855 = sinf(t468);
   const float t856 = geometry[24] * t855;
@@ -11825,7 +11825,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t963 = t962 - t926;
   const float t964 = t963 - t947;
   const float t965 = t964 - t949;
-  if (!(t965 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t966 = 1.0f / t965;
   const float t967 = t591 * t600;
   const float t968 = 0.965925813f * t967;
@@ -11964,7 +11964,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1101 = t1100 - t1082;
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
-  if (!(t1103 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1104 = 1.0f / t1103;
   const float t1105 = t676 * t747;
   const float t1106 = t1105 - t730;
@@ -13200,7 +13200,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t2336 = t1306 + t2335;
   const float t2337 = t1312 + t2336;
   const float t2338 = t2332 + t2337;
-  if (!(t2338 >= 1.05414885e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2338 >= 5.14721114e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2339 = 1.0f / t2338;
   const float t2340 = t747 * t924;
   const float t2341 = t747 * t834;
@@ -14185,7 +14185,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t3320 = t3182 + t3319;
   const float t3321 = t3315 + t3320;
   const float t3322 = t3321 - t3176;
-  if (!(t3322 >= 1.04397183e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3322 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t3323 = 1.0f / t3322;
   const float t3324 = t834 * t945;
   const float t3325 = t3324 - t924;
@@ -15262,7 +15262,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t4396 = t4390 + t4395;
   const float t4397 = t4396 - t4136;
   const float t4398 = t4397 - t4251;
-  if (!(t4398 >= 7.60657017e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4398 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t4399 = 1.0f / t4398;
   const float t4400 = t945 * t1076;
   const float t4401 = t4400 - t1055;
@@ -16435,7 +16435,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t5568 = t5567 - t5426;
   const float t5569 = t5568 - t5428;
   const float t5570 = t5569 - t5430;
-  if (!(t5570 >= 8.06549262e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5570 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t5571 = 1.0f / t5570;
   const float t5572 = t1076 * t1104;
   const float t5573 = t1076 * t5572;
@@ -17692,7 +17692,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t6824 = t6823 - t6703;
   const float t6825 = t6824 - t6705;
   const float t6826 = t6825 - t6707;
-  if (!(t6826 >= 6.70653032e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6826 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t6827 = 1.0f / t6826;
   const float t6828 = t924 * t5572;
   const float t6829 = t945 * t5572;
@@ -19109,7 +19109,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t8240 = t8239 - t7976;
   const float t8241 = t8240 - t8090;
   const float t8242 = t8241 - t8092;
-  if (!(t8242 >= 6.61880269e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8242 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t8243 = 1.0f / t8242;
   const float t8244 = t506 * omega[0];
   const float t8245 = t513 * omega[2];

@@ -2049,7 +2049,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t24 = t9 * t19;
   const float t25 = t23 * t24;
   const float t26 = t25 - t21;
-  if (!(fabsf(t26) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t26) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t27 = 1.0f / t26;
   const float t28 = sinf(q[3]);
   const float t29 = sinf(q[4]);
@@ -2078,7 +2078,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t52 = t37 * t47;
   const float t53 = t51 * t52;
   const float t54 = t49 - t53;
-  if (!(fabsf(t54) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t54) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t55 = 1.0f / t54;
   const float t56 = cosf(q[8]);
   const float t57 = sinf(q[6]);
@@ -2107,7 +2107,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t80 = t71 * t73;
   const float t81 = t79 * t80;
   const float t82 = t81 - t77;
-  if (!(fabsf(t82) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t82) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t83 = 1.0f / t82;
   const float t84 = cosf(q[9]);
   const float t85 = geometry[16] * t84;
@@ -2136,7 +2136,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t108 = t94 * t103;
   const float t109 = t107 * t108;
   const float t110 = t105 - t109;
-  if (!(fabsf(t110) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t110) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t111 = 1.0f / t110;
   const float t112 = sinf(q[13]);
   const float t113 = sinf(q[12]);
@@ -2165,7 +2165,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t136 = t121 * t129;
   const float t137 = t135 * t136;
   const float t138 = t133 - t137;
-  if (!(fabsf(t138) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t138) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t139 = 1.0f / t138;
   const float t140 = sinf(q[15]);
   const float t141 = cosf(q[16]);
@@ -2194,7 +2194,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t164 = t155 + t163;
   const float t165 = t162 * t164;
   const float t166 = t165 - t161;
-  if (!(fabsf(t166) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t166) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t167 = 1.0f / t166;
   const float t168 = sinf(q[2]);
   const float t169 = geometry[4] * t168;
@@ -2242,7 +2242,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t211 = t207 + t208;
   const float t212 = t209 + t211;
   const float t213 = t210 + t212;
-  if (!(t213 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t213 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t214 = 1.0f / t213;
   const float t215 = R[6] * geometry[7];
   const float t216 = R[7] * geometry[8];
@@ -2306,7 +2306,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t274 = t271 + t273;
   const float t275 = t272 + t274;
   const float t276 = t275 - t263;
-  if (!(t276 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t277 = 1.0f / t276;
   const float t278 = t74 * t83;
   const float t279 = 0.965925813f * t278;
@@ -2388,7 +2388,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t355 = t352 + t354;
   const float t356 = t355 - t326;
   const float t357 = t356 - t343;
-  if (!(t357 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t358 = 1.0f / t357;
   const float t359 = t108 * t111;
   const float t360 = t359 * 0.707106769f;
@@ -2488,7 +2488,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t454 = t453 - t420;
   const float t455 = t454 - t422;
   const float t456 = t455 - t441;
-  if (!(t456 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t457 = 1.0f / t456;
   const float t458 = t136 * t139;
   const float t459 = 0.707106769f * t458;
@@ -2610,7 +2610,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t575 = t574 - t557;
   const float t576 = t575 - t559;
   const float t577 = t576 - t561;
-  if (!(t577 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t578 = 1.0f / t577;
   const float t579 = t158 * t167;
   const float t580 = 0.965925813f * t579;
@@ -2758,7 +2758,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t722 = t721 - t703;
   const float t723 = t722 - t705;
   const float t724 = t723 - t707;
-  if (!(t724 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t725 = 1.0f / t724;
   const float t726 = qd[2] * qd[2];
   const float t727 = t726 * chi_base[11];

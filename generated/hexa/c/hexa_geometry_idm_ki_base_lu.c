@@ -1566,7 +1566,7 @@ int hexa_geometry_idm_ki_base_lu_f(const float* q, const float* qd, const float*
   const float t24 = t9 * t19;
   const float t25 = t23 * t24;
   const float t26 = t25 - t21;
-  if (!(fabsf(t26) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t26) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t27 = 1.0f / t26;
   const float t28 = sinf(q[3]);
   const float t29 = sinf(q[4]);
@@ -1595,7 +1595,7 @@ int hexa_geometry_idm_ki_base_lu_f(const float* q, const float* qd, const float*
   const float t52 = t37 * t47;
   const float t53 = t51 * t52;
   const float t54 = t49 - t53;
-  if (!(fabsf(t54) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t54) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t55 = 1.0f / t54;
   const float t56 = cosf(q[8]);
   const float t57 = sinf(q[6]);
@@ -1624,7 +1624,7 @@ int hexa_geometry_idm_ki_base_lu_f(const float* q, const float* qd, const float*
   const float t80 = t71 * t73;
   const float t81 = t79 * t80;
   const float t82 = t81 - t77;
-  if (!(fabsf(t82) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t82) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t83 = 1.0f / t82;
   const float t84 = cosf(q[9]);
   const float t85 = geometry[16] * t84;
@@ -1653,7 +1653,7 @@ int hexa_geometry_idm_ki_base_lu_f(const float* q, const float* qd, const float*
   const float t108 = t94 * t103;
   const float t109 = t107 * t108;
   const float t110 = t105 - t109;
-  if (!(fabsf(t110) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t110) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t111 = 1.0f / t110;
   const float t112 = sinf(q[13]);
   const float t113 = sinf(q[12]);
@@ -1682,7 +1682,7 @@ int hexa_geometry_idm_ki_base_lu_f(const float* q, const float* qd, const float*
   const float t136 = t121 * t129;
   const float t137 = t135 * t136;
   const float t138 = t133 - t137;
-  if (!(fabsf(t138) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t138) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t139 = 1.0f / t138;
   const float t140 = sinf(q[15]);
   const float t141 = cosf(q[16]);
@@ -1711,7 +1711,7 @@ int hexa_geometry_idm_ki_base_lu_f(const float* q, const float* qd, const float*
   const float t164 = t155 + t163;
   const float t165 = t162 * t164;
   const float t166 = t165 - t161;
-  if (!(fabsf(t166) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t166) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t167 = 1.0f / t166;
   const float t168 = geometry[27] * R[3];
   const float t169 = geometry[28] * R[4];

@@ -1800,7 +1800,7 @@ int hexa_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float*
   const float t24 = t15 * t17;
   const float t25 = t23 * t24;
   const float t26 = t25 - t21;
-  if (!(fabsf(t26) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t26) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t27 = 1.0f / t26;
   const float t28 = cosf(q[5]);
   const float t29 = sinf(q[3]);
@@ -1829,7 +1829,7 @@ int hexa_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float*
   const float t52 = t44 + t51;
   const float t53 = t50 * t52;
   const float t54 = t53 - t49;
-  if (!(fabsf(t54) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t54) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t55 = 1.0f / t54;
   const float t56 = cosf(q[8]);
   const float t57 = sinf(q[6]);
@@ -1858,7 +1858,7 @@ int hexa_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float*
   const float t80 = t73 + t79;
   const float t81 = t78 * t80;
   const float t82 = t77 - t81;
-  if (!(fabsf(t82) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t82) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t83 = 1.0f / t82;
   const float t84 = sinf(q[10]);
   const float t85 = cosf(q[9]);
@@ -1887,7 +1887,7 @@ int hexa_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float*
   const float t108 = t93 * t101;
   const float t109 = t107 * t108;
   const float t110 = t109 - t105;
-  if (!(fabsf(t110) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t110) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t111 = 1.0f / t110;
   const float t112 = sinf(q[13]);
   const float t113 = sinf(q[12]);
@@ -1916,7 +1916,7 @@ int hexa_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float*
   const float t136 = t121 * t131;
   const float t137 = t135 * t136;
   const float t138 = t133 - t137;
-  if (!(fabsf(t138) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t138) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t139 = 1.0f / t138;
   const float t140 = cosf(q[15]);
   const float t141 = geometry[26] * t140;
@@ -1945,7 +1945,7 @@ int hexa_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float*
   const float t164 = t150 * t159;
   const float t165 = t163 * t164;
   const float t166 = t161 - t165;
-  if (!(fabsf(t166) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t166) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t167 = 1.0f / t166;
   const float t168 = qd[0] + qd[1];
   const float t169 = t0 * t168;

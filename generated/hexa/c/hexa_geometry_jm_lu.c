@@ -871,7 +871,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t24 = t15 * t17;
   const float t25 = t23 * t24;
   const float t26 = t21 - t25;
-  if (!(fabsf(t26) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t26) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t27 = 1.0f / t26;
   const float t28 = sinf(q[3]);
   const float t29 = cosf(q[4]);
@@ -900,7 +900,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t52 = t43 * t45;
   const float t53 = t51 * t52;
   const float t54 = t49 - t53;
-  if (!(fabsf(t54) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t54) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t55 = 1.0f / t54;
   const float t56 = cosf(q[8]);
   const float t57 = sinf(q[6]);
@@ -929,7 +929,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t80 = t65 * t73;
   const float t81 = t79 * t80;
   const float t82 = t81 - t77;
-  if (!(fabsf(t82) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t82) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t83 = 1.0f / t82;
   const float t84 = sinf(q[9]);
   const float t85 = geometry[16] * t84;
@@ -958,7 +958,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t108 = t94 * t103;
   const float t109 = t107 * t108;
   const float t110 = t109 - t105;
-  if (!(fabsf(t110) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t110) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t111 = 1.0f / t110;
   const float t112 = sinf(q[12]);
   const float t113 = geometry[21] * t112;
@@ -987,7 +987,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t136 = t128 + t135;
   const float t137 = t134 * t136;
   const float t138 = t137 - t133;
-  if (!(fabsf(t138) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t138) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t139 = 1.0f / t138;
   const float t140 = sinf(q[15]);
   const float t141 = sinf(q[16]);
@@ -1016,7 +1016,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t164 = t149 * t157;
   const float t165 = t163 * t164;
   const float t166 = t161 - t165;
-  if (!(fabsf(t166) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t166) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t167 = 1.0f / t166;
   const float t168 = t18 * t27;
   const float t169 = R[0] * geometry[2];
@@ -1064,7 +1064,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t211 = t207 + t208;
   const float t212 = t209 + t211;
   const float t213 = t210 + t212;
-  if (!(t213 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t213 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t214 = 1.0f / t213;
   const float t215 = t46 * t55;
   const float t216 = R[0] * geometry[7];
@@ -1128,7 +1128,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t274 = t271 + t273;
   const float t275 = t272 + t274;
   const float t276 = t275 - t263;
-  if (!(t276 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t277 = 1.0f / t276;
   const float t278 = R[6] * geometry[12];
   const float t279 = R[7] * geometry[13];
@@ -1210,7 +1210,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t355 = t352 + t354;
   const float t356 = t355 - t341;
   const float t357 = t356 - t343;
-  if (!(t357 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t358 = 1.0f / t357;
   const float t359 = R[0] * geometry[17];
   const float t360 = R[1] * geometry[18];
@@ -1310,7 +1310,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t454 = t453 - t420;
   const float t455 = t454 - t439;
   const float t456 = t455 - t441;
-  if (!(t456 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t457 = 1.0f / t456;
   const float t458 = t132 * t139;
   const float t459 = 0.707106769f * t458;
@@ -1432,7 +1432,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t575 = t574 - t557;
   const float t576 = t575 - t559;
   const float t577 = t576 - t561;
-  if (!(t577 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t578 = 1.0f / t577;
   const float t579 = t164 * t167;
   const float t580 = 0.965925813f * t579;
@@ -1580,7 +1580,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
   const float t722 = t721 - t703;
   const float t723 = t722 - t705;
   const float t724 = t723 - t707;
-  if (!(t724 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t725 = 1.0f / t724;
   jm_lu[0] = t184;
   jm_lu[1] = -t197;

@@ -1792,7 +1792,7 @@ int hexa_geometry_kinematics_f(const float* R, const float* p, const float* v, c
   const float t98 = t89 * t91;
   const float t99 = t97 * t98;
   const float t100 = t99 - t95;
-  if (!(fabsf(t100) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = geometry[6] * geometry[6];
   const float t103 = 0.5f * t102;
@@ -1897,7 +1897,7 @@ int hexa_geometry_kinematics_f(const float* R, const float* p, const float* v, c
   const float t199 = t184 * t194;
   const float t200 = t198 * t199;
   const float t201 = t196 - t200;
-  if (!(fabsf(t201) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = geometry[11] * geometry[11];
   const float t204 = 0.5f * t203;
@@ -2002,7 +2002,7 @@ int hexa_geometry_kinematics_f(const float* R, const float* p, const float* v, c
   const float t300 = t285 + t299;
   const float t301 = t298 * t300;
   const float t302 = t301 - t297;
-  if (!(fabsf(t302) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t302) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t303 = 1.0f / t302;
   const float t304 = geometry[15] * 0.707106769f;
   const float t305 = R[3] * geometry[17];
@@ -2104,7 +2104,7 @@ int hexa_geometry_kinematics_f(const float* R, const float* p, const float* v, c
   const float t398 = t391 + t397;
   const float t399 = t396 * t398;
   const float t400 = t399 - t395;
-  if (!(fabsf(t400) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t400) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t401 = 1.0f / t400;
   const float t402 = R[6] * geometry[22];
   const float t403 = R[7] * geometry[23];
@@ -2206,7 +2206,7 @@ int hexa_geometry_kinematics_f(const float* R, const float* p, const float* v, c
   const float t496 = t482 * t491;
   const float t497 = t495 * t496;
   const float t498 = t493 - t497;
-  if (!(fabsf(t498) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t498) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t499 = 1.0f / t498;
   const float t500 = 0.965925813f * geometry[25];
   const float t501 = R[3] * geometry[27];
@@ -2311,7 +2311,7 @@ int hexa_geometry_kinematics_f(const float* R, const float* p, const float* v, c
   const float t597 = t590 + t596;
   const float t598 = t595 * t597;
   const float t599 = t594 - t598;
-  if (!(fabsf(t599) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t599) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t600 = 1.0f / t599;
   const float t601 = t2 * omega[0];
   const float t602 = t9 * omega[2];

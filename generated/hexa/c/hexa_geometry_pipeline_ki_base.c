@@ -3262,7 +3262,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t98 = t84 * t93;
   const float t99 = t97 * t98;
   const float t100 = t95 - t99;
-  if (!(fabsf(t100) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t100) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t101 = 1.0f / t100;
   const float t102 = geometry[6] * geometry[6];
   const float t103 = 0.5f * t102;
@@ -3367,7 +3367,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t199 = t191 + t198;
   const float t200 = t197 * t199;
   const float t201 = t196 - t200;
-  if (!(fabsf(t201) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t201) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t202 = 1.0f / t201;
   const float t203 = R[6] * geometry[12];
   const float t204 = R[7] * geometry[13];
@@ -3472,7 +3472,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t300 = t285 + t299;
   const float t301 = t298 * t300;
   const float t302 = t301 - t297;
-  if (!(fabsf(t302) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t302) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t303 = 1.0f / t302;
   const float t304 = geometry[16] * geometry[16];
   const float t305 = 0.5f * t304;
@@ -3574,7 +3574,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t398 = t383 + t397;
   const float t399 = t396 * t398;
   const float t400 = t395 - t399;
-  if (!(fabsf(t400) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t400) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t401 = 1.0f / t400;
   const float t402 = geometry[21] * geometry[21];
   const float t403 = 0.5f * t402;
@@ -3676,7 +3676,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t496 = t487 + t495;
   const float t497 = t494 * t496;
   const float t498 = t497 - t493;
-  if (!(fabsf(t498) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t498) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t499 = 1.0f / t498;
   const float t500 = geometry[26] * geometry[26];
   const float t501 = 0.5f * t500;
@@ -3781,7 +3781,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t597 = t582 * t590;
   const float t598 = t596 * t597;
   const float t599 = t598 - t594;
-  if (!(fabsf(t599) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t599) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t600 = 1.0f / t599;
   const float t601 = sinf(t72);
   const float t602 = geometry[4] * t601;
@@ -3820,7 +3820,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t635 = t631 + t632;
   const float t636 = t633 + t635;
   const float t637 = t634 + t636;
-  if (!(t637 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t638 = 1.0f / t637;
   const float t639 = sinf(t181);
   const float t640 = geometry[9] * t639;
@@ -3875,7 +3875,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t689 = t686 + t688;
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
-  if (!(t691 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t692 = 1.0f / t691;
   const float t693 = t298 * t303;
   const float t694 = t219 * t693;
@@ -3948,7 +3948,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t761 = t758 + t760;
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
-  if (!(t763 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t764 = 1.0f / t763;
   const float t765 = sinf(t380);
   const float t766 = geometry[19] * t765;
@@ -4039,7 +4039,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t851 = t850 - t802;
   const float t852 = t851 - t836;
   const float t853 = t852 - t838;
-  if (!(t853 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t854 = 1.0f / t853;
   const float t855 = sinf(t468);
   const float t856 = geometry[24] * t855;
@@ -4152,7 +4152,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t963 = t962 - t926;
   const float t964 = t963 - t947;
   const float t965 = t964 - t949;
-  if (!(t965 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t966 = 1.0f / t965;
   const float t967 = t591 * t600;
   const float t968 = 0.965925813f * t967;
@@ -4291,7 +4291,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
   const float t1101 = t1100 - t1082;
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
-  if (!(t1103 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1104 = 1.0f / t1103;
   const float t1105 = t10 * omega[0];
   const float t1106 = t3 * omega[1];

@@ -8576,7 +8576,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t91 = t76 * t84;
   const float t92 = t90 * t91;
   const float t93 = t92 - t88;
-  if (!(fabsf(t93) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t93) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t94 = 1.0f / t93;
   const float t95 = t0 + t1;
   const float t96 = p[0] + t95;
@@ -8669,7 +8669,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t180 = t173 + t179;
   const float t181 = t178 * t180;
   const float t182 = t181 - t177;
-  if (!(fabsf(t182) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t182) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t183 = 1.0f / t182;
   const float t184 = R[3] * 0.0342020132f;
   const float t185 = R[4] * 0.0939692631f;
@@ -8767,7 +8767,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t274 = t259 + t273;
   const float t275 = t272 * t274;
   const float t276 = t271 - t275;
-  if (!(fabsf(t276) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t276) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t277 = 1.0f / t276;
   const float t278 = R[4] * 0.0173648186f;
   const float t279 = R[3] * 0.098480776f;
@@ -8864,7 +8864,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t367 = t358 * t360;
   const float t368 = t366 * t367;
   const float t369 = t364 - t368;
-  if (!(fabsf(t369) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t369) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t370 = 1.0f / t369;
   const float t371 = t293 + t294;
   const float t372 = p[2] - t371;
@@ -8954,7 +8954,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t453 = t439 * t448;
   const float t454 = t452 * t453;
   const float t455 = t450 - t454;
-  if (!(fabsf(t455) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t455) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t456 = 1.0f / t455;
   const float t457 = t190 - t191;
   const float t458 = p[0] + t457;
@@ -9046,7 +9046,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t541 = t533 + t540;
   const float t542 = t539 * t541;
   const float t543 = t542 - t538;
-  if (!(fabsf(t543) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t543) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t544 = 1.0f / t543;
   const float t545 = t91 * t94;
   const float t546 = t8 * t545;
@@ -9086,7 +9086,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t580 = t576 + t577;
   const float t581 = t578 + t580;
   const float t582 = t579 + t581;
-  if (!(t582 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t582 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t583 = 1.0f / t582;
   const float t584 = sinf(t163);
   const float t585 = 0.300000012f * t584;
@@ -9141,7 +9141,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t634 = t631 + t633;
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
-  if (!(t636 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -9214,7 +9214,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t706 = t703 + t705;
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
-  if (!(t708 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -9306,7 +9306,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t797 = t796 - t748;
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
-  if (!(t799 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -9420,7 +9420,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t910 = t909 - t873;
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
-  if (!(t912 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -9560,7 +9560,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t1049 = t1048 - t1009;
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
-  if (!(t1051 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -10647,7 +10647,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t2135 = t1789 + t2133;
   const float t2136 = t2134 + t2135;
   const float t2137 = t2124 + t2136;
-  if (!(t2137 >= 1.05414885e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2137 >= 5.14721114e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2138 = 1.0f / t2137;
   const float t2139 = t690 * t869;
   const float t2140 = t690 * t780;
@@ -11508,7 +11508,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t2995 = t2645 + t2994;
   const float t2996 = t2973 + t2995;
   const float t2997 = t2996 - t2983;
-  if (!(t2997 >= 1.04397183e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2997 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t2998 = 1.0f / t2997;
   const float t2999 = t780 * t1007;
   const float t3000 = t780 * t894;
@@ -12388,7 +12388,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t3874 = t3824 + t3873;
   const float t3875 = t3874 - t3859;
   const float t3876 = t3875 - t3861;
-  if (!(t3876 >= 7.60657017e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3876 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t3877 = 1.0f / t3876;
   const float t3878 = t894 * t1030;
   const float t3879 = t3878 - t1007;
@@ -13284,7 +13284,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t4769 = t4768 - t4751;
   const float t4770 = t4769 - t4753;
   const float t4771 = t4770 - t4755;
-  if (!(t4771 >= 8.06549262e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4771 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t4772 = 1.0f / t4771;
   const float t4773 = t1030 * t1052;
   const float t4774 = t932 * t4773;
@@ -14185,7 +14185,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t5669 = t5668 - t5650;
   const float t5670 = t5669 - t5652;
   const float t5671 = t5670 - t5654;
-  if (!(t5671 >= 6.70653032e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5671 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t5672 = 1.0f / t5671;
   const float t5673 = t932 * t1052;
   const float t5674 = t1007 * t1052;
@@ -15110,7 +15110,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t6593 = t6592 - t6573;
   const float t6594 = t6593 - t6575;
   const float t6595 = t6594 - t6577;
-  if (!(t6595 >= 6.61880269e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6595 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t6596 = 1.0f / t6595;
   const float t6597 = t17 * omega[0];
   const float t6598 = t2 * omega[2];

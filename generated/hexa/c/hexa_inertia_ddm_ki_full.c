@@ -9718,7 +9718,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t91 = t76 * t84;
   const float t92 = t90 * t91;
   const float t93 = t92 - t88;
-  if (!(fabsf(t93) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t93) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t94 = 1.0f / t93;
   const float t95 = t0 + t1;
   const float t96 = p[0] + t95;
@@ -9811,7 +9811,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t180 = t173 + t179;
   const float t181 = t178 * t180;
   const float t182 = t181 - t177;
-  if (!(fabsf(t182) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t182) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t183 = 1.0f / t182;
   const float t184 = R[3] * 0.0342020132f;
   const float t185 = R[4] * 0.0939692631f;
@@ -9909,7 +9909,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t274 = t259 + t273;
   const float t275 = t272 * t274;
   const float t276 = t271 - t275;
-  if (!(fabsf(t276) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t276) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t277 = 1.0f / t276;
   const float t278 = R[4] * 0.0173648186f;
   const float t279 = R[3] * 0.098480776f;
@@ -10006,7 +10006,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t367 = t358 * t360;
   const float t368 = t366 * t367;
   const float t369 = t364 - t368;
-  if (!(fabsf(t369) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t369) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t370 = 1.0f / t369;
   const float t371 = t293 + t294;
   const float t372 = p[2] - t371;
@@ -10096,7 +10096,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t453 = t439 * t448;
   const float t454 = t452 * t453;
   const float t455 = t450 - t454;
-  if (!(fabsf(t455) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t455) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t456 = 1.0f / t455;
   const float t457 = t190 - t191;
   const float t458 = p[0] + t457;
@@ -10188,7 +10188,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t541 = t533 + t540;
   const float t542 = t539 * t541;
   const float t543 = t542 - t538;
-  if (!(fabsf(t543) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t543) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t544 = 1.0f / t543;
   const float t545 = t91 * t94;
   const float t546 = t8 * t545;
@@ -10228,7 +10228,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t580 = t576 + t577;
   const float t581 = t578 + t580;
   const float t582 = t579 + t581;
-  if (!(t582 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t582 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t583 = 1.0f / t582;
   const float t584 = sinf(t163);
   const float t585 = 0.300000012f * t584;
@@ -10283,7 +10283,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t634 = t631 + t633;
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
-  if (!(t636 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -10356,7 +10356,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t706 = t703 + t705;
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
-  if (!(t708 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -10448,7 +10448,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t797 = t796 - t748;
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
-  if (!(t799 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -10562,7 +10562,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t910 = t909 - t873;
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
-  if (!(t912 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -10702,7 +10702,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t1049 = t1048 - t1009;
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
-  if (!(t1051 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -11866,7 +11866,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t2212 = t2211 - t2207;
   const float t2213 = t2212 - t2208;
   const float t2214 = t1310 + t2213;
-  if (!(t2214 >= 1.05414885e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2214 >= 5.14721114e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2215 = 1.0f / t2214;
   const float t2216 = t690 * t869;
   const float t2217 = t690 * t780;
@@ -12845,7 +12845,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t3190 = t2727 + t3189;
   const float t3191 = t3111 + t3190;
   const float t3192 = t3191 - t3157;
-  if (!(t3192 >= 1.04397183e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3192 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t3193 = 1.0f / t3192;
   const float t3194 = t780 * t1007;
   const float t3195 = t780 * t894;
@@ -13864,7 +13864,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t4208 = t4083 + t4207;
   const float t4209 = t4208 - t4172;
   const float t4210 = t4209 - t4174;
-  if (!(t4210 >= 7.60657017e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4210 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t4211 = 1.0f / t4210;
   const float t4212 = t894 * t1030;
   const float t4213 = t4212 - t1007;
@@ -14925,7 +14925,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t5268 = t5267 - t5153;
   const float t5269 = t5268 - t5231;
   const float t5270 = t5269 - t5233;
-  if (!(t5270 >= 8.06549262e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5270 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t5271 = 1.0f / t5270;
   const float t5272 = t1030 * t1052;
   const float t5273 = t932 * t5272;
@@ -16009,7 +16009,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t6351 = t6350 - t6311;
   const float t6352 = t6351 - t6313;
   const float t6353 = t6352 - t6315;
-  if (!(t6353 >= 6.70653032e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6353 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t6354 = 1.0f / t6353;
   const float t6355 = t932 * t1052;
   const float t6356 = t1007 * t1052;
@@ -17136,7 +17136,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t7477 = t7476 - t7436;
   const float t7478 = t7477 - t7438;
   const float t7479 = t7478 - t7440;
-  if (!(t7479 >= 6.61880269e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7479 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t7480 = 1.0f / t7479;
   const float t7481 = t468 * omega[1];
   const float t7482 = t461 * omega[2];

@@ -10883,7 +10883,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t91 = t76 * t84;
   const float t92 = t90 * t91;
   const float t93 = t92 - t88;
-  if (!(fabsf(t93) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t93) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t94 = 1.0f / t93;
   const float t95 = t0 + t1;
   const float t96 = p[0] + t95;
@@ -10976,7 +10976,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t180 = t173 + t179;
   const float t181 = t178 * t180;
   const float t182 = t181 - t177;
-  if (!(fabsf(t182) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t182) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t183 = 1.0f / t182;
   const float t184 = R[3] * 0.0342020132f;
   const float t185 = R[4] * 0.0939692631f;
@@ -11074,7 +11074,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t274 = t259 + t273;
   const float t275 = t272 * t274;
   const float t276 = t271 - t275;
-  if (!(fabsf(t276) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t276) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t277 = 1.0f / t276;
   const float t278 = R[4] * 0.0173648186f;
   const float t279 = R[3] * 0.098480776f;
@@ -11171,7 +11171,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t367 = t358 * t360;
   const float t368 = t366 * t367;
   const float t369 = t364 - t368;
-  if (!(fabsf(t369) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t369) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t370 = 1.0f / t369;
   const float t371 = t293 + t294;
   const float t372 = p[2] - t371;
@@ -11261,7 +11261,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t453 = t439 * t448;
   const float t454 = t452 * t453;
   const float t455 = t450 - t454;
-  if (!(fabsf(t455) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t455) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t456 = 1.0f / t455;
   const float t457 = t190 - t191;
   const float t458 = p[0] + t457;
@@ -11353,7 +11353,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t541 = t533 + t540;
   const float t542 = t539 * t541;
   const float t543 = t542 - t538;
-  if (!(fabsf(t543) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t543) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t544 = 1.0f / t543;
   const float t545 = t91 * t94;
   const float t546 = t8 * t545;
@@ -11393,7 +11393,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t580 = t576 + t577;
   const float t581 = t578 + t580;
   const float t582 = t579 + t581;
-  if (!(t582 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t582 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t583 = 1.0f / t582;
   const float t584 = sinf(t163);
   const float t585 = 0.300000012f * t584;
@@ -11448,7 +11448,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t634 = t631 + t633;
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
-  if (!(t636 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -11521,7 +11521,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t706 = t703 + t705;
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
-  if (!(t708 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -11613,7 +11613,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t797 = t796 - t748;
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
-  if (!(t799 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -11727,7 +11727,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t910 = t909 - t873;
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
-  if (!(t912 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -11867,7 +11867,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t1049 = t1048 - t1009;
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
-  if (!(t1051 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -13102,7 +13102,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t2283 = t1254 + t2282;
   const float t2284 = t1260 + t2283;
   const float t2285 = t2279 + t2284;
-  if (!(t2285 >= 1.05414885e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2285 >= 5.14721114e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const float t2286 = 1.0f / t2285;
   const float t2287 = t690 * t869;
   const float t2288 = t690 * t780;
@@ -14073,7 +14073,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t3253 = t3115 + t3252;
   const float t3254 = t3248 + t3253;
   const float t3255 = t3254 - t3109;
-  if (!(t3255 >= 1.04397183e-14f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3255 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const float t3256 = 1.0f / t3255;
   const float t3257 = t780 * t894;
   const float t3258 = t3257 - t869;
@@ -15156,7 +15156,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t4335 = t4329 + t4334;
   const float t4336 = t4335 - t4189;
   const float t4337 = t4336 - t4191;
-  if (!(t4337 >= 7.60657017e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4337 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const float t4338 = 1.0f / t4337;
   const float t4339 = t894 * t1030;
   const float t4340 = t4339 - t1007;
@@ -16333,7 +16333,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t5511 = t5510 - t5370;
   const float t5512 = t5511 - t5372;
   const float t5513 = t5512 - t5374;
-  if (!(t5513 >= 8.06549262e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5513 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const float t5514 = 1.0f / t5513;
   const float t5515 = t1030 * t1052;
   const float t5516 = t1030 * t5515;
@@ -17586,7 +17586,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t6763 = t6762 - t6643;
   const float t6764 = t6763 - t6645;
   const float t6765 = t6764 - t6647;
-  if (!(t6765 >= 6.70653032e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6765 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const float t6766 = 1.0f / t6765;
   const float t6767 = t967 * t1052;
   const float t6768 = t852 * t5515;
@@ -19004,7 +19004,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t8180 = t8179 - t7801;
   const float t8181 = t8180 - t8030;
   const float t8182 = t8181 - t8032;
-  if (!(t8182 >= 6.61880269e-15f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8182 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const float t8183 = 1.0f / t8182;
   const float t8184 = t17 * omega[0];
   const float t8185 = t2 * omega[2];

@@ -6389,7 +6389,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t24 = t9 * t17;
   const float t25 = t23 * t24;
   const float t26 = t25 - t21;
-  if (!(fabsf(t26) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t26) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t27 = 1.0f / t26;
   const float t28 = cosf(q[3]);
   const float t29 = 0.0799999982f * t28;
@@ -6418,7 +6418,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t52 = t44 + t51;
   const float t53 = t50 * t52;
   const float t54 = t49 - t53;
-  if (!(fabsf(t54) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t54) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t55 = 1.0f / t54;
   const float t56 = cosf(q[8]);
   const float t57 = sinf(q[6]);
@@ -6447,7 +6447,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t80 = t71 + t79;
   const float t81 = t78 * t80;
   const float t82 = t77 - t81;
-  if (!(fabsf(t82) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t82) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t83 = 1.0f / t82;
   const float t84 = cosf(q[11]);
   const float t85 = sinf(q[10]);
@@ -6476,7 +6476,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t108 = t99 + t107;
   const float t109 = t106 * t108;
   const float t110 = t109 - t105;
-  if (!(fabsf(t110) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t110) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t111 = 1.0f / t110;
   const float t112 = sinf(q[12]);
   const float t113 = 0.0799999982f * t112;
@@ -6505,7 +6505,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t136 = t122 * t131;
   const float t137 = t135 * t136;
   const float t138 = t137 - t133;
-  if (!(fabsf(t138) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t138) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t139 = 1.0f / t138;
   const float t140 = sinf(q[15]);
   const float t141 = 0.0799999982f * t140;
@@ -6534,7 +6534,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t164 = t150 * t159;
   const float t165 = t163 * t164;
   const float t166 = t165 - t161;
-  if (!(fabsf(t166) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t166) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t167 = 1.0f / t166;
   const float t168 = R[0] * 0.0642787591f;
   const float t169 = R[1] * 0.0766044408f;
@@ -6583,7 +6583,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t212 = t208 + t209;
   const float t213 = t210 + t212;
   const float t214 = t211 + t213;
-  if (!(t214 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t214 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t215 = 1.0f / t214;
   const float t216 = t48 * t55;
   const float t217 = t185 + t186;
@@ -6641,7 +6641,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t269 = t266 + t268;
   const float t270 = t267 + t269;
   const float t271 = t270 - t258;
-  if (!(t271 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t272 = 1.0f / t271;
   const float t273 = sinf(q[8]);
   const float t274 = 0.300000012f * t273;
@@ -6723,7 +6723,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t350 = t347 + t349;
   const float t351 = t350 - t321;
   const float t352 = t351 - t338;
-  if (!(t352 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t353 = 1.0f / t352;
   const float t354 = sinf(q[11]);
   const float t355 = 0.300000012f * t354;
@@ -6823,7 +6823,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t449 = t448 - t400;
   const float t450 = t449 - t417;
   const float t451 = t450 - t436;
-  if (!(t451 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t452 = 1.0f / t451;
   const float t453 = t371 + t372;
   const float t454 = t136 * t139;
@@ -6940,7 +6940,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t565 = t564 - t528;
   const float t566 = t565 - t530;
   const float t567 = t566 - t551;
-  if (!(t567 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t568 = 1.0f / t567;
   const float t569 = t160 * t167;
   const float t570 = 0.965925813f * t569;
@@ -7082,7 +7082,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
   const float t706 = t705 - t647;
   const float t707 = t706 - t668;
   const float t708 = t707 - t691;
-  if (!(t708 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t709 = 1.0f / t708;
   const float t710 = t256 * t336;
   const float t711 = t710 - t319;

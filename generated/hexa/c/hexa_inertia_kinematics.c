@@ -1736,7 +1736,7 @@ int hexa_inertia_kinematics_f(const float* R, const float* p, const float* v, co
   const float t91 = t76 * t84;
   const float t92 = t90 * t91;
   const float t93 = t92 - t88;
-  if (!(fabsf(t93) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t93) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t94 = 1.0f / t93;
   const float t95 = t0 + t1;
   const float t96 = p[0] + t95;
@@ -1829,7 +1829,7 @@ int hexa_inertia_kinematics_f(const float* R, const float* p, const float* v, co
   const float t180 = t173 + t179;
   const float t181 = t178 * t180;
   const float t182 = t181 - t177;
-  if (!(fabsf(t182) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t182) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t183 = 1.0f / t182;
   const float t184 = R[3] * 0.0342020132f;
   const float t185 = R[4] * 0.0939692631f;
@@ -1927,7 +1927,7 @@ int hexa_inertia_kinematics_f(const float* R, const float* p, const float* v, co
   const float t274 = t259 + t273;
   const float t275 = t272 * t274;
   const float t276 = t271 - t275;
-  if (!(fabsf(t276) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t276) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t277 = 1.0f / t276;
   const float t278 = R[4] * 0.0173648186f;
   const float t279 = R[3] * 0.098480776f;
@@ -2024,7 +2024,7 @@ int hexa_inertia_kinematics_f(const float* R, const float* p, const float* v, co
   const float t367 = t358 * t360;
   const float t368 = t366 * t367;
   const float t369 = t364 - t368;
-  if (!(fabsf(t369) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t369) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t370 = 1.0f / t369;
   const float t371 = t293 + t294;
   const float t372 = p[2] - t371;
@@ -2114,7 +2114,7 @@ int hexa_inertia_kinematics_f(const float* R, const float* p, const float* v, co
   const float t453 = t439 * t448;
   const float t454 = t452 * t453;
   const float t455 = t450 - t454;
-  if (!(fabsf(t455) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t455) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t456 = 1.0f / t455;
   const float t457 = t190 - t191;
   const float t458 = p[0] + t457;
@@ -2206,7 +2206,7 @@ int hexa_inertia_kinematics_f(const float* R, const float* p, const float* v, co
   const float t541 = t533 + t540;
   const float t542 = t539 * t541;
   const float t543 = t542 - t538;
-  if (!(fabsf(t543) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t543) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t544 = 1.0f / t543;
   const float t545 = t17 * omega[0];
   const float t546 = t2 * omega[2];

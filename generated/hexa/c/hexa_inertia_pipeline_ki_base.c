@@ -3199,7 +3199,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t91 = t76 * t84;
   const float t92 = t90 * t91;
   const float t93 = t92 - t88;
-  if (!(fabsf(t93) >= 6.87518487e-09f)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabsf(t93) >= 7.76578308e-05f)) return -2;  // leg 1 singular: det J_3i is zero
   const float t94 = 1.0f / t93;
   const float t95 = t0 + t1;
   const float t96 = p[0] + t95;
@@ -3292,7 +3292,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t180 = t173 + t179;
   const float t181 = t178 * t180;
   const float t182 = t181 - t177;
-  if (!(fabsf(t182) >= 6.87518487e-09f)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabsf(t182) >= 7.76578308e-05f)) return -2;  // leg 2 singular: det J_3i is zero
   const float t183 = 1.0f / t182;
   const float t184 = R[3] * 0.0342020132f;
   const float t185 = R[4] * 0.0939692631f;
@@ -3390,7 +3390,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t274 = t259 + t273;
   const float t275 = t272 * t274;
   const float t276 = t271 - t275;
-  if (!(fabsf(t276) >= 6.87518487e-09f)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabsf(t276) >= 7.76578308e-05f)) return -2;  // leg 3 singular: det J_3i is zero
   const float t277 = 1.0f / t276;
   const float t278 = R[4] * 0.0173648186f;
   const float t279 = R[3] * 0.098480776f;
@@ -3487,7 +3487,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t367 = t358 * t360;
   const float t368 = t366 * t367;
   const float t369 = t364 - t368;
-  if (!(fabsf(t369) >= 6.87518487e-09f)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabsf(t369) >= 7.76578308e-05f)) return -2;  // leg 4 singular: det J_3i is zero
   const float t370 = 1.0f / t369;
   const float t371 = t293 + t294;
   const float t372 = p[2] - t371;
@@ -3577,7 +3577,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t453 = t439 * t448;
   const float t454 = t452 * t453;
   const float t455 = t450 - t454;
-  if (!(fabsf(t455) >= 6.87518487e-09f)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabsf(t455) >= 7.76578308e-05f)) return -2;  // leg 5 singular: det J_3i is zero
   const float t456 = 1.0f / t455;
   const float t457 = t190 - t191;
   const float t458 = p[0] + t457;
@@ -3669,7 +3669,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t541 = t533 + t540;
   const float t542 = t539 * t541;
   const float t543 = t542 - t538;
-  if (!(fabsf(t543) >= 6.87518487e-09f)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabsf(t543) >= 7.76578308e-05f)) return -2;  // leg 6 singular: det J_3i is zero
   const float t544 = 1.0f / t543;
   const float t545 = t91 * t94;
   const float t546 = t8 * t545;
@@ -3709,7 +3709,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t580 = t576 + t577;
   const float t581 = t578 + t580;
   const float t582 = t579 + t581;
-  if (!(t582 >= 3.03933878e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t582 >= 0.148405209f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const float t583 = 1.0f / t582;
   const float t584 = sinf(t163);
   const float t585 = 0.300000012f * t584;
@@ -3764,7 +3764,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t634 = t631 + t633;
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
-  if (!(t636 >= 2.67700251e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -3837,7 +3837,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t706 = t703 + t705;
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
-  if (!(t708 >= 2.67709049e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -3929,7 +3929,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t797 = t796 - t748;
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
-  if (!(t799 >= 2.43543685e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -4043,7 +4043,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t910 = t909 - t873;
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
-  if (!(t912 >= 2.09324919e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -4183,7 +4183,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
   const float t1049 = t1048 - t1009;
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
-  if (!(t1051 >= 1.86550705e-10f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const float t1052 = 1.0f / t1051;
   const float t1053 = t515 * chi_base[64];
   const float t1054 = t513 * chi_base[65];

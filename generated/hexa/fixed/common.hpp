@@ -25,6 +25,18 @@ enum status : int {
   status_non_finite = -6,        // an input element is NaN or infinite (checked first)
 };
 
+// The threshold of a relative guard in T's precision (docs/conventions.md):
+// float's for float, double's for any other scalar (double, a counting or a
+// SIMD type); specialise it for another type that computes in float.
+template <class T>
+constexpr T guard_threshold(double in_double, float) {
+  return T(in_double);
+}
+template <>
+constexpr float guard_threshold<float>(double, float in_float) {
+  return in_float;
+}
+
 }  // namespace fixed
 }  // namespace hexa
 }  // namespace pkmdyn

@@ -154,7 +154,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t91 = t76 * t84;
   const T t92 = t90 * t91;
   const T t93 = t92 - t88;
-  if (!(abs(t93) >= T(6.8751846831934317e-09))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t93) >= guard_threshold<T>(6.8751846831934317e-09, 7.76578308e-05f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t94 = T(1.0) / t93;
   const T t95 = t0 + t1;
   const T t96 = p[0] + t95;
@@ -247,7 +247,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t180 = t173 + t179;
   const T t181 = t178 * t180;
   const T t182 = t181 - t177;
-  if (!(abs(t182) >= T(6.8751846831934341e-09))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t182) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t183 = T(1.0) / t182;
   const T t184 = R[3] * T(0.034202014332566873);
   const T t185 = R[4] * T(0.09396926207859084);
@@ -345,7 +345,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t274 = t259 + t273;
   const T t275 = t272 * t274;
   const T t276 = t271 - t275;
-  if (!(abs(t276) >= T(6.8751846831934333e-09))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t276) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t277 = T(1.0) / t276;
   const T t278 = R[4] * T(0.017364817766693037);
   const T t279 = R[3] * T(0.098480775301220805);
@@ -442,7 +442,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t367 = t358 * t360;
   const T t368 = t366 * t367;
   const T t369 = t364 - t368;
-  if (!(abs(t369) >= T(6.8751846831934416e-09))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t369) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t370 = T(1.0) / t369;
   const T t371 = t293 + t294;
   const T t372 = p[2] - t371;
@@ -532,7 +532,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t453 = t439 * t448;
   const T t454 = t452 * t453;
   const T t455 = t450 - t454;
-  if (!(abs(t455) >= T(6.8751846831934416e-09))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t455) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t456 = T(1.0) / t455;
   const T t457 = t190 - t191;
   const T t458 = p[0] + t457;
@@ -624,7 +624,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t541 = t533 + t540;
   const T t542 = t539 * t541;
   const T t543 = t542 - t538;
-  if (!(abs(t543) >= T(6.8751846831934333e-09))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t543) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t544 = T(1.0) / t543;
   const T t545 = t17 * omega[0];
   const T t546 = t2 * omega[2];

@@ -166,7 +166,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t98 = t89 * t91;
   const T t99 = t97 * t98;
   const T t100 = t99 - t95;
-  if (!(abs(t100) >= T(6.8751846831934317e-09))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(6.8751846831934317e-09, 7.76578308e-05f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = geometry[6] * geometry[6];
   const T t103 = T(0.5) * t102;
@@ -271,7 +271,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t199 = t184 * t194;
   const T t200 = t198 * t199;
   const T t201 = t196 - t200;
-  if (!(abs(t201) >= T(6.8751846831934341e-09))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t201) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t202 = T(1.0) / t201;
   const T t203 = geometry[11] * geometry[11];
   const T t204 = T(0.5) * t203;
@@ -376,7 +376,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t300 = t285 + t299;
   const T t301 = t298 * t300;
   const T t302 = t301 - t297;
-  if (!(abs(t302) >= T(6.8751846831934333e-09))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t302) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t303 = T(1.0) / t302;
   const T t304 = geometry[15] * T(0.70710678118654757);
   const T t305 = R[3] * geometry[17];
@@ -478,7 +478,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t398 = t391 + t397;
   const T t399 = t396 * t398;
   const T t400 = t399 - t395;
-  if (!(abs(t400) >= T(6.8751846831934416e-09))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t400) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t401 = T(1.0) / t400;
   const T t402 = R[6] * geometry[22];
   const T t403 = R[7] * geometry[23];
@@ -580,7 +580,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t496 = t482 * t491;
   const T t497 = t495 * t496;
   const T t498 = t493 - t497;
-  if (!(abs(t498) >= T(6.8751846831934416e-09))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t498) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t499 = T(1.0) / t498;
   const T t500 = T(0.9659258262890682) * geometry[25];
   const T t501 = R[3] * geometry[27];
@@ -685,7 +685,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t597 = t590 + t596;
   const T t598 = t595 * t597;
   const T t599 = t594 - t598;
-  if (!(abs(t599) >= T(6.8751846831934333e-09))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t599) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t600 = T(1.0) / t599;
   const T t601 = sin(t80);
   const T t602 = geometry[4] * t601;
@@ -724,7 +724,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t635 = t631 + t632;
   const T t636 = t633 + t635;
   const T t637 = t634 + t636;
-  if (!(t637 >= T(3.0393386981741692e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= guard_threshold<T>(3.0393386981741692e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t638 = T(1.0) / t637;
   const T t639 = t199 * t202;
   const T t640 = T(0.9659258262890682) * t639;
@@ -779,7 +779,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t689 = t686 + t688;
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
-  if (!(t691 >= T(2.6770025490973517e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t692 = T(1.0) / t691;
   const T t693 = t294 * t303;
   const T t694 = T(0.9659258262890682) * t693;
@@ -852,7 +852,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t761 = t758 + t760;
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
-  if (!(t763 >= T(2.677090405183302e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t764 = T(1.0) / t763;
   const T t765 = t394 * t401;
   const T t766 = T(0.70710678118654757) * t765;
@@ -943,7 +943,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t851 = t850 - t802;
   const T t852 = t851 - t819;
   const T t853 = t852 - t838;
-  if (!(t853 >= T(2.435436915584389e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t854 = T(1.0) / t853;
   const T t855 = t496 * t499;
   const T t856 = T(0.70710678118654757) * t855;
@@ -1056,7 +1056,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t963 = t962 - t909;
   const T t964 = t963 - t928;
   const T t965 = t964 - t949;
-  if (!(t965 >= T(2.0932492511809877e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t966 = T(1.0) / t965;
   const T t967 = sin(t569);
   const T t968 = geometry[29] * t967;
@@ -1195,7 +1195,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1101 = t1100 - t1082;
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
-  if (!(t1103 >= T(1.8655070870933218e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t582 * t597;
   const T t1106 = t584 * t590;
@@ -2281,7 +2281,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2186 = t2184 + t2185;
   const T t2187 = t1859 + t2186;
   const T t2188 = t2175 + t2187;
-  if (!(t2188 >= T(1.0541488337133853e-14))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2188 >= guard_threshold<T>(1.0541488337133853e-14, 5.14721114e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t2189 = T(1.0) / t2188;
   const T t2190 = t747 * t836;
   const T t2191 = t2190 - t817;
@@ -3142,7 +3142,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3046 = t3044 + t3045;
   const T t3047 = t3021 + t3046;
   const T t3048 = t3047 - t3034;
-  if (!(t3048 >= T(1.0439717947142083e-14))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3048 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t3049 = T(1.0) / t3048;
   const T t3050 = t836 * t947;
   const T t3051 = t3050 - t926;
@@ -4011,7 +4011,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3914 = t3847 + t3913;
   const T t3915 = t3914 - t3883;
   const T t3916 = t3915 - t3901;
-  if (!(t3916 >= T(7.606569758086969e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3916 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t3917 = T(1.0) / t3916;
   const T t3918 = t947 * t1078;
   const T t3919 = t3918 - t1055;
@@ -4902,7 +4902,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4804 = t4803 - t4768;
   const T t4805 = t4804 - t4788;
   const T t4806 = t4805 - t4790;
-  if (!(t4806 >= T(8.0654922802600997e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4806 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t4807 = T(1.0) / t4806;
   const T t4808 = t1078 * t1104;
   const T t4809 = t1078 * t4808;
@@ -5805,7 +5805,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5706 = t5705 - t5667;
   const T t5707 = t5706 - t5669;
   const T t5708 = t5707 - t5691;
-  if (!(t5708 >= T(6.7065304908915876e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5708 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t5709 = T(1.0) / t5708;
   const T t5710 = t926 * t4808;
   const T t5711 = t947 * t4808;
@@ -6730,7 +6730,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6630 = t6629 - t6610;
   const T t6631 = t6630 - t6612;
   const T t6632 = t6631 - t6614;
-  if (!(t6632 >= T(6.6188028244066098e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6632 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t6633 = T(1.0) / t6632;
   const T t6634 = t16 * omega[0];
   const T t6635 = t9 * omega[1];

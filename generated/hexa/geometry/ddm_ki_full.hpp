@@ -166,7 +166,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t98 = t84 * t93;
   const T t99 = t97 * t98;
   const T t100 = t95 - t99;
-  if (!(abs(t100) >= T(6.8751846831934317e-09))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(6.8751846831934317e-09, 7.76578308e-05f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = geometry[6] * geometry[6];
   const T t103 = T(0.5) * t102;
@@ -271,7 +271,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t199 = t191 + t198;
   const T t200 = t197 * t199;
   const T t201 = t196 - t200;
-  if (!(abs(t201) >= T(6.8751846831934341e-09))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t201) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t202 = T(1.0) / t201;
   const T t203 = R[6] * geometry[12];
   const T t204 = R[7] * geometry[13];
@@ -376,7 +376,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t300 = t285 + t299;
   const T t301 = t298 * t300;
   const T t302 = t301 - t297;
-  if (!(abs(t302) >= T(6.8751846831934333e-09))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t302) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t303 = T(1.0) / t302;
   const T t304 = geometry[16] * geometry[16];
   const T t305 = T(0.5) * t304;
@@ -478,7 +478,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t398 = t383 + t397;
   const T t399 = t396 * t398;
   const T t400 = t395 - t399;
-  if (!(abs(t400) >= T(6.8751846831934416e-09))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t400) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t401 = T(1.0) / t400;
   const T t402 = geometry[21] * geometry[21];
   const T t403 = T(0.5) * t402;
@@ -580,7 +580,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t496 = t487 + t495;
   const T t497 = t494 * t496;
   const T t498 = t497 - t493;
-  if (!(abs(t498) >= T(6.8751846831934416e-09))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t498) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t499 = T(1.0) / t498;
   const T t500 = geometry[26] * geometry[26];
   const T t501 = T(0.5) * t500;
@@ -685,7 +685,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t597 = t582 * t590;
   const T t598 = t596 * t597;
   const T t599 = t598 - t594;
-  if (!(abs(t599) >= T(6.8751846831934333e-09))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t599) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t600 = T(1.0) / t599;
   const T t601 = sin(t72);
   const T t602 = geometry[4] * t601;
@@ -724,7 +724,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t635 = t631 + t632;
   const T t636 = t633 + t635;
   const T t637 = t634 + t636;
-  if (!(t637 >= T(3.0393386981741692e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= guard_threshold<T>(3.0393386981741692e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t638 = T(1.0) / t637;
   const T t639 = sin(t181);
   const T t640 = geometry[9] * t639;
@@ -779,7 +779,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t689 = t686 + t688;
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
-  if (!(t691 >= T(2.6770025490973517e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t692 = T(1.0) / t691;
   const T t693 = t298 * t303;
   const T t694 = t219 * t693;
@@ -852,7 +852,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t761 = t758 + t760;
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
-  if (!(t763 >= T(2.677090405183302e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t764 = T(1.0) / t763;
   const T t765 = sin(t380);
   const T t766 = geometry[19] * t765;
@@ -943,7 +943,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t851 = t850 - t802;
   const T t852 = t851 - t836;
   const T t853 = t852 - t838;
-  if (!(t853 >= T(2.435436915584389e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t854 = T(1.0) / t853;
   const T t855 = sin(t468);
   const T t856 = geometry[24] * t855;
@@ -1056,7 +1056,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t963 = t962 - t926;
   const T t964 = t963 - t947;
   const T t965 = t964 - t949;
-  if (!(t965 >= T(2.0932492511809877e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t966 = T(1.0) / t965;
   const T t967 = t591 * t600;
   const T t968 = T(0.9659258262890682) * t967;
@@ -1195,7 +1195,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1101 = t1100 - t1082;
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
-  if (!(t1103 >= T(1.8655070870933218e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t596 * t973;
   const T t1106 = t593 * t971;
@@ -2358,7 +2358,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2263 = t1915 + t2261;
   const T t2264 = t2262 + t2263;
   const T t2265 = t2231 + t2264;
-  if (!(t2265 >= T(1.0541488337133853e-14))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2265 >= guard_threshold<T>(1.0541488337133853e-14, 5.14721114e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t2266 = T(1.0) / t2265;
   const T t2267 = t747 * t924;
   const T t2268 = t747 * t834;
@@ -3343,7 +3343,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3247 = t3245 + t3246;
   const T t3248 = t3202 + t3247;
   const T t3249 = t3248 - t3214;
-  if (!(t3249 >= T(1.0439717947142083e-14))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3249 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t3250 = T(1.0) / t3249;
   const T t3251 = t834 * t945;
   const T t3252 = t3251 - t924;
@@ -4364,7 +4364,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4267 = t4173 + t4266;
   const T t4268 = t4267 - t4231;
   const T t4269 = t4268 - t4233;
-  if (!(t4269 >= T(7.606569758086969e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4269 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t4270 = T(1.0) / t4269;
   const T t4271 = t945 * t1076;
   const T t4272 = t4271 - t1055;
@@ -5411,7 +5411,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5313 = t5312 - t5274;
   const T t5314 = t5313 - t5276;
   const T t5315 = t5314 - t5278;
-  if (!(t5315 >= T(8.0654922802600997e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5315 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t5316 = T(1.0) / t5315;
   const T t5317 = t1076 * t1104;
   const T t5318 = t1076 * t5317;
@@ -6497,7 +6497,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6398 = t6397 - t6317;
   const T t6399 = t6398 - t6319;
   const T t6400 = t6399 - t6362;
-  if (!(t6400 >= T(6.7065304908915876e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6400 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t6401 = T(1.0) / t6400;
   const T t6402 = t924 * t5317;
   const T t6403 = t945 * t5317;
@@ -7626,7 +7626,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t7526 = t7525 - t7442;
   const T t7527 = t7526 - t7487;
   const T t7528 = t7527 - t7489;
-  if (!(t7528 >= T(6.6188028244066098e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7528 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t7529 = T(1.0) / t7528;
   const T t7530 = t10 * omega[0];
   const T t7531 = t3 * omega[1];

@@ -166,7 +166,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t98 = t89 * t91;
   const T t99 = t97 * t98;
   const T t100 = t99 - t95;
-  if (!(abs(t100) >= T(6.8751846831934317e-09))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(6.8751846831934317e-09, 7.76578308e-05f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = geometry[6] * geometry[6];
   const T t103 = T(0.5) * t102;
@@ -271,7 +271,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t199 = t184 * t194;
   const T t200 = t198 * t199;
   const T t201 = t196 - t200;
-  if (!(abs(t201) >= T(6.8751846831934341e-09))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t201) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t202 = T(1.0) / t201;
   const T t203 = geometry[11] * geometry[11];
   const T t204 = T(0.5) * t203;
@@ -376,7 +376,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t300 = t285 + t299;
   const T t301 = t298 * t300;
   const T t302 = t301 - t297;
-  if (!(abs(t302) >= T(6.8751846831934333e-09))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t302) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t303 = T(1.0) / t302;
   const T t304 = geometry[15] * T(0.70710678118654757);
   const T t305 = R[3] * geometry[17];
@@ -478,7 +478,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t398 = t391 + t397;
   const T t399 = t396 * t398;
   const T t400 = t399 - t395;
-  if (!(abs(t400) >= T(6.8751846831934416e-09))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t400) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t401 = T(1.0) / t400;
   const T t402 = R[6] * geometry[22];
   const T t403 = R[7] * geometry[23];
@@ -580,7 +580,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t496 = t482 * t491;
   const T t497 = t495 * t496;
   const T t498 = t493 - t497;
-  if (!(abs(t498) >= T(6.8751846831934416e-09))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t498) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t499 = T(1.0) / t498;
   const T t500 = T(0.9659258262890682) * geometry[25];
   const T t501 = R[3] * geometry[27];
@@ -685,7 +685,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t597 = t590 + t596;
   const T t598 = t595 * t597;
   const T t599 = t594 - t598;
-  if (!(abs(t599) >= T(6.8751846831934333e-09))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t599) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t600 = T(1.0) / t599;
   const T t601 = sin(t80);
   const T t602 = geometry[4] * t601;
@@ -724,7 +724,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t635 = t631 + t632;
   const T t636 = t633 + t635;
   const T t637 = t634 + t636;
-  if (!(t637 >= T(3.0393386981741692e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= guard_threshold<T>(3.0393386981741692e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t638 = T(1.0) / t637;
   const T t639 = t199 * t202;
   const T t640 = T(0.9659258262890682) * t639;
@@ -779,7 +779,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t689 = t686 + t688;
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
-  if (!(t691 >= T(2.6770025490973517e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t692 = T(1.0) / t691;
   const T t693 = t294 * t303;
   const T t694 = T(0.9659258262890682) * t693;
@@ -852,7 +852,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t761 = t758 + t760;
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
-  if (!(t763 >= T(2.677090405183302e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t764 = T(1.0) / t763;
   const T t765 = t394 * t401;
   const T t766 = T(0.70710678118654757) * t765;
@@ -943,7 +943,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t851 = t850 - t802;
   const T t852 = t851 - t819;
   const T t853 = t852 - t838;
-  if (!(t853 >= T(2.435436915584389e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t854 = T(1.0) / t853;
   const T t855 = t496 * t499;
   const T t856 = T(0.70710678118654757) * t855;
@@ -1056,7 +1056,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t963 = t962 - t909;
   const T t964 = t963 - t928;
   const T t965 = t964 - t949;
-  if (!(t965 >= T(2.0932492511809877e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t966 = T(1.0) / t965;
   const T t967 = sin(t569);
   const T t968 = geometry[29] * t967;
@@ -1195,7 +1195,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1101 = t1100 - t1082;
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
-  if (!(t1103 >= T(1.8655070870933218e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t676 * t747;
   const T t1106 = t1105 - t730;
@@ -2232,7 +2232,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2137 = t1302 + t2136;
   const T t2138 = t1312 + t2137;
   const T t2139 = t2133 + t2138;
-  if (!(t2139 >= T(1.0541488337133853e-14))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2139 >= guard_threshold<T>(1.0541488337133853e-14, 5.14721114e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t2140 = T(1.0) / t2139;
   const T t2141 = t747 * t836;
   const T t2142 = t2141 - t817;
@@ -2993,7 +2993,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2897 = t2817 + t2896;
   const T t2898 = t2892 + t2897;
   const T t2899 = t2898 - t2811;
-  if (!(t2899 >= T(1.0439717947142083e-14))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2899 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t2900 = T(1.0) / t2899;
   const T t2901 = t836 * t947;
   const T t2902 = t2901 - t926;
@@ -3843,7 +3843,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3746 = t3740 + t3745;
   const T t3747 = t3746 - t3562;
   const T t3748 = t3747 - t3659;
-  if (!(t3748 >= T(7.606569758086969e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3748 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t3749 = T(1.0) / t3748;
   const T t3750 = t947 * t1078;
   const T t3751 = t3750 - t1055;
@@ -4765,7 +4765,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4667 = t4666 - t4396;
   const T t4668 = t4667 - t4489;
   const T t4669 = t4668 - t4584;
-  if (!(t4669 >= T(8.0654922802600997e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4669 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t4670 = T(1.0) / t4669;
   const T t4671 = t1078 * t1104;
   const T t4672 = t1078 * t4671;
@@ -5734,7 +5734,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5635 = t5634 - t5557;
   const T t5636 = t5635 - t5559;
   const T t5637 = t5636 - t5561;
-  if (!(t5637 >= T(6.7065304908915876e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5637 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t5638 = T(1.0) / t5637;
   const T t5639 = t926 * t4671;
   const T t5640 = t947 * t4671;
@@ -6864,7 +6864,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6764 = t6763 - t6670;
   const T t6765 = t6764 - t6672;
   const T t6766 = t6765 - t6674;
-  if (!(t6766 >= T(6.6188028244066098e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6766 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t6767 = T(1.0) / t6766;
   const T t6768 = t16 * omega[0];
   const T t6769 = t9 * omega[1];

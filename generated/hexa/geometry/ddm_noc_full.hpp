@@ -166,7 +166,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t98 = t84 * t93;
   const T t99 = t97 * t98;
   const T t100 = t95 - t99;
-  if (!(abs(t100) >= T(6.8751846831934317e-09))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(6.8751846831934317e-09, 7.76578308e-05f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = geometry[6] * geometry[6];
   const T t103 = T(0.5) * t102;
@@ -271,7 +271,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t199 = t191 + t198;
   const T t200 = t197 * t199;
   const T t201 = t196 - t200;
-  if (!(abs(t201) >= T(6.8751846831934341e-09))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t201) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t202 = T(1.0) / t201;
   const T t203 = R[6] * geometry[12];
   const T t204 = R[7] * geometry[13];
@@ -376,7 +376,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t300 = t285 + t299;
   const T t301 = t298 * t300;
   const T t302 = t301 - t297;
-  if (!(abs(t302) >= T(6.8751846831934333e-09))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t302) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t303 = T(1.0) / t302;
   const T t304 = geometry[16] * geometry[16];
   const T t305 = T(0.5) * t304;
@@ -478,7 +478,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t398 = t383 + t397;
   const T t399 = t396 * t398;
   const T t400 = t395 - t399;
-  if (!(abs(t400) >= T(6.8751846831934416e-09))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t400) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t401 = T(1.0) / t400;
   const T t402 = geometry[21] * geometry[21];
   const T t403 = T(0.5) * t402;
@@ -580,7 +580,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t496 = t487 + t495;
   const T t497 = t494 * t496;
   const T t498 = t497 - t493;
-  if (!(abs(t498) >= T(6.8751846831934416e-09))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t498) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t499 = T(1.0) / t498;
   const T t500 = geometry[26] * geometry[26];
   const T t501 = T(0.5) * t500;
@@ -685,7 +685,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t597 = t582 * t590;
   const T t598 = t596 * t597;
   const T t599 = t598 - t594;
-  if (!(abs(t599) >= T(6.8751846831934333e-09))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t599) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t600 = T(1.0) / t599;
   const T t601 = sin(t72);
   const T t602 = geometry[4] * t601;
@@ -724,7 +724,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t635 = t631 + t632;
   const T t636 = t633 + t635;
   const T t637 = t634 + t636;
-  if (!(t637 >= T(3.0393386981741692e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= guard_threshold<T>(3.0393386981741692e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t638 = T(1.0) / t637;
   const T t639 = sin(t181);
   const T t640 = geometry[9] * t639;
@@ -779,7 +779,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t689 = t686 + t688;
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
-  if (!(t691 >= T(2.6770025490973517e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t692 = T(1.0) / t691;
   const T t693 = t298 * t303;
   const T t694 = t219 * t693;
@@ -852,7 +852,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t761 = t758 + t760;
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
-  if (!(t763 >= T(2.677090405183302e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t764 = T(1.0) / t763;
   const T t765 = sin(t380);
   const T t766 = geometry[19] * t765;
@@ -943,7 +943,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t851 = t850 - t802;
   const T t852 = t851 - t836;
   const T t853 = t852 - t838;
-  if (!(t853 >= T(2.435436915584389e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t854 = T(1.0) / t853;
   const T t855 = sin(t468);
   const T t856 = geometry[24] * t855;
@@ -1056,7 +1056,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t963 = t962 - t926;
   const T t964 = t963 - t947;
   const T t965 = t964 - t949;
-  if (!(t965 >= T(2.0932492511809877e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t966 = T(1.0) / t965;
   const T t967 = t591 * t600;
   const T t968 = T(0.9659258262890682) * t967;
@@ -1195,7 +1195,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1101 = t1100 - t1082;
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
-  if (!(t1103 >= T(1.8655070870933218e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t676 * t747;
   const T t1106 = t1105 - t730;
@@ -2431,7 +2431,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2336 = t1306 + t2335;
   const T t2337 = t1312 + t2336;
   const T t2338 = t2332 + t2337;
-  if (!(t2338 >= T(1.0541488337133853e-14))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
+  if (!(t2338 >= guard_threshold<T>(1.0541488337133853e-14, 5.14721114e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 1
   const T t2339 = T(1.0) / t2338;
   const T t2340 = t747 * t924;
   const T t2341 = t747 * t834;
@@ -3416,7 +3416,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3320 = t3182 + t3319;
   const T t3321 = t3315 + t3320;
   const T t3322 = t3321 - t3176;
-  if (!(t3322 >= T(1.0439717947142083e-14))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3322 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
   const T t3323 = T(1.0) / t3322;
   const T t3324 = t834 * t945;
   const T t3325 = t3324 - t924;
@@ -4493,7 +4493,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4396 = t4390 + t4395;
   const T t4397 = t4396 - t4136;
   const T t4398 = t4397 - t4251;
-  if (!(t4398 >= T(7.606569758086969e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4398 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
   const T t4399 = T(1.0) / t4398;
   const T t4400 = t945 * t1076;
   const T t4401 = t4400 - t1055;
@@ -5666,7 +5666,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5568 = t5567 - t5426;
   const T t5569 = t5568 - t5428;
   const T t5570 = t5569 - t5430;
-  if (!(t5570 >= T(8.0654922802600997e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5570 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
   const T t5571 = T(1.0) / t5570;
   const T t5572 = t1076 * t1104;
   const T t5573 = t1076 * t5572;
@@ -6923,7 +6923,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6824 = t6823 - t6703;
   const T t6825 = t6824 - t6705;
   const T t6826 = t6825 - t6707;
-  if (!(t6826 >= T(6.7065304908915876e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6826 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
   const T t6827 = T(1.0) / t6826;
   const T t6828 = t924 * t5572;
   const T t6829 = t945 * t5572;
@@ -8340,7 +8340,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t8240 = t8239 - t7976;
   const T t8241 = t8240 - t8090;
   const T t8242 = t8241 - t8092;
-  if (!(t8242 >= T(6.6188028244066098e-15))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8242 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
   const T t8243 = T(1.0) / t8242;
   const T t8244 = t506 * omega[0];
   const T t8245 = t513 * omega[2];

@@ -164,7 +164,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t98 = t89 * t91;
   const T t99 = t97 * t98;
   const T t100 = t99 - t95;
-  if (!(abs(t100) >= T(6.8751846831934317e-09))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(6.8751846831934317e-09, 7.76578308e-05f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = geometry[6] * geometry[6];
   const T t103 = T(0.5) * t102;
@@ -269,7 +269,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t199 = t184 * t194;
   const T t200 = t198 * t199;
   const T t201 = t196 - t200;
-  if (!(abs(t201) >= T(6.8751846831934341e-09))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t201) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t202 = T(1.0) / t201;
   const T t203 = geometry[11] * geometry[11];
   const T t204 = T(0.5) * t203;
@@ -374,7 +374,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t300 = t285 + t299;
   const T t301 = t298 * t300;
   const T t302 = t301 - t297;
-  if (!(abs(t302) >= T(6.8751846831934333e-09))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t302) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t303 = T(1.0) / t302;
   const T t304 = geometry[15] * T(0.70710678118654757);
   const T t305 = R[3] * geometry[17];
@@ -476,7 +476,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t398 = t391 + t397;
   const T t399 = t396 * t398;
   const T t400 = t399 - t395;
-  if (!(abs(t400) >= T(6.8751846831934416e-09))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t400) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t401 = T(1.0) / t400;
   const T t402 = R[6] * geometry[22];
   const T t403 = R[7] * geometry[23];
@@ -578,7 +578,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t496 = t482 * t491;
   const T t497 = t495 * t496;
   const T t498 = t493 - t497;
-  if (!(abs(t498) >= T(6.8751846831934416e-09))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t498) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t499 = T(1.0) / t498;
   const T t500 = T(0.9659258262890682) * geometry[25];
   const T t501 = R[3] * geometry[27];
@@ -683,7 +683,7 @@ int kinematics(const T* R, const T* p, const T* v, const T* omega, const T* vdot
   const T t597 = t590 + t596;
   const T t598 = t595 * t597;
   const T t599 = t594 - t598;
-  if (!(abs(t599) >= T(6.8751846831934333e-09))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t599) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t600 = T(1.0) / t599;
   const T t601 = t2 * omega[0];
   const T t602 = t9 * omega[2];

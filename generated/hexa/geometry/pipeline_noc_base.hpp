@@ -170,7 +170,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t98 = t84 * t93;
   const T t99 = t97 * t98;
   const T t100 = t95 - t99;
-  if (!(abs(t100) >= T(6.8751846831934317e-09))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t100) >= guard_threshold<T>(6.8751846831934317e-09, 7.76578308e-05f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t101 = T(1.0) / t100;
   const T t102 = geometry[6] * geometry[6];
   const T t103 = T(0.5) * t102;
@@ -275,7 +275,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t199 = t191 + t198;
   const T t200 = t197 * t199;
   const T t201 = t196 - t200;
-  if (!(abs(t201) >= T(6.8751846831934341e-09))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t201) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t202 = T(1.0) / t201;
   const T t203 = R[6] * geometry[12];
   const T t204 = R[7] * geometry[13];
@@ -380,7 +380,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t300 = t285 + t299;
   const T t301 = t298 * t300;
   const T t302 = t301 - t297;
-  if (!(abs(t302) >= T(6.8751846831934333e-09))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t302) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t303 = T(1.0) / t302;
   const T t304 = geometry[16] * geometry[16];
   const T t305 = T(0.5) * t304;
@@ -482,7 +482,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t398 = t383 + t397;
   const T t399 = t396 * t398;
   const T t400 = t395 - t399;
-  if (!(abs(t400) >= T(6.8751846831934416e-09))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t400) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t401 = T(1.0) / t400;
   const T t402 = geometry[21] * geometry[21];
   const T t403 = T(0.5) * t402;
@@ -584,7 +584,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t496 = t487 + t495;
   const T t497 = t494 * t496;
   const T t498 = t497 - t493;
-  if (!(abs(t498) >= T(6.8751846831934416e-09))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t498) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t499 = T(1.0) / t498;
   const T t500 = geometry[26] * geometry[26];
   const T t501 = T(0.5) * t500;
@@ -689,7 +689,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t597 = t582 * t590;
   const T t598 = t596 * t597;
   const T t599 = t598 - t594;
-  if (!(abs(t599) >= T(6.8751846831934333e-09))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t599) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t600 = T(1.0) / t599;
   const T t601 = sin(t72);
   const T t602 = geometry[4] * t601;
@@ -728,7 +728,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t635 = t631 + t632;
   const T t636 = t633 + t635;
   const T t637 = t634 + t636;
-  if (!(t637 >= T(3.0393386981741692e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t637 >= guard_threshold<T>(3.0393386981741692e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t638 = T(1.0) / t637;
   const T t639 = sin(t181);
   const T t640 = geometry[9] * t639;
@@ -783,7 +783,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t689 = t686 + t688;
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
-  if (!(t691 >= T(2.6770025490973517e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t692 = T(1.0) / t691;
   const T t693 = t298 * t303;
   const T t694 = t219 * t693;
@@ -856,7 +856,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t761 = t758 + t760;
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
-  if (!(t763 >= T(2.677090405183302e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t764 = T(1.0) / t763;
   const T t765 = sin(t380);
   const T t766 = geometry[19] * t765;
@@ -947,7 +947,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t851 = t850 - t802;
   const T t852 = t851 - t836;
   const T t853 = t852 - t838;
-  if (!(t853 >= T(2.435436915584389e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t854 = T(1.0) / t853;
   const T t855 = sin(t468);
   const T t856 = geometry[24] * t855;
@@ -1060,7 +1060,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t963 = t962 - t926;
   const T t964 = t963 - t947;
   const T t965 = t964 - t949;
-  if (!(t965 >= T(2.0932492511809877e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t966 = T(1.0) / t965;
   const T t967 = t591 * t600;
   const T t968 = T(0.9659258262890682) * t967;
@@ -1199,7 +1199,7 @@ int pipeline_noc_base(const T* R, const T* p, const T* v, const T* omega, const 
   const T t1101 = t1100 - t1082;
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
-  if (!(t1103 >= T(1.8655070870933218e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t506 * omega[0];
   const T t1106 = t513 * omega[2];

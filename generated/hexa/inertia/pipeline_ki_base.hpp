@@ -160,7 +160,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t91 = t76 * t84;
   const T t92 = t90 * t91;
   const T t93 = t92 - t88;
-  if (!(abs(t93) >= T(6.8751846831934317e-09))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t93) >= guard_threshold<T>(6.8751846831934317e-09, 7.76578308e-05f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t94 = T(1.0) / t93;
   const T t95 = t0 + t1;
   const T t96 = p[0] + t95;
@@ -253,7 +253,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t180 = t173 + t179;
   const T t181 = t178 * t180;
   const T t182 = t181 - t177;
-  if (!(abs(t182) >= T(6.8751846831934341e-09))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t182) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t183 = T(1.0) / t182;
   const T t184 = R[3] * T(0.034202014332566873);
   const T t185 = R[4] * T(0.09396926207859084);
@@ -351,7 +351,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t274 = t259 + t273;
   const T t275 = t272 * t274;
   const T t276 = t271 - t275;
-  if (!(abs(t276) >= T(6.8751846831934333e-09))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t276) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t277 = T(1.0) / t276;
   const T t278 = R[4] * T(0.017364817766693037);
   const T t279 = R[3] * T(0.098480775301220805);
@@ -448,7 +448,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t367 = t358 * t360;
   const T t368 = t366 * t367;
   const T t369 = t364 - t368;
-  if (!(abs(t369) >= T(6.8751846831934416e-09))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t369) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t370 = T(1.0) / t369;
   const T t371 = t293 + t294;
   const T t372 = p[2] - t371;
@@ -538,7 +538,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t453 = t439 * t448;
   const T t454 = t452 * t453;
   const T t455 = t450 - t454;
-  if (!(abs(t455) >= T(6.8751846831934416e-09))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t455) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t456 = T(1.0) / t455;
   const T t457 = t190 - t191;
   const T t458 = p[0] + t457;
@@ -630,7 +630,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t541 = t533 + t540;
   const T t542 = t539 * t541;
   const T t543 = t542 - t538;
-  if (!(abs(t543) >= T(6.8751846831934333e-09))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t543) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t544 = T(1.0) / t543;
   const T t545 = t91 * t94;
   const T t546 = t8 * t545;
@@ -670,7 +670,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t580 = t576 + t577;
   const T t581 = t578 + t580;
   const T t582 = t579 + t581;
-  if (!(t582 >= T(3.0393386981741692e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t582 >= guard_threshold<T>(3.0393386981741692e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t583 = T(1.0) / t582;
   const T t584 = sin(t163);
   const T t585 = T(0.29999999999999999) * t584;
@@ -725,7 +725,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t634 = t631 + t633;
   const T t635 = t632 + t634;
   const T t636 = t635 - t623;
-  if (!(t636 >= T(2.6770025490973517e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t637 = T(1.0) / t636;
   const T t638 = t272 * t277;
   const T t639 = T(0.9659258262890682) * t638;
@@ -798,7 +798,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t706 = t703 + t705;
   const T t707 = t706 - t692;
   const T t708 = t707 - t694;
-  if (!(t708 >= T(2.677090405183302e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t709 = T(1.0) / t708;
   const T t710 = sin(t349);
   const T t711 = T(0.29999999999999999) * t342;
@@ -890,7 +890,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t797 = t796 - t748;
   const T t798 = t797 - t782;
   const T t799 = t798 - t784;
-  if (!(t799 >= T(2.435436915584389e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t800 = T(1.0) / t799;
   const T t801 = sin(t436);
   const T t802 = T(0.29999999999999999) * t444;
@@ -1004,7 +1004,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t910 = t909 - t873;
   const T t911 = t910 - t875;
   const T t912 = t911 - t896;
-  if (!(t912 >= T(2.0932492511809877e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t913 = T(1.0) / t912;
   const T t914 = t537 * t544;
   const T t915 = T(0.9659258262890682) * t914;
@@ -1144,7 +1144,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t1049 = t1048 - t1009;
   const T t1050 = t1049 - t1032;
   const T t1051 = t1050 - t1034;
-  if (!(t1051 >= T(1.8655070870933218e-10))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t1052 = T(1.0) / t1051;
   const T t1053 = t515 * chi_base[64];
   const T t1054 = t513 * chi_base[65];
