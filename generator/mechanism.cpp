@@ -509,6 +509,11 @@ std::string check_body(const pkmdyn::body_description& body) {
       scale = std::max({scale, std::abs(body.J[3 * r + c]), std::abs(shift)});
     }
   }
+  // A centre of mass so far out that the shift overflows (ms = 1e300) makes
+  // every test below compare NaN, which passes them.
+  if (!std::isfinite(s2) || !std::all_of(jc.begin(), jc.end(), [](double x) { return std::isfinite(x); }))
+    return "the centre of mass ms / m = (" + fmt_g(s[0]) + ", " + fmt_g(s[1]) + ", " + fmt_g(s[2]) +
+           ") m is so far from the frame origin that the inertia about it is not finite";
   const double tol = inertia_tol * scale;
   for (int r = 0; r < 3; ++r) {
     for (int c = r + 1; c < 3; ++c) {

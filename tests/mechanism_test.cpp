@@ -602,3 +602,12 @@ TEST_CASE("massless leg bodies and the tip offset", "[mechanism]") {
     check_refused("    elbow: 1\n", "    elbow: 1\n    tip: [0, 1]\n", "tip: [0, 1]", "legs[0].tip", "expected");
   }
 }
+
+TEST_CASE("refused: a centre of mass so far out that the inertia about it overflows", "[mechanism][errors][fuzz]") {
+  // Found by fuzzing the CLI's export-mjcf on mutated configs (docs/robustness.md):
+  // ms = 1e300 made check_body compare NaN, which passed, and MuJoCo refused
+  // the model later with "mass and inertia ... must be larger than mjMINVAL".
+  check_refused("ms: [0.0021, 0, -5.913e-6]", "ms: [0.0021, 1e300, -5.913e-6]", "{J: [[2.851e-6, 0, -0.7160e-6]", "legs[0].bodies[0].J",
+                "the centre of mass ms / m = (0.0506024, 2.40964e+301, -0.000142482) m is so far from the frame origin "
+                "that the inertia about it is not finite");
+}
