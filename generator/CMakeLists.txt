@@ -22,13 +22,14 @@ add_library(generator STATIC
   backends/c/printer.cpp
   function_spec.cpp
   models.cpp
+  reference_pose.cpp
   generate.cpp
   regressor.cpp
 )
 target_include_directories(generator PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(generator PUBLIC pkmdyn::common pkmdyn::legs PkgConfig::GINAC yaml-cpp fmt::fmt Eigen3::Eigen
+target_link_libraries(generator PUBLIC pkmdyn::common pkmdyn::legs pkmdyn::runtime PkgConfig::GINAC yaml-cpp fmt::fmt Eigen3::Eigen
                                 PRIVATE pkmdyn_warnings)
 # Installed with pkmdyn::api (export set pkmdynApiTargets: it needs GiNaC, yaml-cpp, fmt).
 set_target_properties(generator PROPERTIES OUTPUT_NAME pkmdyn_generator)

@@ -8,6 +8,7 @@
 #include "pkmdyn/generator/jm_transpose.hpp"
 #include "pkmdyn/generator/khalil_ibrahim.hpp"
 #include "pkmdyn/generator/noc.hpp"
+#include "pkmdyn/generator/reference_pose.hpp"
 #include "pkmdyn/errors.hpp"
 #include "pkmdyn/trajectory.hpp"
 
@@ -118,7 +119,12 @@ reference_values compute_reference_values(const mechanism_description& m) {
   ref.det_threshold.assign(m.legs.size(), 0.0);
   program p;
   const sym_mechanism s = make_symbolic(m, emission_mode::fixed, p);
-  if (!m.home || !all_closed_form(s)) return ref;
+  if (!all_closed_form(s)) return ref;
+  // Without a home the thresholds come from a pose found numerically.
+  ref.pose_automatic = !m.home;
+  ref.pose = m.home ? *m.home : automatic_reference_pose(m).pose;
+  const std::string where = m.source + (m.home ? ": home: " : ": ");
+  const std::string pose_name = m.home ? "the home pose" : "the automatic reference pose";
   const platform_motion x = declare_platform_inputs(p, platform_inputs::pose, nullptr);
   std::vector<ex> dets;
   std::vector<leg_inverse> inv;
@@ -139,14 +145,13 @@ reference_values compute_reference_values(const mechanism_description& m) {
   const auto structured = structured_jm_transpose::build(p, s, J_axis, rho, 0.0);
   p.output("wrench_det", {structured ? structured->det() : ex(0)}, "");
   const ir_function f = lower(p, "reference", "");
-  const auto& h = *m.home;
+  const auto& h = *ref.pose;
   pose_coordinates c;
   for (int k = 0; k < 6; ++k) c.x[k] = h[k];
   const platform_state st = platform_state_from_coordinates(c);
   std::vector<std::vector<double>> out;
   const int status = f.evaluate({std::vector<double>(st.R.begin(), st.R.end()), {h[0], h[1], h[2]}}, out);
-  if (status != 0) throw input_error(m.source + ": the home pose is not assembled (status " +
-                                               std::to_string(status) + ")");
+  if (status != 0) throw input_error(where + pose_name + " is not assembled (status " + std::to_string(status) + ")");
   for (std::size_t i = 0; i < m.legs.size(); ++i)
     ref.det_threshold[i] = std::fabs(out[0][i]) * m.limits.leg_condition;
   ref.pivots = choose_pivots(out[1], m.limits.parallel_condition, m.length_scale());
@@ -155,12 +160,12 @@ reference_values compute_reference_values(const mechanism_description& m) {
   // leave a guard at zero, which no state fails.
   for (std::size_t i = 0; i < m.legs.size(); ++i)
     if (!(ref.det_threshold[i] > 0.0))
-      throw input_error(m.source + ": home: leg " + m.legs[i].name + " is singular at the home pose (det J_3i = " +
+      throw input_error(where + "leg " + m.legs[i].name + " is singular at " + pose_name + " (det J_3i = " +
                         std::to_string(out[0][i]) + ")");
   for (double t : ref.pivots.threshold)
-    if (!(t > 0.0)) throw input_error(m.source + ": home: the home pose is parallel singular (J_M^-1 is rank deficient)");
+    if (!(t > 0.0)) throw input_error(where + pose_name + " is parallel singular (J_M^-1 is rank deficient)");
   if (structured && !(ref.wrench_det_threshold > 0.0))
-    throw input_error(m.source + ": home: the home pose is parallel singular (the J_M^T solve's determinant is 0)");
+    throw input_error(where + pose_name + " is parallel singular (the J_M^T solve's determinant is 0)");
   ref.inertia_threshold = home_inertia_thresholds(m, ref, st);
   return ref;
 }

@@ -28,10 +28,10 @@ std::vector<std::vector<double>> numeric_regressor(const ir_function& f, std::ve
 rank_report check_minimality(const mechanism_description& m, const base_parameter_set& set, int states,
                              unsigned seed) {
   const reference_values ref = compute_reference_values(m);
+  if (!ref.pose) throw input_error(m.source + ": the rank test needs a reference pose (legs with a closed-form inverse geometry)");
   const model_function kin = build_function(m, "kinematics", emission_mode::fixed, ref);
   const model_function idm = build_function(m, "idm_ki_full", emission_mode::inertia, ref);
   const std::size_t n_std = set.standard_names.size();
-  if (!m.home) throw input_error(m.source + ": the rank test needs a home pose");
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const double pi = 3.14159265358979323846;
@@ -42,7 +42,7 @@ rank_report check_minimality(const mechanism_description& m, const base_paramete
     if (++tries > 50 * states) throw std::runtime_error("rank test: too few reachable random states");
     trajectory_description tr;
     for (int k = 0; k < 6; ++k) {
-      tr.offset[k] = (*m.home)[k];
+      tr.offset[k] = (*ref.pose)[k];
       tr.amplitude[k] = reach[k] * u(rng);
       tr.n[k] = 1 + std::floor(6 * u(rng));
       tr.phase[k] = 2 * pi * u(rng);

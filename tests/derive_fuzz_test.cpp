@@ -6,6 +6,7 @@
 // returns status 0 must give finite outputs. The libFuzzer targets of
 // tests/fuzz cover the parsers alone; this covers what stands behind them.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -109,6 +110,10 @@ std::string physical(const pkmdyn::mechanism_description& m) {
           if (c != 0.0) return "leg " + leg.name + ": massless body with inertia";
       } else if (const std::string why = pkmdyn::gen::check_body(b); !why.empty()) {
         return "leg " + leg.name + ": " + why;
+      } else if (const double c2 = (b.ms[0] * b.ms[0] + b.ms[1] * b.ms[1] + b.ms[2] * b.ms[2]) / b.m;
+                 !std::isfinite(c2)) {
+        // m |c|^2, the shift of the inertia to the centre of mass (check_body's own arithmetic is not trusted here).
+        return "leg " + leg.name + ": centre of mass too far for a finite inertia about it";
       }
     }
     for (const auto& j : leg.joints) {
@@ -123,8 +128,9 @@ std::string physical(const pkmdyn::mechanism_description& m) {
 }
 
 // Inputs of a function at a seeded random state: rotations stay rotations near
-// the identity (so pipelines meet reachable poses as often as not).
-std::vector<std::vector<double>> random_inputs(const pkmdyn::gen::ir_function& f, const pkmdyn::mechanism_description& m,
+// the identity and p is the reference pose's (so pipelines meet reachable poses
+// as often as not).
+std::vector<std::vector<double>> random_inputs(const pkmdyn::gen::ir_function& f, const pkmdyn::gen::reference_values& ref,
                                                std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-0.2, 0.2);
   std::vector<std::vector<double>> in;
@@ -132,10 +138,77 @@ std::vector<std::vector<double>> random_inputs(const pkmdyn::gen::ir_function& f
     std::vector<double> v(a.size);
     for (auto& x : v) x = u(rng);
     if (a.name == "R") v = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    if (a.name == "p" && m.home) v = {(*m.home)[0], (*m.home)[1], (*m.home)[2]};
+    if (a.name == "p" && ref.pose) v = {(*ref.pose)[0], (*ref.pose)[1], (*ref.pose)[2]};
     in.push_back(v);
   }
   return in;
+}
+
+struct fuzz_figures {
+  int executions = 0, refused = 0, derived = 0, evaluated_ok = 0, guarded = 0, without_home = 0;
+};
+
+// `runs` seeded mutants of `seed_text` through load, reference values,
+// derivation and evaluation, with the post-conditions above checked on each.
+fuzz_figures fuzz(const std::string& seed_text, std::uint64_t seed, int runs) {
+  std::mt19937_64 rng(seed);
+  fuzz_figures n;
+  for (int run = 0; run < runs; ++run) {
+    std::string text = seed_text;
+    const int edits = 1 + static_cast<int>(rng() % 2);
+    for (int e = 0; e < edits; ++e) text = mutate(text, rng);
+    ++n.executions;
+    INFO("run " << run << ", mutated lines:\n" << changed_lines(seed_text, text));
+    // PKMDYN_FUZZ_DUMP=<dir> keeps every mutant as <dir>/mutant_<seed>_<run>.yaml, to replay one by hand.
+    if (const char* dir = std::getenv("PKMDYN_FUZZ_DUMP"))
+      std::ofstream(std::string(dir) + "/mutant_" + std::to_string(seed) + "_" + std::to_string(run) + ".yaml") << text;
+    pkmdyn::mechanism_description m;
+    try {
+      m = pkmdyn::gen::parse_mechanism(text, "mutated.yaml");
+    } catch (const pkmdyn::input_error& e) {
+      CHECK(std::string(e.what()).rfind("mutated.yaml:", 0) == 0);
+      ++n.refused;
+      continue;
+    }
+    REQUIRE(physical(m) == "");
+    n.without_home += m.home ? 0 : 1;
+    try {
+      const auto ref = pkmdyn::gen::compute_reference_values(m);
+      const auto names = pkmdyn::gen::function_names(m, false);
+      // Guards always on: legs with a closed-form IGM (those with `igm`) get
+      // thresholds from the home or the automatic pose, never zeros.
+      if (std::find(names.begin(), names.end(), "igm") != names.end()) {
+        ++n.guarded;
+        CHECK(ref.pose.has_value());
+        CHECK(ref.pose_automatic == !m.home);
+        for (double t : ref.det_threshold) CHECK(t > 0.0);
+        for (double t : ref.pivots.threshold) CHECK(t > 0.0);
+      }
+      for (const std::string name : {"idm_ki_full", "idm_noc_full", "pipeline_ki_full"}) {
+        if (std::find(names.begin(), names.end(), name) == names.end()) continue;
+        const auto f = pkmdyn::gen::build_function(m, name, pkmdyn::gen::emission_mode::fixed, ref);
+        ++n.derived;
+        std::vector<std::vector<double>> out;
+        const int status = f.ir.evaluate(random_inputs(f.ir, ref, rng), out);
+        if (status == 0) {
+          ++n.evaluated_ok;
+          for (const auto& o : out) CHECK(finite_all(o));
+        }
+      }
+    } catch (const pkmdyn::input_error& e) {
+      CHECK(std::string(e.what()).size() > 0);
+      ++n.refused;
+    } catch (const std::exception& e) {
+      FAIL_CHECK("not an input_error (" << typeid(e).name() << "): " << e.what());
+    }
+  }
+  // The run's own figures (docs/robustness.md quotes them).
+  WARN("derive fuzz (seed " << seed << "): " << n.executions << " configs, " << n.refused << " refused, " << n.derived
+                            << " functions derived, " << n.evaluated_ok << " evaluations with status 0, "
+                            << n.without_home << " loaded without home, " << n.guarded << " with thresholds");
+  CHECK(n.executions == runs);
+  CHECK(n.refused < n.executions);  // some mutants load, so derivation and evaluation were reached
+  return n;
 }
 
 }  // namespace
@@ -143,51 +216,14 @@ std::vector<std::vector<double>> random_inputs(const pkmdyn::gen::ir_function& f
 TEST_CASE("mutated configs: every failure is an input_error, accepted ones are physical", "[fuzz]") {
   const std::string seed_text = slurp(std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml");
   REQUIRE(!seed_text.empty());
-  std::mt19937_64 rng(20261217);
-  int executions = 0, refused = 0, derived = 0, evaluated_ok = 0;
-  const int runs = 400;
-  for (int run = 0; run < runs; ++run) {
-    std::string text = seed_text;
-    const int edits = 1 + static_cast<int>(rng() % 2);
-    for (int e = 0; e < edits; ++e) text = mutate(text, rng);
-    ++executions;
-    INFO("run " << run << ", mutated lines:\n" << changed_lines(seed_text, text));
-    // PKMDYN_FUZZ_DUMP=<dir> keeps every mutant as <dir>/mutant_<run>.yaml, to replay one by hand.
-    if (const char* dir = std::getenv("PKMDYN_FUZZ_DUMP"))
-      std::ofstream(std::string(dir) + "/mutant_" + std::to_string(run) + ".yaml") << text;
-    pkmdyn::mechanism_description m;
-    try {
-      m = pkmdyn::gen::parse_mechanism(text, "mutated.yaml");
-    } catch (const pkmdyn::input_error& e) {
-      CHECK(std::string(e.what()).rfind("mutated.yaml:", 0) == 0);
-      ++refused;
-      continue;
-    }
-    REQUIRE(physical(m) == "");
-    try {
-      const auto ref = pkmdyn::gen::compute_reference_values(m);
-      for (const std::string name : {"idm_ki_full", "idm_noc_full", "pipeline_ki_full"}) {
-        const auto names = pkmdyn::gen::function_names(m, false);
-        if (std::find(names.begin(), names.end(), name) == names.end()) continue;
-        const auto f = pkmdyn::gen::build_function(m, name, pkmdyn::gen::emission_mode::fixed, ref);
-        ++derived;
-        std::vector<std::vector<double>> out;
-        const int status = f.ir.evaluate(random_inputs(f.ir, m, rng), out);
-        if (status == 0) {
-          ++evaluated_ok;
-          for (const auto& o : out) CHECK(finite_all(o));
-        }
-      }
-    } catch (const pkmdyn::input_error& e) {
-      CHECK(std::string(e.what()).size() > 0);
-      ++refused;
-    } catch (const std::exception& e) {
-      FAIL_CHECK("not an input_error (" << typeid(e).name() << "): " << e.what());
-    }
-  }
-  // The run's own figures (docs/robustness.md quotes them).
-  WARN("derive fuzz: " << executions << " configs, " << refused << " refused, " << derived << " functions derived, "
-                       << evaluated_ok << " evaluations with status 0");
-  CHECK(executions == runs);
-  CHECK(refused < executions);  // some mutants load, so derivation and evaluation were reached
+  fuzz(seed_text, 20261217, 400);
+}
+
+TEST_CASE("mutated configs without home: the automatic reference pose, or an input_error", "[fuzz]") {
+  std::string seed_text = slurp(std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml");
+  const std::size_t at = seed_text.find("\nhome:");
+  REQUIRE(at != std::string::npos);
+  seed_text.erase(at + 1);
+  const fuzz_figures n = fuzz(seed_text, 20261218, 200);
+  CHECK(n.guarded > 0);  // the automatic pose was found for some mutants
 }

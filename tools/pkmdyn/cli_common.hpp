@@ -21,6 +21,10 @@ std::string default_config();
 api::mechanism load_config(const std::string& path);
 // The CSV on stdout, or into `out` when given.
 void emit(const std::string& csv, const std::string& out);
+// Which pose set the singularity thresholds (the config's home or the
+// automatic pose), added to a report: a closing line for md, a key
+// "thresholds_pose" before the closing brace for json.
+std::string with_thresholds_pose(const std::string& text, const api::mechanism& m, bool json);
 
 void add_generate(CLI::App& app);
 void add_report(CLI::App& app);

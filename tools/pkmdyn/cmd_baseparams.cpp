@@ -19,7 +19,8 @@ void add_baseparams(CLI::App& app) {
   cmd->add_option("--format", opt->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
   cmd->callback([opt] {
     const api::mechanism m = load_config(opt->config);
-    std::cout << (opt->format == "json" ? api::base_parameters_json(m) : api::base_parameters_markdown(m));
+    const bool json = opt->format == "json";
+    std::cout << with_thresholds_pose(json ? api::base_parameters_json(m) : api::base_parameters_markdown(m), m, json);
   });
 }
 

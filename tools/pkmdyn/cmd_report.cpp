@@ -18,8 +18,10 @@ void add_report(CLI::App& app) {
   cmd->add_option("--config", opt->config, "mechanism description (YAML)");
   cmd->add_option("--format", opt->format, "md or json")->check(CLI::IsMember({"md", "json"}))->capture_default_str();
   cmd->callback([opt] {
-    const gen::generation g = api::generate(load_config(opt->config));
-    std::cout << (opt->format == "json" ? g.files.at("opcounts.json") : g.files.at("report.md"));
+    const api::mechanism m = load_config(opt->config);
+    const gen::generation g = api::generate(m);
+    const bool json = opt->format == "json";
+    std::cout << with_thresholds_pose(json ? g.files.at("opcounts.json") : g.files.at("report.md"), m, json);
   });
 }
 

@@ -146,6 +146,11 @@ struct reference_values {
   // |det| of the structured solve's 3 x 3 system (jm_transpose.hpp) below this
   // (its home value over parallel_condition): parallel singular. 0: unguarded.
   double wrench_det_threshold = 0.0;
+  // The pose the thresholds were taken at, [px py pz phi1 phi2 phi3] (m, rad):
+  // the config's home, or without one the automatic pose (reference_pose.hpp).
+  // Empty when there are no thresholds (legs without a closed-form IGM).
+  std::optional<std::array<double, 6>> pose;
+  bool pose_automatic = false;
 };
 
 // Everything the kinematics gives from a platform motion: joint values,
