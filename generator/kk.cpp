@@ -16,7 +16,13 @@ const char* mode_name(emission_mode m) {
 }
 
 ex angle_value(const angle& a) {
-  if (a.exact) return numeric(a.pi_num, a.pi_den) * Pi;
+  if (a.exact) {
+    // Exact only where GiNaC folds sin and cos to numbers and roots (MEPaM's
+    // multiples of pi/2 and pi/6, for instance): sin(pi/100) would stay a
+    // function of the constant Pi, which the lowering has no node for.
+    const ex x = numeric(a.pi_num, a.pi_den) * Pi;
+    if (!ex(sin(x)).has(Pi) && !ex(cos(x)).has(Pi)) return x;
+  }
   return number(a.value);
 }
 

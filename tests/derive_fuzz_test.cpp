@@ -227,3 +227,30 @@ TEST_CASE("mutated configs without home: the automatic reference pose, or an inp
   const fuzz_figures n = fuzz(seed_text, 20261218, 200);
   CHECK(n.guarded > 0);  // the automatic pose was found for some mutants
 }
+
+TEST_CASE("an angle that is a multiple of pi GiNaC cannot fold derives like its decimal value", "[fuzz]") {
+  // Found by the no-home run above: `alpha: pi/100` left sin(Pi/100) in the
+  // expressions, and the lowering threw std::logic_error "unsupported
+  // expression node". The decimal angle takes the numeric path throughout.
+  const std::string seed_text = slurp(std::string(PKMDYN_SOURCE_DIR) + "/configs/mepam.yaml");
+  auto with_alpha = [&](const std::string& alpha) {
+    std::string text = seed_text;
+    const std::string from = "gamma: 7*pi/6, b: wz, alpha: pi/2";
+    const std::size_t at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    return pkmdyn::gen::parse_mechanism(text.replace(at, from.size(), "gamma: 7*pi/6, b: wz, alpha: " + alpha), "x.yaml");
+  };
+  const auto exact = with_alpha("pi/100"), decimal = with_alpha("0.031415926535897934");
+  REQUIRE(exact.legs[1].joints[0].alpha.exact);
+  REQUIRE(!decimal.legs[1].joints[0].alpha.exact);
+  std::vector<std::vector<double>> a, b;
+  for (auto* out : {&a, &b}) {
+    const auto& m = out == &a ? exact : decimal;
+    const auto ref = pkmdyn::gen::compute_reference_values(m);
+    const auto f = pkmdyn::gen::build_function(m, "pipeline_ki_full", pkmdyn::gen::emission_mode::fixed, ref);
+    std::mt19937_64 rng(3);
+    REQUIRE(f.ir.evaluate(random_inputs(f.ir, ref, rng), *out) == 0);
+  }
+  for (std::size_t k = 0; k < a.size(); ++k)
+    for (std::size_t i = 0; i < a[k].size(); ++i) CHECK(a[k][i] == Approx(b[k][i]).epsilon(1e-12).margin(1e-12));
+}
