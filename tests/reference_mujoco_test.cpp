@@ -1026,7 +1026,6 @@ TEST_CASE("reference: a tip offset moves the spherical joint, not the robot", "[
 #ifdef PKMDYN_TEST_HAVE_LOADER
 TEST_CASE("reference: Hexa (6-RUS, tip on the rod, massless cross): frames, branch, completion, power balance",
           "[reference][general][hexa]") {
-  // The library does not derive R-U legs yet: the reference alone reads this config.
   const auto mech = pkmdyn::gen::load_mechanism(std::string(PKMDYN_SOURCE_DIR) + "/configs/hexa.yaml",
                                                 pkmdyn::gen::leg_types::any);
   const auto tr = pkmdyn::gen::load_trajectory(std::string(PKMDYN_SOURCE_DIR) + "/configs/trajectories/hexa.yaml");

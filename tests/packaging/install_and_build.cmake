@@ -48,7 +48,8 @@ foreach(f bin/pkmdyn
           include/pkmdyn/generated/mepam/mepam_inertia.hpp include/pkmdyn/generated/mepam/mepam_geometry.hpp
           include/pkmdyn/generated/mepam/c/mepam_fixed.h include/pkmdyn/generated/mepam/c/mepam_fixed_pipeline_ki_base.c
           share/pkmdyn/configs/mepam.yaml share/pkmdyn/configs/gough-stewart.yaml
-          share/pkmdyn/configs/trajectories/gough-stewart.yaml)
+          share/pkmdyn/configs/trajectories/gough-stewart.yaml share/pkmdyn/configs/hexa.yaml
+          share/pkmdyn/configs/trajectories/hexa.yaml)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "not installed: ${PREFIX}/${f}")
   endif()
