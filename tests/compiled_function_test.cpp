@@ -20,6 +20,7 @@
 #include "pkmdyn/api/compiled_function.hpp"
 #include "pkmdyn/generator/models.hpp"
 #include "support/random_states.hpp"
+#include "support/state_arrays.hpp"
 
 // Every fixed-mode function of generated/mepam; the first test checks the list
 // against the generator's, so a function cannot be left out.
@@ -83,11 +84,6 @@ fixture& fx() {
   return f;
 }
 
-template <std::size_t N>
-void append(std::vector<double>& v, const std::array<double, N>& a) {
-  v.insert(v.end(), a.begin(), a.end());
-}
-
 // The inputs of f at state s, by name: the state's arrays; lambda (the direct
 // models' active joint forces, N m) a spread of signs and sizes; jm_lu (the
 // *_lu functions' factors of J_M^-1) from the interpreted jm_lu.
@@ -95,24 +91,8 @@ std::vector<std::vector<double>> inputs_at(const api::evaluator& f, const mechan
   std::vector<std::vector<double>> in;
   for (const auto& a : f.inputs()) {
     std::vector<double> v;
-    if (a.name == "q" || a.name == "qd" || a.name == "qdd") {
-      for (const auto& leg : s.legs) append(v, a.name == "q" ? leg.q : a.name == "qd" ? leg.qd : leg.qdd);
-    } else if (a.name == "R") {
-      append(v, s.platform.R);
-    } else if (a.name == "p") {
-      append(v, s.platform.p);
-    } else if (a.name == "v") {
-      append(v, s.platform.v);
-    } else if (a.name == "omega") {
-      append(v, s.platform.omega);
-    } else if (a.name == "vdot") {
-      append(v, s.platform.vdot);
-    } else if (a.name == "omegadot") {
-      append(v, s.platform.omegadot);
-    } else if (a.name == "wrench") {
-      append(v, s.wrench);
-    } else if (a.name == "lambda") {
-      v = {0.31, -0.12, 0.05, 0.27, -0.22, 0.09};
+    if (const auto state = test::state_array(a.name, s)) {
+      v = *state;
     } else if (a.name == "jm_lu") {
       const api::model& lu = fx().model("jm_lu");
       std::vector<std::vector<double>> out;

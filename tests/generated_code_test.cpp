@@ -40,6 +40,7 @@
 #include "c/mepam_geometry.h"
 #include "c/mepam_inertia.h"
 #include "mepam_fixed_capi.h"
+#include "support/state_arrays.hpp"
 
 // Every function of generated/, in emission order. The first test checks the
 // list against gen::function_names, so a new function cannot go untested.
@@ -278,36 +279,14 @@ mechanism_state unreachable_state(std::size_t legs) {
   return s;
 }
 
-template <std::size_t N>
-void append(std::vector<double>& v, const std::array<double, N>& a) {
-  v.insert(v.end(), a.begin(), a.end());
-}
-
 // The input arrays of `f`, by name, in its order.
 std::vector<std::vector<double>> inputs_for(const gen::ir_function& f, const mechanism_state& s, fixture& fx,
                                             gen::emission_mode mode) {
   std::vector<std::vector<double>> in;
   for (const auto& a : f.inputs) {
     std::vector<double> v;
-    if (a.name == "q" || a.name == "qd" || a.name == "qdd") {
-      for (const auto& leg : s.legs) append(v, a.name == "q" ? leg.q : a.name == "qd" ? leg.qd : leg.qdd);
-    } else if (a.name == "R") {
-      append(v, s.platform.R);
-    } else if (a.name == "p") {
-      append(v, s.platform.p);
-    } else if (a.name == "v") {
-      append(v, s.platform.v);
-    } else if (a.name == "omega") {
-      append(v, s.platform.omega);
-    } else if (a.name == "vdot") {
-      append(v, s.platform.vdot);
-    } else if (a.name == "omegadot") {
-      append(v, s.platform.omegadot);
-    } else if (a.name == "wrench") {
-      append(v, s.wrench);
-    } else if (a.name == "lambda") {
-      // Active joint forces of the direct models: a spread of signs and sizes (N m).
-      v = {0.31, -0.12, 0.05, 0.27, -0.22, 0.09};
+    if (const auto state = test::state_array(a.name, s)) {
+      v = *state;
     } else if (a.name == "chi") {
       v = fx.chi;
     } else if (a.name == "chi_base") {

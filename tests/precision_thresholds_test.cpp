@@ -26,6 +26,7 @@
 #include "pkmdyn/trajectory.hpp"
 #include "c/mepam_fixed.h"
 #include "mepam_fixed.hpp"
+#include "support/state_arrays.hpp"
 
 using namespace pkmdyn;
 
@@ -115,34 +116,13 @@ const fixture& mepam_fixture() {
   return f;
 }
 
-template <std::size_t N>
-void append(std::vector<double>& v, const std::array<double, N>& a) {
-  v.insert(v.end(), a.begin(), a.end());
-}
-
 // The input arrays of f at state s; none where jm_lu refuses s.
 std::vector<std::vector<double>> inputs_for(const fixture& fx, const gen::ir_function& f, const mechanism_state& s) {
   std::vector<std::vector<double>> in;
   for (const auto& a : f.inputs) {
     std::vector<double> v;
-    if (a.name == "q" || a.name == "qd" || a.name == "qdd") {
-      for (const auto& leg : s.legs) append(v, a.name == "q" ? leg.q : a.name == "qd" ? leg.qd : leg.qdd);
-    } else if (a.name == "R") {
-      append(v, s.platform.R);
-    } else if (a.name == "p") {
-      append(v, s.platform.p);
-    } else if (a.name == "v") {
-      append(v, s.platform.v);
-    } else if (a.name == "omega") {
-      append(v, s.platform.omega);
-    } else if (a.name == "vdot") {
-      append(v, s.platform.vdot);
-    } else if (a.name == "omegadot") {
-      append(v, s.platform.omegadot);
-    } else if (a.name == "wrench") {
-      append(v, s.wrench);
-    } else if (a.name == "lambda") {
-      v = {0.31, -0.12, 0.05, 0.27, -0.22, 0.09};  // active joint forces (N m), a spread of signs and sizes
+    if (const auto state = test::state_array(a.name, s)) {
+      v = *state;
     } else if (a.name == "jm_lu") {
       const auto& lu = fx.function("jm_lu");
       std::vector<std::vector<double>> out;
