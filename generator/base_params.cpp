@@ -68,11 +68,14 @@ void transfer(body_slots& to, const matrix& R, const matrix& P, const matrix& J,
 
 ex alive_expr(const slot& s) { return alive(s) ? s.expr : ex(0); }
 
-// A point mass at c in a body's frame, as a direction of its ten parameters:
-// (J, ms, m) = (|c|^2 1 - c c^T, c, 1).
+// A unit point mass at c in a body's frame, as a direction of its ten
+// parameters: (J, ms, m) = (|c|^2 1 - c c^T, c, 1), by transfer's parallel-axis rule.
 std::array<ex, 10> point_mass(const matrix& c) {
-  const ex x = c(0, 0), y = c(1, 0), z = c(2, 0);
-  return {y * y + z * z, -x * y, -x * z, x * x + z * z, -y * z, x * x + y * y, x, y, z, 1};
+  body_slots s;
+  transfer(s, GiNaC::ex_to<matrix>(GiNaC::unit_matrix(3)), c, matrix(3, 3), matrix(3, 1), 1, "");
+  std::array<ex, 10> d;
+  for (int k = 0; k < 10; ++k) d[k] = s[k].expr;
+  return d;
 }
 
 // The closed-loop grouping of one leg: a unit point mass at the tip t of
@@ -80,8 +83,8 @@ std::array<ex, 10> point_mass(const matrix& c) {
 // body) have the same effect, so n = image(point mass on `last`) -
 // image(point mass on the platform) is a null direction of the alive
 // parameters (their expressions are linear in the standard symbols). A
-// parameter of the leg (bodies leg_first..last) with n_p != 0 leaves the set, every other takes
-// -n_s / n_p of it. The pivot: the first, from the last link back and from M
+// parameter of the leg (bodies leg_first..last) with n_p != 0 leaves the
+// set, every other takes -n_s / n_p of it. The pivot: the first, from the last link back and from M
 // down to XX, whose n_p is a non-zero number (MEPaM: M_3, n_p = 1), else
 // the largest at the geometry's values. False when the leg has no such
 // parameter.

@@ -63,9 +63,14 @@ std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_
   return out;
 }
 
+namespace {
+
+// B_R_3 tip: the vertex relative to frame 3's origin, in B (zero without a tip).
 vec3 tip_offset(program& p, const sym_leg& leg, const mat3& B_R_3) {
   return leg.has_tip() ? p.name(mul(B_R_3, leg.tip)) : vec3{0, 0, 0};
 }
+
+}  // namespace
 
 mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f) {
   mat3 J;

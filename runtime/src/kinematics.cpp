@@ -172,8 +172,9 @@ void check_leg_singular(const mechanism_description& m, int leg, const Eigen::Ve
   const double ratio = leg_sigma_ratio(m, leg, q);
   if (ratio >= m.limits.leg_condition) return;
   std::string detail;
-  if (const auto type = legs::type_of(m.legs[static_cast<std::size_t>(leg)]))
-    detail = std::string(" (") + legs::branch_text(*type) + " = " + num(legs::margins(*type, m.legs[static_cast<std::size_t>(leg)], {q[0], q[1], q[2]}).branch) + ")";
+  const leg_description& l = m.legs[static_cast<std::size_t>(leg)];
+  if (const auto type = legs::type_of(l))
+    detail = std::string(" (") + legs::branch_text(*type) + " = " + num(legs::margins(*type, l, {q[0], q[1], q[2]}).branch) + ")";
   throw kinematics_error(kinematic_failure::leg_singular, leg,
                          leg_label(m, leg) + ": leg singular: sigma_min/sigma_max of J_3i = " + num(ratio) +
                              " is below the limit " + num(m.limits.leg_condition) + detail + ".");

@@ -41,8 +41,6 @@ vec3 child_origin_acceleration(program& p, const body_motion& parent, const vec3
 std::array<body_motion, 3> leg_motion(program& p, const sym_leg& leg, const leg_frames& f, const joint_values& qd,
                                       const joint_values& qdd, const vec3& base_vd);
 
-// B_R_3 tip: the vertex relative to frame 3's origin, in B (zero without a tip).
-vec3 tip_offset(program& p, const sym_leg& leg, const mat3& B_R_3);
 // J_3i in B: v_vertex = J_3i qdot_i; columns z_k x (vertex - r_k) (R) or z_k (P).
 mat3 leg_jacobian(program& p, const sym_leg& leg, const leg_frames& f);
 
