@@ -434,15 +434,16 @@ BENCHMARK(BM_ddm_noc_full);
 BENCHMARK(BM_ddm_ki_full);
 BENCHMARK(BM_simulation_step);
 
-// --- BM_pipeline_transcendentals: the 24 calls of one pipeline_ki_base sample
-// alone (per leg: acos and sqrt of cos beta_b, two atan2, sin and cos of each of
-// the two active joints; the report's calls for it), on the arguments they see along trajectory A: the share of
-// the pipeline they take is this time over BM_pipeline_ki_base's.
+// --- BM_pipeline_transcendentals: the 9 calls of one pipeline_ki_base sample
+// alone (per leg: sqrt of 1 - cos^2 beta_b, atan2 of beta_b's sine and cosine
+// and of beta_a's; the report's calls for it), on the arguments they see along
+// trajectory A: the share of the pipeline they take is this time over
+// BM_pipeline_ki_base's.
 namespace {
 
 void BM_pipeline_transcendentals(benchmark::State& st) {
   struct args {
-    double cb[3], y[6], x[6], q[6];
+    double cb[3], y[6], x[6];
   };
   static const std::vector<args> samples = [] {
     std::vector<args> v;
@@ -454,9 +455,7 @@ void BM_pipeline_transcendentals(benchmark::State& st) {
         a.y[2 * i] = std::sin(q[0]);
         a.x[2 * i] = std::cos(q[0]);
         a.y[2 * i + 1] = std::sin(q[1]);
-        a.x[2 * i + 1] = 1 + std::cos(q[1]);
-        a.q[2 * i] = q[0];
-        a.q[2 * i + 1] = q[1];
+        a.x[2 * i + 1] = std::cos(q[1]);
       }
       v.push_back(a);
     }
@@ -466,8 +465,8 @@ void BM_pipeline_transcendentals(benchmark::State& st) {
   for (auto _ : st) {
     const args& a = samples[i];
     double acc = 0;
-    for (int k = 0; k < 3; ++k) acc += std::acos(a.cb[k]) + std::sqrt(1 - a.cb[k] * a.cb[k]);
-    for (int k = 0; k < 6; ++k) acc += std::atan2(a.y[k], a.x[k]) + std::sin(a.q[k]) + std::cos(a.q[k]);
+    for (int k = 0; k < 3; ++k) acc += std::sqrt(1 - a.cb[k] * a.cb[k]);
+    for (int k = 0; k < 6; ++k) acc += std::atan2(a.y[k], a.x[k]);
     benchmark::DoNotOptimize(acc);
     if (++i == samples.size()) i = 0;
   }

@@ -172,8 +172,12 @@ struct symbolic_ops {
   ex cos(const ex& a) { return GiNaC::cos(a); }
   ex sin(const ex& a) { return GiNaC::sin(a); }
   ex sqrt(const ex& x) { return GiNaC::sqrt(x); }
-  ex acos(const ex& x) { return GiNaC::acos(x); }
   ex atan2(const ex& y, const ex& x) { return GiNaC::atan2(y, x); }
+  // The joint transforms take the closed-form sine and cosine (no sin/cos call).
+  ex angle(const ex& value, const ex& sine, const ex& cosine) {
+    p.set_sin_cos(value, sine, cosine);
+    return value;
+  }
   ex inverse(const ex& x) { return pow(x, -1); }
   // A revolute value comes from atan2, in (-pi, pi]: its range is checked there.
   void check_range(const ex& value, const std::optional<std::array<double, 2>>& range, int leg, int joint) {

@@ -143,8 +143,8 @@ sym_mechanism make_symbolic(const mechanism_description& m, emission_mode mode, 
 kk_transform joint_transform(program& p, const sym_joint& j, const ex& q) {
   ex ct, st, r = j.r;
   if (j.type == joint_type::revolute) {
-    ct = p.name(cos(q));
-    st = p.name(sin(q));
+    ct = p.cos_of(q);
+    st = p.sin_of(q);
   } else {
     ct = cos(j.theta);
     st = sin(j.theta);

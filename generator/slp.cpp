@@ -53,6 +53,21 @@ mat3 program::name(const mat3& m) {
   return r;
 }
 
+void program::set_sin_cos(const ex& angle, const ex& sine, const ex& cosine) {
+  sin_cos_.insert_or_assign(angle, std::pair<ex, ex>{sine, cosine});
+}
+
+ex program::trig_value(const ex& angle, bool is_sin) {
+  const auto it = sin_cos_.find(angle);
+  if (it == sin_cos_.end()) return name(is_sin ? GiNaC::sin(angle) : GiNaC::cos(angle));
+  const ex v = name(is_sin ? it->second.first : it->second.second);
+  if (is_temporary(v)) trig_.emplace(v, trig_of{angle, is_sin});
+  return v;
+}
+
+ex program::sin_of(const ex& angle) { return trig_value(angle, true); }
+ex program::cos_of(const ex& angle) { return trig_value(angle, false); }
+
 void program::output(const std::string& name, std::vector<ex> values, const std::string& doc) {
   outputs_.push_back({name, doc, std::move(values)});
 }
@@ -120,6 +135,13 @@ ex program::dt(const ex& e) {
   if (is_a<symbol>(e)) {
     auto it = derivative_.find(e);
     if (it != derivative_.end()) return it->second;
+    const auto tr = trig_.find(e);
+    if (tr != trig_.end()) {
+      const trig_of t = tr->second;
+      const ex d = name(t.is_sin ? cos_of(t.angle) * dt(t.angle) : -sin_of(t.angle) * dt(t.angle));
+      derivative_[e] = d;
+      return d;
+    }
     auto ti = temp_index_.find(e);
     if (ti == temp_index_.end())
       throw std::logic_error("program::dt: no time derivative declared for input " + ex_to<symbol>(e).get_name());

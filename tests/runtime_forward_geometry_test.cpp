@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -196,6 +197,19 @@ TEST_CASE("forward geometry refuses what it cannot solve", "[forward_geometry]")
   SECTION("a seed the inverse geometry refuses") {
     require_failure([&] { forward_geometry(m, target, R_home, Eigen::Vector3d(0, 0, 0.6)); },
                     kinematic_failure::unreachable, "forward geometry: seed pose: leg");
+  }
+
+  SECTION("a seed that is not finite") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    Eigen::Matrix3d R_nan = R_home;
+    R_nan(1, 2) = nan;
+    for (const auto& [Rs, ps] : {std::pair{R_home, Eigen::Vector3d(0, nan, 0.26)}, std::pair{R_nan, p_home}})
+      CHECK_THROWS_WITH(forward_geometry(m, target, Rs, ps),
+                        "forward geometry: the seed pose (R, p) is not finite");
+    std::vector<Eigen::Vector3d> q_nan(3, Eigen::Vector3d::Zero());
+    q_nan[1].x() = nan;
+    CHECK_THROWS_WITH(forward_geometry(m, target, R_home, p_home, q_nan),
+                      "forward geometry: the seed joint values are not finite");
   }
 
   SECTION("a parallel-singular seed") {

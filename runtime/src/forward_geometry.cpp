@@ -125,6 +125,10 @@ forward_geometry_result forward_geometry(const mechanism_description& m, const v
                                          const forward_geometry_options& options) {
   check_active(m);
   if (!q_active.allFinite()) throw std::invalid_argument("forward geometry: active joint values are not finite");
+  if (!R_seed.allFinite() || !p_seed.allFinite())
+    throw std::invalid_argument("forward geometry: the seed pose (R, p) is not finite");
+  for (const auto& qi : q_seed)
+    if (!qi.allFinite()) throw std::invalid_argument("forward geometry: the seed joint values are not finite");
   const mechanism_description mb = on_seed_branches(m, q_seed);
   const double scale = m.length_scale();
 
@@ -139,8 +143,9 @@ forward_geometry_result forward_geometry(const mechanism_description& m, const v
 
   int it = 0;
   double last_step = 0.0;
-  for (; c.norm > options.tolerance; ++it) {
-    if (it == options.max_iterations) {
+  // Written so that a NaN residual iterates (and fails) rather than passing as converged.
+  for (; !(c.norm <= options.tolerance); ++it) {
+    if (it == options.max_iterations || !std::isfinite(c.norm)) {
       throw kinematics_error(kinematic_failure::no_convergence, -1,
                              "forward geometry did not converge in " + std::to_string(it) +
                                  " iterations: active-joint residual " + num(c.norm) + " (tolerance " +

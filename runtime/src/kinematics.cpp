@@ -115,8 +115,8 @@ struct numeric_ops {
     return s;
   }
   double sqrt(double x) { return std::sqrt(x); }
-  double acos(double x) { return std::acos(x); }
   double atan2(double y, double x) { return std::atan2(y, x); }
+  double angle(double value, double, double) { return value; }
   double inverse(double x) { return 1 / x; }
   // Ranges are fitted after the solve (fit_ranges), where angles may wrap.
   void check_range(double, const std::optional<std::array<double, 2>>&, int, int) {}

@@ -48,7 +48,7 @@ int gough_stewart_fixed_igm_f(const float* R, const float* p, float* q);
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[18]: joint rates, same order (rad/s, m/s)
 //   qdd[18]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 886, div 6, add 514, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 914, div 18, add 514, atan2 12, sqrt 12.
 // Checks first: 24 isfinite on the input elements (not counted).
 int gough_stewart_fixed_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd);
 int gough_stewart_fixed_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* q, float* qd, float* qdd);
@@ -197,7 +197,7 @@ int gough_stewart_fixed_inertia_ki_full_f(const float* q, const float* R, const 
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1592, div 12, add 1029, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1618, div 24, add 1029, atan2 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int gough_stewart_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -215,7 +215,7 @@ int gough_stewart_fixed_pipeline_ki_full_f(const float* R, const float* p, const
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2420, div 12, add 1377, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2470, div 24, add 1377, atan2 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int gough_stewart_fixed_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -231,7 +231,7 @@ int gough_stewart_fixed_pipeline_noc_full_f(const float* R, const float* p, cons
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4400, div 18, add 3053, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 4454, div 30, add 3049, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -247,7 +247,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6523, div 18, add 4220, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 6563, div 30, add 4216, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -384,7 +384,7 @@ int gough_stewart_fixed_inertia_ki_base_f(const float* q, const float* R, const 
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1543, div 12, add 984, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1570, div 24, add 984, atan2 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int gough_stewart_fixed_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -402,7 +402,7 @@ int gough_stewart_fixed_pipeline_ki_base_f(const float* R, const float* p, const
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2356, div 12, add 1332, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2387, div 24, add 1332, atan2 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -418,7 +418,7 @@ int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, cons
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4077, div 18, add 2812, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 4126, div 30, add 2808, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -434,7 +434,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5800, div 18, add 3649, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5834, div 30, add 3645, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);

@@ -50,7 +50,7 @@ int gough_stewart_geometry_igm_f(const float* R, const float* p, const float* ge
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[18]: joint rates, same order (rad/s, m/s)
 //   qdd[18]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 933, div 6, add 526, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 958, div 18, add 526, atan2 12, sqrt 12.
 // Checks first: 48 isfinite on the input elements (not counted).
 int gough_stewart_geometry_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* geometry, double* q, double* qd, double* qdd);
 int gough_stewart_geometry_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* geometry, float* q, float* qd, float* qdd);
@@ -215,7 +215,7 @@ int gough_stewart_geometry_inertia_ki_full_f(const float* q, const float* R, con
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2039, div 12, add 1402, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2069, div 24, add 1402, atan2 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int gough_stewart_geometry_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -235,7 +235,7 @@ int gough_stewart_geometry_pipeline_ki_full_f(const float* R, const float* p, co
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2849, div 12, add 1750, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2882, div 24, add 1750, atan2 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -253,7 +253,7 @@ int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, c
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5861, div 18, add 4357, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5855, div 30, add 4353, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -271,7 +271,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7756, div 18, add 5542, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7791, div 30, add 5538, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -423,7 +423,7 @@ int gough_stewart_geometry_inertia_ki_base_f(const float* q, const float* R, con
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1860, div 12, add 1234, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1878, div 24, add 1234, atan2 12, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -443,7 +443,7 @@ int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, co
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2652, div 12, add 1582, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2681, div 24, add 1582, atan2 12, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -461,7 +461,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5201, div 18, add 3736, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5229, div 30, add 3732, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -479,7 +479,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7106, div 18, add 4906, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7159, div 30, add 4902, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);

@@ -528,7 +528,7 @@ int gough_stewart_geometry_idm_ki_full_d(const double* q, const double* qd, cons
   const double t484 = t483 - t467;
   const double t485 = t484 - t469;
   const double t486 = t485 - t471;
-  if (!(t486 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const double t487 = 1.0 / t486;
   const double t488 = t153 * t155;
   const double t489 = t169 * t488;
@@ -650,7 +650,7 @@ int gough_stewart_geometry_idm_ki_full_d(const double* q, const double* qd, cons
   const double t605 = t604 - t587;
   const double t606 = t605 - t589;
   const double t607 = t606 - t591;
-  if (!(t607 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const double t608 = 1.0 / t607;
   const double t609 = R[0] * geometry[22];
   const double t610 = R[1] * geometry[23];
@@ -796,7 +796,7 @@ int gough_stewart_geometry_idm_ki_full_d(const double* q, const double* qd, cons
   const double t750 = t749 - t710;
   const double t751 = t750 - t712;
   const double t752 = t751 - t735;
-  if (!(t752 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const double t753 = 1.0 / t752;
   const double t754 = t195 * t203;
   const double t755 = 0.68656947846475613 * t754;

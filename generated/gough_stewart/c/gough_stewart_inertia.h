@@ -48,7 +48,7 @@ int gough_stewart_inertia_igm_f(const float* R, const float* p, float* q);
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[18]: joint rates, same order (rad/s, m/s)
 //   qdd[18]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 886, div 6, add 514, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 914, div 18, add 514, atan2 12, sqrt 12.
 // Checks first: 24 isfinite on the input elements (not counted).
 int gough_stewart_inertia_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd);
 int gough_stewart_inertia_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* q, float* qd, float* qdd);
@@ -204,7 +204,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1995, div 12, add 1390, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2025, div 24, add 1390, atan2 12, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int gough_stewart_inertia_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -223,7 +223,7 @@ int gough_stewart_inertia_pipeline_ki_full_f(const float* R, const float* p, con
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2809, div 12, add 1738, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2848, div 24, add 1738, atan2 12, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int gough_stewart_inertia_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -240,7 +240,7 @@ int gough_stewart_inertia_pipeline_noc_full_f(const float* R, const float* p, co
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5789, div 18, add 4345, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5837, div 30, add 4341, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -257,7 +257,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7743, div 18, add 5521, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7776, div 30, add 5517, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -401,7 +401,7 @@ int gough_stewart_inertia_inertia_ki_base_f(const float* q, const float* R, cons
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1808, div 12, add 1222, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1834, div 24, add 1222, atan2 12, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int gough_stewart_inertia_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -420,7 +420,7 @@ int gough_stewart_inertia_pipeline_ki_base_f(const float* R, const float* p, con
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2620, div 12, add 1570, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2663, div 24, add 1570, atan2 12, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -437,7 +437,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5150, div 18, add 3724, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5193, div 30, add 3720, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -454,7 +454,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7088, div 18, add 4885, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7126, div 30, add 4881, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);

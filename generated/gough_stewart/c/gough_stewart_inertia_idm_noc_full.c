@@ -520,7 +520,7 @@ int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, cons
   const double t478 = t477 - t429;
   const double t479 = t478 - t463;
   const double t480 = t479 - t465;
-  if (!(t480 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const double t481 = 1.0 / t480;
   const double t482 = t153 * t155;
   const double t483 = t169 * t482;
@@ -636,7 +636,7 @@ int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, cons
   const double t593 = t592 - t575;
   const double t594 = t593 - t577;
   const double t595 = t594 - t579;
-  if (!(t595 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const double t596 = 1.0 / t595;
   const double t597 = t178 * t193;
   const double t598 = t203 * t597;
@@ -776,7 +776,7 @@ int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, cons
   const double t732 = t731 - t713;
   const double t733 = t732 - t715;
   const double t734 = t733 - t717;
-  if (!(t734 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const double t735 = 1.0 / t734;
   const double t736 = 0.43707129616286866 * q[17];
   const double t737 = t171 * t736;

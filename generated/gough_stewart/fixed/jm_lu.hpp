@@ -536,7 +536,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t478 = t477 - t444;
   const T t479 = t478 - t463;
   const T t480 = t479 - t465;
-  if (!(t480 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t481 = T(1.0) / t480;
   const T t482 = t153 * t155;
   const T t483 = t169 * t482;
@@ -652,7 +652,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t593 = t592 - t575;
   const T t594 = t593 - t577;
   const T t595 = t594 - t579;
-  if (!(t595 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t596 = T(1.0) / t595;
   const T t597 = t317 - t318;
   const T t598 = t178 * t182;
@@ -792,7 +792,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t732 = t731 - t713;
   const T t733 = t732 - t715;
   const T t734 = t733 - t717;
-  if (!(t734 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t735 = T(1.0) / t734;
   jm_lu[0] = t212;
   jm_lu[1] = -t222;

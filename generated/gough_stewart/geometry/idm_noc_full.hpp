@@ -569,7 +569,7 @@ int idm_noc_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, 
   const T t484 = t483 - t467;
   const T t485 = t484 - t469;
   const T t486 = t485 - t471;
-  if (!(t486 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t487 = T(1.0) / t486;
   const T t488 = t153 * t155;
   const T t489 = t169 * t488;
@@ -691,7 +691,7 @@ int idm_noc_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, 
   const T t605 = t604 - t587;
   const T t606 = t605 - t589;
   const T t607 = t606 - t591;
-  if (!(t607 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t608 = T(1.0) / t607;
   const T t609 = R[0] * geometry[22];
   const T t610 = R[1] * geometry[23];
@@ -837,7 +837,7 @@ int idm_noc_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, 
   const T t750 = t749 - t710;
   const T t751 = t750 - t712;
   const T t752 = t751 - t735;
-  if (!(t752 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t753 = T(1.0) / t752;
   const T t754 = T(0.89942686310255926) * q[17];
   const T t755 = t171 * t754;

@@ -48,7 +48,7 @@ int hexa_fixed_igm_f(const float* R, const float* p, float* q);
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[18]: joint rates, same order (rad/s, m/s)
 //   qdd[18]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 933, div 12, add 510, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 959, div 24, add 516, atan2 18, sqrt 24.
 // Checks first: 24 isfinite on the input elements (not counted).
 int hexa_fixed_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd);
 int hexa_fixed_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* q, float* qd, float* qdd);
@@ -197,7 +197,7 @@ int hexa_fixed_inertia_ki_full_f(const float* q, const float* R, const float* p,
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1594, div 18, add 963, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1621, div 30, add 969, atan2 18, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -215,7 +215,7 @@ int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1999, div 18, add 1137, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2034, div 30, add 1143, atan2 18, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int hexa_fixed_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -231,7 +231,7 @@ int hexa_fixed_pipeline_noc_full_f(const float* R, const float* p, const float* 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4408, div 24, add 2924, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4374, div 36, add 2929, atan2 6, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -247,7 +247,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4468, div 24, add 2809, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4471, div 36, add 2815, atan2 6, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -384,7 +384,7 @@ int hexa_fixed_inertia_ki_base_f(const float* q, const float* R, const float* p,
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1472, div 18, add 894, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1498, div 30, add 900, atan2 18, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int hexa_fixed_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -402,7 +402,7 @@ int hexa_fixed_pipeline_ki_base_f(const float* R, const float* p, const float* v
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1850, div 18, add 1059, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1879, div 30, add 1064, atan2 18, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int hexa_fixed_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -418,7 +418,7 @@ int hexa_fixed_pipeline_noc_base_f(const float* R, const float* p, const float* 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 3825, div 24, add 2740, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 3813, div 36, add 2745, atan2 6, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -434,7 +434,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4073, div 24, add 2556, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4072, div 36, add 2565, atan2 6, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);

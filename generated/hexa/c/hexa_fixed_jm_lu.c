@@ -70,7 +70,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t52 = t44 + t51;
   const double t53 = t50 * t52;
   const double t54 = t49 - t53;
-  if (!(fabs(t54) >= 6.8751846831934341e-09)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabs(t54) >= 6.8751846831934325e-09)) return -2;  // leg 2 singular: det J_3i is zero
   const double t55 = 1.0 / t54;
   const double t56 = cos(q[8]);
   const double t57 = sin(q[6]);
@@ -99,7 +99,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t80 = t71 + t79;
   const double t81 = t78 * t80;
   const double t82 = t77 - t81;
-  if (!(fabs(t82) >= 6.8751846831934333e-09)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabs(t82) >= 6.87518468319343e-09)) return -2;  // leg 3 singular: det J_3i is zero
   const double t83 = 1.0 / t82;
   const double t84 = cos(q[11]);
   const double t85 = sin(q[10]);
@@ -128,7 +128,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t108 = t99 + t107;
   const double t109 = t106 * t108;
   const double t110 = t109 - t105;
-  if (!(fabs(t110) >= 6.8751846831934416e-09)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabs(t110) >= 6.8751846831934358e-09)) return -2;  // leg 4 singular: det J_3i is zero
   const double t111 = 1.0 / t110;
   const double t112 = sin(q[12]);
   const double t113 = 0.080000000000000002 * t112;
@@ -157,7 +157,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t136 = t122 * t131;
   const double t137 = t135 * t136;
   const double t138 = t137 - t133;
-  if (!(fabs(t138) >= 6.8751846831934416e-09)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabs(t138) >= 6.875184683193435e-09)) return -2;  // leg 5 singular: det J_3i is zero
   const double t139 = 1.0 / t138;
   const double t140 = sin(q[15]);
   const double t141 = 0.080000000000000002 * t140;
@@ -186,7 +186,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t164 = t150 * t159;
   const double t165 = t163 * t164;
   const double t166 = t165 - t161;
-  if (!(fabs(t166) >= 6.8751846831934333e-09)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabs(t166) >= 6.87518468319343e-09)) return -2;  // leg 6 singular: det J_3i is zero
   const double t167 = 1.0 / t166;
   const double t168 = R[0] * 0.064278760968653939;
   const double t169 = R[1] * 0.076604444311897807;
@@ -235,7 +235,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t212 = t208 + t209;
   const double t213 = t210 + t212;
   const double t214 = t211 + t213;
-  if (!(t214 >= 3.0393386981741692e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t214 >= 3.0393386981741686e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const double t215 = 1.0 / t214;
   const double t216 = t48 * t55;
   const double t217 = t185 + t186;
@@ -293,7 +293,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t269 = t266 + t268;
   const double t270 = t267 + t269;
   const double t271 = t270 - t258;
-  if (!(t271 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const double t272 = 1.0 / t271;
   const double t273 = sin(q[8]);
   const double t274 = 0.29999999999999999 * t273;
@@ -375,7 +375,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t350 = t347 + t349;
   const double t351 = t350 - t321;
   const double t352 = t351 - t338;
-  if (!(t352 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const double t353 = 1.0 / t352;
   const double t354 = sin(q[11]);
   const double t355 = 0.29999999999999999 * t354;
@@ -475,7 +475,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t449 = t448 - t400;
   const double t450 = t449 - t417;
   const double t451 = t450 - t436;
-  if (!(t451 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const double t452 = 1.0 / t451;
   const double t453 = t371 + t372;
   const double t454 = t136 * t139;
@@ -592,7 +592,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t565 = t564 - t528;
   const double t566 = t565 - t530;
   const double t567 = t566 - t551;
-  if (!(t567 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const double t568 = 1.0 / t567;
   const double t569 = t160 * t167;
   const double t570 = 0.9659258262890682 * t569;
@@ -734,7 +734,7 @@ int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double
   const double t706 = t705 - t647;
   const double t707 = t706 - t668;
   const double t708 = t707 - t691;
-  if (!(t708 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const double t709 = 1.0 / t708;
   jm_lu[0] = t190;
   jm_lu[1] = -t183;

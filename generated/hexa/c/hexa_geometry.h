@@ -32,7 +32,7 @@ enum hexa_geometry_status {
 //   geometry[30]: lengths (m), in this order: d1_1 d2_1 bx_1 by_1 tipx_1 d1_2 d2_2 bx_2 by_2 tipx_2 d1_3 d2_3 bx_3 by_3 tipx_3 d1_4 d2_4 bx_4 by_4 tipx_4 d1_5 d2_5 bx_5 by_5 tipx_5 d1_6 d2_6 bx_6 by_6 tipx_6
 // Outputs:
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
-// Operations: mul 258, div 6, add 133, atan2 18, sqrt 18.
+// Operations: mul 258, div 6, add 133, atan2 18, sqrt 24.
 // Checks first: 42 isfinite on the input elements (not counted).
 int hexa_geometry_igm_d(const double* R, const double* p, const double* geometry, double* q);
 int hexa_geometry_igm_f(const float* R, const float* p, const float* geometry, float* q);
@@ -50,7 +50,7 @@ int hexa_geometry_igm_f(const float* R, const float* p, const float* geometry, f
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[18]: joint rates, same order (rad/s, m/s)
 //   qdd[18]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 972, div 12, add 516, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1018, div 30, add 522, atan2 18, sqrt 30.
 // Checks first: 54 isfinite on the input elements (not counted).
 int hexa_geometry_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* geometry, double* q, double* qd, double* qdd);
 int hexa_geometry_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* geometry, float* q, float* qd, float* qdd);
@@ -215,7 +215,7 @@ int hexa_geometry_inertia_ki_full_f(const float* q, const float* R, const float*
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1947, div 18, add 1246, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1994, div 36, add 1252, atan2 18, sqrt 30.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -235,7 +235,7 @@ int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2345, div 18, add 1436, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2392, div 36, add 1440, atan2 18, sqrt 30.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -253,7 +253,7 @@ int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5542, div 24, add 3937, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5563, div 42, add 3942, atan2 6, sqrt 30.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -271,7 +271,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6226, div 24, add 4417, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 6241, div 42, add 4407, atan2 6, sqrt 30.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -423,7 +423,7 @@ int hexa_geometry_inertia_ki_base_f(const float* q, const float* R, const float*
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1834, div 18, add 1126, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1880, div 36, add 1132, atan2 18, sqrt 30.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -443,7 +443,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2217, div 18, add 1312, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2263, div 36, add 1312, atan2 18, sqrt 30.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int hexa_geometry_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -461,7 +461,7 @@ int hexa_geometry_pipeline_noc_base_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4940, div 24, add 3391, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4962, div 42, add 3396, atan2 6, sqrt 30.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -479,7 +479,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5343, div 24, add 3568, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5383, div 42, add 3572, atan2 6, sqrt 30.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);

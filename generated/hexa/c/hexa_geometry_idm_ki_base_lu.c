@@ -90,7 +90,7 @@ int hexa_geometry_idm_ki_base_lu_d(const double* q, const double* qd, const doub
   const double t52 = t37 * t47;
   const double t53 = t51 * t52;
   const double t54 = t49 - t53;
-  if (!(fabs(t54) >= 6.8751846831934341e-09)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabs(t54) >= 6.8751846831934325e-09)) return -2;  // leg 2 singular: det J_3i is zero
   const double t55 = 1.0 / t54;
   const double t56 = cos(q[8]);
   const double t57 = sin(q[6]);
@@ -119,7 +119,7 @@ int hexa_geometry_idm_ki_base_lu_d(const double* q, const double* qd, const doub
   const double t80 = t71 * t73;
   const double t81 = t79 * t80;
   const double t82 = t81 - t77;
-  if (!(fabs(t82) >= 6.8751846831934333e-09)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabs(t82) >= 6.87518468319343e-09)) return -2;  // leg 3 singular: det J_3i is zero
   const double t83 = 1.0 / t82;
   const double t84 = cos(q[9]);
   const double t85 = geometry[16] * t84;
@@ -148,7 +148,7 @@ int hexa_geometry_idm_ki_base_lu_d(const double* q, const double* qd, const doub
   const double t108 = t94 * t103;
   const double t109 = t107 * t108;
   const double t110 = t105 - t109;
-  if (!(fabs(t110) >= 6.8751846831934416e-09)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabs(t110) >= 6.8751846831934358e-09)) return -2;  // leg 4 singular: det J_3i is zero
   const double t111 = 1.0 / t110;
   const double t112 = sin(q[13]);
   const double t113 = sin(q[12]);
@@ -177,7 +177,7 @@ int hexa_geometry_idm_ki_base_lu_d(const double* q, const double* qd, const doub
   const double t136 = t121 * t129;
   const double t137 = t135 * t136;
   const double t138 = t133 - t137;
-  if (!(fabs(t138) >= 6.8751846831934416e-09)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabs(t138) >= 6.875184683193435e-09)) return -2;  // leg 5 singular: det J_3i is zero
   const double t139 = 1.0 / t138;
   const double t140 = sin(q[15]);
   const double t141 = cos(q[16]);
@@ -206,7 +206,7 @@ int hexa_geometry_idm_ki_base_lu_d(const double* q, const double* qd, const doub
   const double t164 = t155 + t163;
   const double t165 = t162 * t164;
   const double t166 = t165 - t161;
-  if (!(fabs(t166) >= 6.8751846831934333e-09)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabs(t166) >= 6.87518468319343e-09)) return -2;  // leg 6 singular: det J_3i is zero
   const double t167 = 1.0 / t166;
   const double t168 = geometry[27] * R[3];
   const double t169 = geometry[28] * R[4];

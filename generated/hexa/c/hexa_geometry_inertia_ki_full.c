@@ -74,7 +74,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t52 = t43 + t51;
   const double t53 = t50 * t52;
   const double t54 = t53 - t49;
-  if (!(fabs(t54) >= 6.8751846831934341e-09)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabs(t54) >= 6.8751846831934325e-09)) return -2;  // leg 2 singular: det J_3i is zero
   const double t55 = 1.0 / t54;
   const double t56 = cos(q[8]);
   const double t57 = sin(q[6]);
@@ -103,7 +103,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t80 = t72 + t79;
   const double t81 = t78 * t80;
   const double t82 = t77 - t81;
-  if (!(fabs(t82) >= 6.8751846831934333e-09)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabs(t82) >= 6.87518468319343e-09)) return -2;  // leg 3 singular: det J_3i is zero
   const double t83 = 1.0 / t82;
   const double t84 = cos(q[11]);
   const double t85 = sin(q[10]);
@@ -132,7 +132,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t108 = t101 + t107;
   const double t109 = t106 * t108;
   const double t110 = t109 - t105;
-  if (!(fabs(t110) >= 6.8751846831934416e-09)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabs(t110) >= 6.8751846831934358e-09)) return -2;  // leg 4 singular: det J_3i is zero
   const double t111 = 1.0 / t110;
   const double t112 = sin(q[13]);
   const double t113 = sin(q[12]);
@@ -161,7 +161,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t136 = t121 + t135;
   const double t137 = t134 * t136;
   const double t138 = t137 - t133;
-  if (!(fabs(t138) >= 6.8751846831934416e-09)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabs(t138) >= 6.875184683193435e-09)) return -2;  // leg 5 singular: det J_3i is zero
   const double t139 = 1.0 / t138;
   const double t140 = sin(q[15]);
   const double t141 = cos(q[16]);
@@ -190,7 +190,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t164 = t149 + t163;
   const double t165 = t162 * t164;
   const double t166 = t161 - t165;
-  if (!(fabs(t166) >= 6.8751846831934333e-09)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabs(t166) >= 6.87518468319343e-09)) return -2;  // leg 6 singular: det J_3i is zero
   const double t167 = 1.0 / t166;
   const double t168 = R[0] * geometry[2];
   const double t169 = R[1] * geometry[3];
@@ -238,7 +238,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t211 = t207 + t208;
   const double t212 = t209 + t211;
   const double t213 = t210 + t212;
-  if (!(t213 >= 3.0393386981741692e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t213 >= 3.0393386981741686e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const double t214 = 1.0 / t213;
   const double t215 = t46 * t55;
   const double t216 = 0.9659258262890682 * t215;
@@ -302,7 +302,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t274 = t271 + t273;
   const double t275 = t272 + t274;
   const double t276 = t275 - t263;
-  if (!(t276 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const double t277 = 1.0 / t276;
   const double t278 = sin(q[8]);
   const double t279 = geometry[14] * t278;
@@ -384,7 +384,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t355 = t352 + t354;
   const double t356 = t355 - t326;
   const double t357 = t356 - t343;
-  if (!(t357 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const double t358 = 1.0 / t357;
   const double t359 = t106 * t111;
   const double t360 = R[3] * geometry[17];
@@ -484,7 +484,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t454 = t453 - t405;
   const double t455 = t454 - t422;
   const double t456 = t455 - t441;
-  if (!(t456 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const double t457 = 1.0 / t456;
   const double t458 = R[0] * geometry[22];
   const double t459 = R[1] * geometry[23];
@@ -606,7 +606,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t575 = t574 - t538;
   const double t576 = t575 - t540;
   const double t577 = t576 - t561;
-  if (!(t577 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const double t578 = 1.0 / t577;
   const double t579 = t158 * t167;
   const double t580 = R[3] * geometry[27];
@@ -754,7 +754,7 @@ int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const doub
   const double t722 = t721 - t703;
   const double t723 = t722 - t705;
   const double t724 = t723 - t707;
-  if (!(t724 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const double t725 = 1.0 / t724;
   const double t726 = t261 * t420;
   const double t727 = t261 * t341;

@@ -48,7 +48,7 @@ int hexa_inertia_igm_f(const float* R, const float* p, float* q);
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[18]: joint rates, same order (rad/s, m/s)
 //   qdd[18]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 933, div 12, add 510, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 959, div 24, add 516, atan2 18, sqrt 24.
 // Checks first: 24 isfinite on the input elements (not counted).
 int hexa_inertia_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd);
 int hexa_inertia_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* q, float* qd, float* qdd);
@@ -204,7 +204,7 @@ int hexa_inertia_inertia_ki_full_f(const float* q, const float* R, const float* 
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1908, div 18, add 1240, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1934, div 30, add 1246, atan2 18, sqrt 24.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int hexa_inertia_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -223,7 +223,7 @@ int hexa_inertia_pipeline_ki_full_f(const float* R, const float* p, const float*
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2316, div 18, add 1427, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2352, div 30, add 1435, atan2 18, sqrt 24.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int hexa_inertia_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -240,7 +240,7 @@ int hexa_inertia_pipeline_noc_full_f(const float* R, const float* p, const float
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5506, div 24, add 3931, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5483, div 36, add 3936, atan2 6, sqrt 24.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -257,7 +257,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6200, div 24, add 4402, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 6198, div 36, add 4397, atan2 6, sqrt 24.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -401,7 +401,7 @@ int hexa_inertia_inertia_ki_base_f(const float* q, const float* R, const float* 
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1788, div 18, add 1120, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1814, div 30, add 1126, atan2 18, sqrt 24.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -420,7 +420,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2191, div 18, add 1303, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2219, div 30, add 1308, atan2 18, sqrt 24.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int hexa_inertia_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -437,7 +437,7 @@ int hexa_inertia_pipeline_noc_base_f(const float* R, const float* p, const float
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4910, div 24, add 3385, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4886, div 36, add 3390, atan2 6, sqrt 24.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -454,7 +454,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5330, div 24, add 3558, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5325, div 36, add 3564, atan2 6, sqrt 24.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);

@@ -88,7 +88,7 @@ int hexa_inertia_idm_ki_full_lu_d(const double* q, const double* qd, const doubl
   const double t52 = t44 + t51;
   const double t53 = t50 * t52;
   const double t54 = t49 - t53;
-  if (!(fabs(t54) >= 6.8751846831934341e-09)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabs(t54) >= 6.8751846831934325e-09)) return -2;  // leg 2 singular: det J_3i is zero
   const double t55 = 1.0 / t54;
   const double t56 = cos(q[8]);
   const double t57 = sin(q[6]);
@@ -117,7 +117,7 @@ int hexa_inertia_idm_ki_full_lu_d(const double* q, const double* qd, const doubl
   const double t80 = t71 + t79;
   const double t81 = t78 * t80;
   const double t82 = t77 - t81;
-  if (!(fabs(t82) >= 6.8751846831934333e-09)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabs(t82) >= 6.87518468319343e-09)) return -2;  // leg 3 singular: det J_3i is zero
   const double t83 = 1.0 / t82;
   const double t84 = cos(q[11]);
   const double t85 = sin(q[10]);
@@ -146,7 +146,7 @@ int hexa_inertia_idm_ki_full_lu_d(const double* q, const double* qd, const doubl
   const double t108 = t99 + t107;
   const double t109 = t106 * t108;
   const double t110 = t109 - t105;
-  if (!(fabs(t110) >= 6.8751846831934416e-09)) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(fabs(t110) >= 6.8751846831934358e-09)) return -2;  // leg 4 singular: det J_3i is zero
   const double t111 = 1.0 / t110;
   const double t112 = sin(q[12]);
   const double t113 = 0.080000000000000002 * t112;
@@ -175,7 +175,7 @@ int hexa_inertia_idm_ki_full_lu_d(const double* q, const double* qd, const doubl
   const double t136 = t122 * t131;
   const double t137 = t135 * t136;
   const double t138 = t137 - t133;
-  if (!(fabs(t138) >= 6.8751846831934416e-09)) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(fabs(t138) >= 6.875184683193435e-09)) return -2;  // leg 5 singular: det J_3i is zero
   const double t139 = 1.0 / t138;
   const double t140 = sin(q[15]);
   const double t141 = 0.080000000000000002 * t140;
@@ -204,7 +204,7 @@ int hexa_inertia_idm_ki_full_lu_d(const double* q, const double* qd, const doubl
   const double t164 = t150 * t159;
   const double t165 = t163 * t164;
   const double t166 = t165 - t161;
-  if (!(fabs(t166) >= 6.8751846831934333e-09)) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(fabs(t166) >= 6.87518468319343e-09)) return -2;  // leg 6 singular: det J_3i is zero
   const double t167 = 1.0 / t166;
   const double t168 = chi[26] * qd[2];
   const double t169 = sin(q[2]);

@@ -126,7 +126,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t52 = t44 + t51;
   const T t53 = t50 * t52;
   const T t54 = t49 - t53;
-  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934325e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t55 = T(1.0) / t54;
   const T t56 = cos(q[8]);
   const T t57 = sin(q[6]);
@@ -155,7 +155,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t80 = t71 + t79;
   const T t81 = t78 * t80;
   const T t82 = t77 - t81;
-  if (!(abs(t82) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t82) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t83 = T(1.0) / t82;
   const T t84 = cos(q[11]);
   const T t85 = sin(q[10]);
@@ -184,7 +184,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t108 = t99 + t107;
   const T t109 = t106 * t108;
   const T t110 = t109 - t105;
-  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934358e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t111 = T(1.0) / t110;
   const T t112 = sin(q[12]);
   const T t113 = T(0.080000000000000002) * t112;
@@ -213,7 +213,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t136 = t122 * t131;
   const T t137 = t135 * t136;
   const T t138 = t137 - t133;
-  if (!(abs(t138) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t138) >= guard_threshold<T>(6.875184683193435e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t139 = T(1.0) / t138;
   const T t140 = sin(q[15]);
   const T t141 = T(0.080000000000000002) * t140;
@@ -242,7 +242,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t164 = t150 * t159;
   const T t165 = t163 * t164;
   const T t166 = t165 - t161;
-  if (!(abs(t166) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t166) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t167 = T(1.0) / t166;
   const T t168 = sin(q[2]);
   const T t169 = qd[0] + qd[1];

@@ -132,7 +132,7 @@ int idm_ki_base_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t52 = t37 * t47;
   const T t53 = t51 * t52;
   const T t54 = t49 - t53;
-  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934325e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t55 = T(1.0) / t54;
   const T t56 = cos(q[8]);
   const T t57 = sin(q[6]);
@@ -161,7 +161,7 @@ int idm_ki_base_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t80 = t71 * t73;
   const T t81 = t79 * t80;
   const T t82 = t81 - t77;
-  if (!(abs(t82) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t82) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t83 = T(1.0) / t82;
   const T t84 = cos(q[9]);
   const T t85 = geometry[16] * t84;
@@ -190,7 +190,7 @@ int idm_ki_base_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t108 = t94 * t103;
   const T t109 = t107 * t108;
   const T t110 = t105 - t109;
-  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934358e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t111 = T(1.0) / t110;
   const T t112 = sin(q[13]);
   const T t113 = sin(q[12]);
@@ -219,7 +219,7 @@ int idm_ki_base_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t136 = t121 * t129;
   const T t137 = t135 * t136;
   const T t138 = t133 - t137;
-  if (!(abs(t138) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t138) >= guard_threshold<T>(6.875184683193435e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t139 = T(1.0) / t138;
   const T t140 = sin(q[15]);
   const T t141 = cos(q[16]);
@@ -248,7 +248,7 @@ int idm_ki_base_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t164 = t155 + t163;
   const T t165 = t162 * t164;
   const T t166 = t165 - t161;
-  if (!(abs(t166) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t166) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t167 = T(1.0) / t166;
   const T t168 = geometry[27] * R[3];
   const T t169 = geometry[28] * R[4];

@@ -132,7 +132,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t52 = t44 + t51;
   const T t53 = t50 * t52;
   const T t54 = t53 - t49;
-  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934325e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t55 = T(1.0) / t54;
   const T t56 = cos(q[8]);
   const T t57 = sin(q[6]);
@@ -161,7 +161,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t80 = t73 + t79;
   const T t81 = t78 * t80;
   const T t82 = t77 - t81;
-  if (!(abs(t82) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t82) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t83 = T(1.0) / t82;
   const T t84 = sin(q[10]);
   const T t85 = cos(q[9]);
@@ -190,7 +190,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t108 = t93 * t101;
   const T t109 = t107 * t108;
   const T t110 = t109 - t105;
-  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934358e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t111 = T(1.0) / t110;
   const T t112 = sin(q[13]);
   const T t113 = sin(q[12]);
@@ -219,7 +219,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t136 = t121 * t131;
   const T t137 = t135 * t136;
   const T t138 = t133 - t137;
-  if (!(abs(t138) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t138) >= guard_threshold<T>(6.875184683193435e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t139 = T(1.0) / t138;
   const T t140 = cos(q[15]);
   const T t141 = geometry[26] * t140;
@@ -248,7 +248,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t164 = t150 * t159;
   const T t165 = t163 * t164;
   const T t166 = t161 - t165;
-  if (!(abs(t166) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t166) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t167 = T(1.0) / t166;
   const T t168 = qd[0] + qd[1];
   const T t169 = t0 * t168;

@@ -108,7 +108,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t52 = t43 + t51;
   const T t53 = t50 * t52;
   const T t54 = t53 - t49;
-  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934325e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t55 = T(1.0) / t54;
   const T t56 = cos(q[8]);
   const T t57 = sin(q[6]);
@@ -137,7 +137,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t80 = t72 + t79;
   const T t81 = t78 * t80;
   const T t82 = t77 - t81;
-  if (!(abs(t82) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t82) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t83 = T(1.0) / t82;
   const T t84 = cos(q[11]);
   const T t85 = sin(q[10]);
@@ -166,7 +166,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t108 = t101 + t107;
   const T t109 = t106 * t108;
   const T t110 = t109 - t105;
-  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934358e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t111 = T(1.0) / t110;
   const T t112 = sin(q[13]);
   const T t113 = sin(q[12]);
@@ -195,7 +195,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t136 = t121 + t135;
   const T t137 = t134 * t136;
   const T t138 = t137 - t133;
-  if (!(abs(t138) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t138) >= guard_threshold<T>(6.875184683193435e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t139 = T(1.0) / t138;
   const T t140 = sin(q[15]);
   const T t141 = cos(q[16]);
@@ -224,7 +224,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t164 = t149 + t163;
   const T t165 = t162 * t164;
   const T t166 = t161 - t165;
-  if (!(abs(t166) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t166) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t167 = T(1.0) / t166;
   const T t168 = R[0] * geometry[2];
   const T t169 = R[1] * geometry[3];
@@ -272,7 +272,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t211 = t207 + t208;
   const T t212 = t209 + t211;
   const T t213 = t210 + t212;
-  if (!(t213 >= guard_threshold<T>(3.0393386981741692e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t213 >= guard_threshold<T>(3.0393386981741686e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t214 = T(1.0) / t213;
   const T t215 = t46 * t55;
   const T t216 = T(0.9659258262890682) * t215;
@@ -336,7 +336,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t274 = t271 + t273;
   const T t275 = t272 + t274;
   const T t276 = t275 - t263;
-  if (!(t276 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t277 = T(1.0) / t276;
   const T t278 = sin(q[8]);
   const T t279 = geometry[14] * t278;
@@ -418,7 +418,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t355 = t352 + t354;
   const T t356 = t355 - t326;
   const T t357 = t356 - t343;
-  if (!(t357 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t358 = T(1.0) / t357;
   const T t359 = t106 * t111;
   const T t360 = R[3] * geometry[17];
@@ -518,7 +518,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t454 = t453 - t405;
   const T t455 = t454 - t422;
   const T t456 = t455 - t441;
-  if (!(t456 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t457 = T(1.0) / t456;
   const T t458 = R[0] * geometry[22];
   const T t459 = R[1] * geometry[23];
@@ -640,7 +640,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t575 = t574 - t538;
   const T t576 = t575 - t540;
   const T t577 = t576 - t561;
-  if (!(t577 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t578 = T(1.0) / t577;
   const T t579 = t158 * t167;
   const T t580 = R[3] * geometry[27];
@@ -788,7 +788,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t722 = t721 - t703;
   const T t723 = t722 - t705;
   const T t724 = t723 - t707;
-  if (!(t724 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t725 = T(1.0) / t724;
   const T t726 = t261 * t420;
   const T t727 = t261 * t341;

@@ -126,7 +126,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t52 = t44 + t51;
   const T t53 = t50 * t52;
   const T t54 = t49 - t53;
-  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934341e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t54) >= guard_threshold<T>(6.8751846831934325e-09, 7.76578308e-05f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t55 = T(1.0) / t54;
   const T t56 = cos(q[8]);
   const T t57 = sin(q[6]);
@@ -155,7 +155,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t80 = t71 + t79;
   const T t81 = t78 * t80;
   const T t82 = t77 - t81;
-  if (!(abs(t82) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t82) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t83 = T(1.0) / t82;
   const T t84 = cos(q[11]);
   const T t85 = sin(q[10]);
@@ -184,7 +184,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t108 = t99 + t107;
   const T t109 = t106 * t108;
   const T t110 = t109 - t105;
-  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
+  if (!(abs(t110) >= guard_threshold<T>(6.8751846831934358e-09, 7.76578308e-05f))) return -2;  // leg 4 singular: det J_3i is zero
   const T t111 = T(1.0) / t110;
   const T t112 = sin(q[12]);
   const T t113 = T(0.080000000000000002) * t112;
@@ -213,7 +213,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t136 = t122 * t131;
   const T t137 = t135 * t136;
   const T t138 = t137 - t133;
-  if (!(abs(t138) >= guard_threshold<T>(6.8751846831934416e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
+  if (!(abs(t138) >= guard_threshold<T>(6.875184683193435e-09, 7.76578308e-05f))) return -2;  // leg 5 singular: det J_3i is zero
   const T t139 = T(1.0) / t138;
   const T t140 = sin(q[15]);
   const T t141 = T(0.080000000000000002) * t140;
@@ -242,7 +242,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t164 = t150 * t159;
   const T t165 = t163 * t164;
   const T t166 = t165 - t161;
-  if (!(abs(t166) >= guard_threshold<T>(6.8751846831934333e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
+  if (!(abs(t166) >= guard_threshold<T>(6.87518468319343e-09, 7.76578308e-05f))) return -2;  // leg 6 singular: det J_3i is zero
   const T t167 = T(1.0) / t166;
   const T t168 = t24 * t27;
   const T t169 = R[0] * T(0.064278760968653939);
@@ -291,7 +291,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t212 = t208 + t209;
   const T t213 = t210 + t212;
   const T t214 = t211 + t213;
-  if (!(t214 >= guard_threshold<T>(3.0393386981741692e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t214 >= guard_threshold<T>(3.0393386981741686e-10, 0.148405209f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t215 = T(1.0) / t214;
   const T t216 = t48 * t55;
   const T t217 = t169 + t170;
@@ -349,7 +349,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t269 = t266 + t268;
   const T t270 = t267 + t269;
   const T t271 = t270 - t258;
-  if (!(t271 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t272 = T(1.0) / t271;
   const T t273 = sin(q[8]);
   const T t274 = T(0.29999999999999999) * t273;
@@ -431,7 +431,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t350 = t347 + t349;
   const T t351 = t350 - t321;
   const T t352 = t351 - t338;
-  if (!(t352 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t353 = T(1.0) / t352;
   const T t354 = sin(q[11]);
   const T t355 = T(0.29999999999999999) * t354;
@@ -531,7 +531,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t449 = t448 - t432;
   const T t450 = t449 - t434;
   const T t451 = t450 - t436;
-  if (!(t451 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t452 = T(1.0) / t451;
   const T t453 = t136 * t139;
   const T t454 = t370 + t371;
@@ -648,7 +648,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t565 = t564 - t528;
   const T t566 = t565 - t549;
   const T t567 = t566 - t551;
-  if (!(t567 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t568 = T(1.0) / t567;
   const T t569 = t285 - t286;
   const T t570 = sin(q[17]);
@@ -790,7 +790,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t706 = t705 - t647;
   const T t707 = t706 - t668;
   const T t708 = t707 - t691;
-  if (!(t708 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t709 = T(1.0) / t708;
   const T t710 = chi[26] * qd[2];
   const T t711 = qd[0] + qd[1];

@@ -31,7 +31,7 @@ enum mepam_fixed_status {
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
-// Operations: mul 35, div 0, add 47, acos 3, atan2 6, sqrt 3.
+// Operations: mul 49, div 0, add 49, atan2 6, sqrt 3.
 // Checks first: 12 isfinite on the input elements (not counted).
 int mepam_fixed_igm_d(const double* R, const double* p, double* q);
 int mepam_fixed_igm_f(const float* R, const float* p, float* q);
@@ -48,7 +48,7 @@ int mepam_fixed_igm_f(const float* R, const float* p, float* q);
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[9]: joint rates, same order (rad/s, m/s)
 //   qdd[9]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 244, div 3, add 177, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 264, div 6, add 179, atan2 6, sqrt 3.
 // Checks first: 24 isfinite on the input elements (not counted).
 int mepam_fixed_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd);
 int mepam_fixed_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* q, float* qd, float* qdd);
@@ -197,7 +197,7 @@ int mepam_fixed_inertia_ki_full_f(const float* q, const float* R, const float* p
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 472, div 4, add 359, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 493, div 7, add 361, atan2 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int mepam_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -215,7 +215,7 @@ int mepam_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* 
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 626, div 4, add 443, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 633, div 7, add 442, atan2 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int mepam_fixed_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -231,7 +231,7 @@ int mepam_fixed_pipeline_noc_full_f(const float* R, const float* p, const float*
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1637, div 10, add 1197, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1661, div 13, add 1199, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -247,7 +247,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1770, div 10, add 1297, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1784, div 13, add 1296, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -384,7 +384,7 @@ int mepam_fixed_inertia_ki_base_f(const float* q, const float* R, const float* p
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 404, div 4, add 305, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 424, div 7, add 307, atan2 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int mepam_fixed_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -402,7 +402,7 @@ int mepam_fixed_pipeline_ki_base_f(const float* R, const float* p, const float* 
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 479, div 4, add 352, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 492, div 7, add 351, atan2 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int mepam_fixed_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -418,7 +418,7 @@ int mepam_fixed_pipeline_noc_base_f(const float* R, const float* p, const float*
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1224, div 10, add 886, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1243, div 13, add 888, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -434,7 +434,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1091, div 10, add 789, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1107, div 13, add 788, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);

@@ -33,7 +33,7 @@ int mepam_fixed_inertia_ki_base_d(const double* q, const double* R, const double
   const double t16 = t13 + t15;
   const double t17 = t8 * t16;
   const double t18 = t17 - t14;
-  if (!(fabs(t18) >= 1.7241790890431748e-08)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabs(t18) >= 1.7241790890431755e-08)) return -2;  // leg 1 singular: det J_3i is zero
   const double t19 = 1.0 / t18;
   const double t20 = sin(q[3]);
   const double t21 = 0.13700000000000001 * t20;
@@ -54,7 +54,7 @@ int mepam_fixed_inertia_ki_base_d(const double* q, const double* R, const double
   const double t36 = t33 + t35;
   const double t37 = t28 * t36;
   const double t38 = t34 - t37;
-  if (!(fabs(t38) >= 1.7241790890431741e-08)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabs(t38) >= 1.7241790890431751e-08)) return -2;  // leg 2 singular: det J_3i is zero
   const double t39 = 1.0 / t38;
   const double t40 = sin(q[6]);
   const double t41 = 0.13700000000000001 * t40;
@@ -75,7 +75,7 @@ int mepam_fixed_inertia_ki_base_d(const double* q, const double* R, const double
   const double t56 = t53 + t55;
   const double t57 = t48 * t56;
   const double t58 = t54 - t57;
-  if (!(fabs(t58) >= 1.7241790890431745e-08)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabs(t58) >= 1.7241790890431755e-08)) return -2;  // leg 3 singular: det J_3i is zero
   const double t59 = 1.0 / t58;
   const double t60 = R[1] * 0.045033320996790811;
   const double t61 = R[0] * 0.078;

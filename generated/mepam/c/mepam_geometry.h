@@ -32,7 +32,7 @@ enum mepam_geometry_status {
 //   geometry[17]: lengths (m), in this order: b1_1 r1_1 d2_1 d3_1 bx_1 b1_2 r1_2 d2_2 d3_2 bx_2 by_2 b1_3 r1_3 d2_3 d3_3 bx_3 by_3
 // Outputs:
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
-// Operations: mul 54, div 3, add 53, acos 3, atan2 6, sqrt 3.
+// Operations: mul 66, div 3, add 55, atan2 6, sqrt 3.
 // Checks first: 29 isfinite on the input elements (not counted).
 int mepam_geometry_igm_d(const double* R, const double* p, const double* geometry, double* q);
 int mepam_geometry_igm_f(const float* R, const float* p, const float* geometry, float* q);
@@ -50,7 +50,7 @@ int mepam_geometry_igm_f(const float* R, const float* p, const float* geometry, 
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[9]: joint rates, same order (rad/s, m/s)
 //   qdd[9]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 263, div 6, add 183, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 280, div 9, add 183, atan2 6, sqrt 3.
 // Checks first: 41 isfinite on the input elements (not counted).
 int mepam_geometry_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* geometry, double* q, double* qd, double* qdd);
 int mepam_geometry_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* geometry, float* q, float* qd, float* qdd);
@@ -215,7 +215,7 @@ int mepam_geometry_inertia_ki_full_f(const float* q, const float* R, const float
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 518, div 7, add 392, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 535, div 10, add 392, atan2 6, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 int mepam_geometry_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int mepam_geometry_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -235,7 +235,7 @@ int mepam_geometry_pipeline_ki_full_f(const float* R, const float* p, const floa
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 663, div 7, add 473, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 674, div 10, add 476, atan2 6, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 int mepam_geometry_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int mepam_geometry_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -253,7 +253,7 @@ int mepam_geometry_pipeline_noc_full_f(const float* R, const float* p, const flo
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1747, div 13, add 1278, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1781, div 16, add 1275, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -271,7 +271,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1835, div 13, add 1408, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1856, div 16, add 1397, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -423,7 +423,7 @@ int mepam_geometry_inertia_ki_base_f(const float* q, const float* R, const float
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 431, div 7, add 320, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 449, div 10, add 323, atan2 6, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 int mepam_geometry_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int mepam_geometry_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -443,7 +443,7 @@ int mepam_geometry_pipeline_ki_base_f(const float* R, const float* p, const floa
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 506, div 7, add 364, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 518, div 10, add 370, atan2 6, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 int mepam_geometry_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int mepam_geometry_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -461,7 +461,7 @@ int mepam_geometry_pipeline_noc_base_f(const float* R, const float* p, const flo
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1258, div 13, add 901, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1280, div 16, add 901, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -479,7 +479,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1127, div 13, add 804, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1136, div 16, add 801, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);

@@ -51,7 +51,7 @@ int mepam_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const
   const double t16 = t7 + t15;
   const double t17 = t12 * t16;
   const double t18 = t14 - t17;
-  if (!(fabs(t18) >= 1.7241790890431748e-08)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabs(t18) >= 1.7241790890431755e-08)) return -2;  // leg 1 singular: det J_3i is zero
   const double t19 = 1.0 / t18;
   const double t20 = sin(q[3]);
   const double t21 = cos(q[4]);
@@ -72,7 +72,7 @@ int mepam_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const
   const double t36 = t33 + t35;
   const double t37 = t27 * t36;
   const double t38 = t34 - t37;
-  if (!(fabs(t38) >= 1.7241790890431741e-08)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabs(t38) >= 1.7241790890431751e-08)) return -2;  // leg 2 singular: det J_3i is zero
   const double t39 = 1.0 / t38;
   const double t40 = sin(q[6]);
   const double t41 = cos(q[7]);
@@ -93,7 +93,7 @@ int mepam_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const
   const double t56 = t47 + t55;
   const double t57 = t51 * t56;
   const double t58 = t57 - t54;
-  if (!(fabs(t58) >= 1.7241790890431745e-08)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabs(t58) >= 1.7241790890431755e-08)) return -2;  // leg 3 singular: det J_3i is zero
   const double t59 = 1.0 / t58;
   const double t60 = geometry[10] * R[1];
   const double t61 = geometry[9] * R[0];

@@ -37,7 +37,7 @@ int mepam_geometry_inertia_ki_full_d(const double* q, const double* R, const dou
   const double t16 = t13 + t15;
   const double t17 = t8 * t16;
   const double t18 = t14 - t17;
-  if (!(fabs(t18) >= 1.7241790890431748e-08)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabs(t18) >= 1.7241790890431755e-08)) return -2;  // leg 1 singular: det J_3i is zero
   const double t19 = 1.0 / t18;
   const double t20 = sin(q[3]);
   const double t21 = cos(q[4]);
@@ -58,7 +58,7 @@ int mepam_geometry_inertia_ki_full_d(const double* q, const double* R, const dou
   const double t36 = t27 + t35;
   const double t37 = t32 * t36;
   const double t38 = t37 - t34;
-  if (!(fabs(t38) >= 1.7241790890431741e-08)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabs(t38) >= 1.7241790890431751e-08)) return -2;  // leg 2 singular: det J_3i is zero
   const double t39 = 1.0 / t38;
   const double t40 = sin(q[6]);
   const double t41 = cos(q[7]);
@@ -79,7 +79,7 @@ int mepam_geometry_inertia_ki_full_d(const double* q, const double* R, const dou
   const double t56 = t47 + t55;
   const double t57 = t52 * t56;
   const double t58 = t57 - t54;
-  if (!(fabs(t58) >= 1.7241790890431745e-08)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabs(t58) >= 1.7241790890431755e-08)) return -2;  // leg 3 singular: det J_3i is zero
   const double t59 = 1.0 / t58;
   const double t60 = R[3] * geometry[4];
   const double t61 = R[3] * geometry[15];

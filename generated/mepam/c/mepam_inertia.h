@@ -31,7 +31,7 @@ enum mepam_inertia_status {
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
-// Operations: mul 35, div 0, add 47, acos 3, atan2 6, sqrt 3.
+// Operations: mul 49, div 0, add 49, atan2 6, sqrt 3.
 // Checks first: 12 isfinite on the input elements (not counted).
 int mepam_inertia_igm_d(const double* R, const double* p, double* q);
 int mepam_inertia_igm_f(const float* R, const float* p, float* q);
@@ -48,7 +48,7 @@ int mepam_inertia_igm_f(const float* R, const float* p, float* q);
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   qd[9]: joint rates, same order (rad/s, m/s)
 //   qdd[9]: joint accelerations, same order (rad/s^2, m/s^2)
-// Operations: mul 244, div 3, add 177, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 264, div 6, add 179, atan2 6, sqrt 3.
 // Checks first: 24 isfinite on the input elements (not counted).
 int mepam_inertia_kinematics_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* q, double* qd, double* qdd);
 int mepam_inertia_kinematics_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* q, float* qd, float* qdd);
@@ -204,7 +204,7 @@ int mepam_inertia_inertia_ki_full_f(const float* q, const float* R, const float*
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 492, div 4, add 380, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 512, div 7, add 382, atan2 6, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 int mepam_inertia_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int mepam_inertia_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -223,7 +223,7 @@ int mepam_inertia_pipeline_ki_full_f(const float* R, const float* p, const float
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 641, div 4, add 464, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 654, div 7, add 463, atan2 6, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 int mepam_inertia_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int mepam_inertia_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -240,7 +240,7 @@ int mepam_inertia_pipeline_noc_full_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1717, div 10, add 1266, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1738, div 13, add 1268, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -257,7 +257,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1811, div 10, add 1396, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1827, div 13, add 1393, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -401,7 +401,7 @@ int mepam_inertia_inertia_ki_base_f(const float* q, const float* R, const float*
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 407, div 4, add 308, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 427, div 7, add 310, atan2 6, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 int mepam_inertia_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int mepam_inertia_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -420,7 +420,7 @@ int mepam_inertia_pipeline_ki_base_f(const float* R, const float* p, const float
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 482, div 4, add 355, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 496, div 7, add 354, atan2 6, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 int mepam_inertia_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int mepam_inertia_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -437,7 +437,7 @@ int mepam_inertia_pipeline_noc_base_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1229, div 10, add 889, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1247, div 13, add 891, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -454,7 +454,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1099, div 10, add 793, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1115, div 13, add 792, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);

@@ -33,7 +33,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t16 = t13 + t15;
   const double t17 = t8 * t16;
   const double t18 = t17 - t14;
-  if (!(fabs(t18) >= 1.7241790890431748e-08)) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(fabs(t18) >= 1.7241790890431755e-08)) return -2;  // leg 1 singular: det J_3i is zero
   const double t19 = 1.0 / t18;
   const double t20 = sin(q[3]);
   const double t21 = 0.13700000000000001 * t20;
@@ -54,7 +54,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t36 = t33 + t35;
   const double t37 = t28 * t36;
   const double t38 = t34 - t37;
-  if (!(fabs(t38) >= 1.7241790890431741e-08)) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(fabs(t38) >= 1.7241790890431751e-08)) return -2;  // leg 2 singular: det J_3i is zero
   const double t39 = 1.0 / t38;
   const double t40 = sin(q[6]);
   const double t41 = 0.13700000000000001 * t40;
@@ -75,7 +75,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t56 = t53 + t55;
   const double t57 = t48 * t56;
   const double t58 = t54 - t57;
-  if (!(fabs(t58) >= 1.7241790890431745e-08)) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(fabs(t58) >= 1.7241790890431755e-08)) return -2;  // leg 3 singular: det J_3i is zero
   const double t59 = 1.0 / t58;
   const double t60 = t13 * t19;
   const double t61 = R[0] * 0.051999999999999998;
@@ -97,7 +97,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t77 = t60 * t60;
   const double t78 = t75 + t76;
   const double t79 = t77 + t78;
-  if (!(t79 >= 1.2719517721127443e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t79 >= 1.2719517721127437e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const double t80 = 1.0 / t79;
   const double t81 = t16 * t19;
   const double t82 = t64 * t81;
@@ -130,7 +130,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t109 = t106 + t107;
   const double t110 = t108 + t109;
   const double t111 = t110 - t100;
-  if (!(t111 >= 1.0578512396694204e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= 1.0578512396694202e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const double t112 = 1.0 / t111;
   const double t113 = t33 * t39;
   const double t114 = t113 * 0.5;
@@ -197,7 +197,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t175 = t172 + t174;
   const double t176 = t175 - t147;
   const double t177 = t176 - t162;
-  if (!(t177 >= 1.192454786355698e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= 1.1924547863556974e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const double t178 = 1.0 / t177;
   const double t179 = t36 * t39;
   const double t180 = 0.5 * t179;
@@ -276,7 +276,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t253 = t252 - t235;
   const double t254 = t253 - t237;
   const double t255 = t254 - t239;
-  if (!(t255 >= 9.9173553719008285e-11)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= 9.9173553719008208e-11)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const double t256 = 1.0 / t255;
   const double t257 = t53 * t59;
   const double t258 = 0.5 * t257;
@@ -380,7 +380,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t356 = t355 - t300;
   const double t357 = t356 - t320;
   const double t358 = t357 - t341;
-  if (!(t358 >= 1.1447565949014698e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t358 >= 1.1447565949014695e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const double t359 = 1.0 / t358;
   const double t360 = t56 * t59;
   const double t361 = 0.5 * t360;
@@ -505,7 +505,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t480 = t479 - t420;
   const double t481 = t480 - t462;
   const double t482 = t481 - t464;
-  if (!(t482 >= 9.5206611570247899e-11)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t482 >= 9.5206611570247821e-11)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const double t483 = 1.0 / t482;
   jm_lu[0] = 0.0;
   jm_lu[1] = -t66;

@@ -95,7 +95,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t16 = t7 + t15;
   const T t17 = t12 * t16;
   const T t18 = t14 - t17;
-  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431755e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t19 = T(1.0) / t18;
   const T t20 = sin(q[3]);
   const T t21 = cos(q[4]);
@@ -116,7 +116,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t36 = t33 + t35;
   const T t37 = t27 * t36;
   const T t38 = t34 - t37;
-  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431751e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t39 = T(1.0) / t38;
   const T t40 = sin(q[6]);
   const T t41 = cos(q[7]);
@@ -137,7 +137,7 @@ int idm_ki_full_lu(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t56 = t47 + t55;
   const T t57 = t51 * t56;
   const T t58 = t57 - t54;
-  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431755e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t59 = T(1.0) / t58;
   const T t60 = geometry[15] * R[6];
   const T t61 = geometry[16] * R[7];

@@ -27,7 +27,7 @@ struct igm_signature {
 //   geometry[17]: lengths (m), in this order: b1_1 r1_1 d2_1 d3_1 bx_1 b1_2 r1_2 d2_2 d3_2 bx_2 by_2 b1_3 r1_3 d2_3 d3_3 bx_3 by_3
 // Outputs:
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
-// Operations: mul 54, div 3, add 53, acos 3, atan2 6, sqrt 3.
+// Operations: mul 66, div 3, add 55, atan2 6, sqrt 3.
 // Checks first: 29 isfinite on the input elements (not counted).
 template <class T>
 int igm(const T* R, const T* p, const T* geometry, T* q) {
@@ -141,48 +141,59 @@ int igm(const T* R, const T* p, const T* geometry, T* q) {
   const T t84 = geometry[13] * geometry[14];
   const T t85 = t83 / t84;
   if (!(abs(t85) <= T(1.0))) return -1;  // leg 3 cannot reach the vertex
-  const T t86 = atan2(t8, t11);
-  const T t87 = t18 * t18;
-  const T t88 = T(1.0) - t87;
-  const T t89 = sqrt(t88);
-  const T t90 = geometry[3] * t89;
-  const T t91 = geometry[3] * t18;
-  const T t92 = geometry[2] - t91;
-  const T t93 = atan2(t90, t92);
-  const T t94 = t86 - t93;
-  const T t95 = -t18;
-  const T t96 = acos(t95);
-  const T t97 = -t45;
-  const T t98 = atan2(t41, t97);
-  const T t99 = t52 * t52;
-  const T t100 = T(1.0) - t99;
-  const T t101 = sqrt(t100);
-  const T t102 = geometry[8] * t101;
-  const T t103 = geometry[8] * t52;
-  const T t104 = geometry[7] - t103;
-  const T t105 = atan2(t102, t104);
-  const T t106 = t98 - t105;
-  const T t107 = -t52;
-  const T t108 = acos(t107);
-  const T t109 = t85 * t85;
-  const T t110 = T(1.0) - t109;
-  const T t111 = sqrt(t110);
-  const T t112 = geometry[14] * t111;
-  const T t113 = geometry[14] * t85;
-  const T t114 = geometry[13] - t113;
-  const T t115 = atan2(t112, t114);
-  const T t116 = atan2(t78, t72);
-  const T t117 = t116 - t115;
-  const T t118 = -t85;
-  const T t119 = acos(t118);
-  q[0] = t94;
-  q[1] = t96;
+  const T t86 = geometry[3] * t18;
+  const T t87 = geometry[2] - t86;
+  const T t88 = t8 * t87;
+  const T t89 = t18 * t18;
+  const T t90 = T(1.0) - t89;
+  const T t91 = sqrt(t90);
+  const T t92 = geometry[3] * t91;
+  const T t93 = t11 * t92;
+  const T t94 = t88 - t93;
+  const T t95 = t8 * t92;
+  const T t96 = t11 * t87;
+  const T t97 = t95 + t96;
+  const T t98 = atan2(t94, t97);
+  const T t99 = -t18;
+  const T t100 = atan2(t91, t99);
+  const T t101 = geometry[8] * t52;
+  const T t102 = geometry[7] - t101;
+  const T t103 = t41 * t102;
+  const T t104 = t52 * t52;
+  const T t105 = T(1.0) - t104;
+  const T t106 = sqrt(t105);
+  const T t107 = geometry[8] * t106;
+  const T t108 = t45 * t107;
+  const T t109 = t103 + t108;
+  const T t110 = t45 * t102;
+  const T t111 = t41 * t107;
+  const T t112 = t111 - t110;
+  const T t113 = atan2(t109, t112);
+  const T t114 = -t52;
+  const T t115 = atan2(t106, t114);
+  const T t116 = t85 * t85;
+  const T t117 = T(1.0) - t116;
+  const T t118 = sqrt(t117);
+  const T t119 = geometry[14] * t118;
+  const T t120 = t72 * t119;
+  const T t121 = geometry[14] * t85;
+  const T t122 = geometry[13] - t121;
+  const T t123 = t78 * t122;
+  const T t124 = t123 - t120;
+  const T t125 = t78 * t119;
+  const T t126 = t72 * t122;
+  const T t127 = t125 + t126;
+  const T t128 = atan2(t124, t127);
+  const T t129 = -t85;
+  const T t130 = atan2(t118, t129);
+  q[0] = t98;
+  q[1] = t100;
   q[2] = -t2;
-  q[3] = t106;
-  q[4] = t108;
+  q[3] = t113;
+  q[4] = t115;
   q[5] = -t33;
-  q[6] = t117;
-  q[7] = t119;
+  q[6] = t128;
+  q[7] = t130;
   q[8] = t67;
   return 0;
 }

@@ -68,7 +68,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t16 = t7 + t15;
   const T t17 = t12 * t16;
   const T t18 = t17 - t14;
-  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431755e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t19 = T(1.0) / t18;
   const T t20 = sin(q[3]);
   const T t21 = cos(q[4]);
@@ -89,7 +89,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t36 = t33 + t35;
   const T t37 = t27 * t36;
   const T t38 = t34 - t37;
-  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431751e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t39 = T(1.0) / t38;
   const T t40 = sin(q[6]);
   const T t41 = cos(q[7]);
@@ -110,7 +110,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t56 = t47 + t55;
   const T t57 = t52 * t56;
   const T t58 = t57 - t54;
-  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431755e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t59 = T(1.0) / t58;
   const T t60 = t12 * t19;
   const T t61 = R[0] * geometry[4];
@@ -132,7 +132,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t77 = t64 * t64;
   const T t78 = t75 + t76;
   const T t79 = t77 + t78;
-  if (!(t79 >= guard_threshold<T>(1.2719517721127443e-10, 0.0621070191f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t79 >= guard_threshold<T>(1.2719517721127437e-10, 0.0621070191f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t80 = T(1.0) / t79;
   const T t81 = t16 * t19;
   const T t82 = t69 * t81;
@@ -165,7 +165,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t109 = t106 + t107;
   const T t110 = t108 + t109;
   const T t111 = t110 - t100;
-  if (!(t111 >= guard_threshold<T>(1.0578512396694204e-10, 0.0516528934f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= guard_threshold<T>(1.0578512396694202e-10, 0.0516528934f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t112 = T(1.0) / t111;
   const T t113 = t33 * t39;
   const T t114 = t113 * T(0.5);
@@ -232,7 +232,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t175 = t172 + t174;
   const T t176 = t175 - t147;
   const T t177 = t176 - t162;
-  if (!(t177 >= guard_threshold<T>(1.192454786355698e-10, 0.05822533f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= guard_threshold<T>(1.1924547863556974e-10, 0.05822533f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t178 = T(1.0) / t177;
   const T t179 = t36 * t39;
   const T t180 = T(0.5) * t179;
@@ -311,7 +311,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t253 = t252 - t204;
   const T t254 = t253 - t219;
   const T t255 = t254 - t239;
-  if (!(t255 >= guard_threshold<T>(9.9173553719008285e-11, 0.0484245867f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= guard_threshold<T>(9.9173553719008208e-11, 0.0484245867f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t256 = T(1.0) / t255;
   const T t257 = t52 * t59;
   const T t258 = T(0.5) * t257;
@@ -421,7 +421,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t362 = t361 - t343;
   const T t363 = t362 - t345;
   const T t364 = t363 - t347;
-  if (!(t364 >= guard_threshold<T>(1.1447565949014698e-10, 0.0558963194f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t364 >= guard_threshold<T>(1.1447565949014695e-10, 0.0558963194f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t365 = T(1.0) / t364;
   const T t366 = t53 * t59;
   const T t367 = T(0.5) * t366;
@@ -546,7 +546,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t486 = t485 - t466;
   const T t487 = t486 - t468;
   const T t488 = t487 - t470;
-  if (!(t488 >= guard_threshold<T>(9.5206611570247899e-11, 0.0464876033f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t488 >= guard_threshold<T>(9.5206611570247821e-11, 0.0464876033f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t489 = T(1.0) / t488;
   jm_lu[0] = T(0.0);
   jm_lu[1] = -t60;

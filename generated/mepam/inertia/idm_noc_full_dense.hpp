@@ -89,7 +89,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t16 = t13 + t15;
   const T t17 = t8 * t16;
   const T t18 = t17 - t14;
-  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431755e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t19 = T(1.0) / t18;
   const T t20 = sin(q[3]);
   const T t21 = T(0.13700000000000001) * t20;
@@ -110,7 +110,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t36 = t33 + t35;
   const T t37 = t28 * t36;
   const T t38 = t34 - t37;
-  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431751e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t39 = T(1.0) / t38;
   const T t40 = sin(q[6]);
   const T t41 = T(0.13700000000000001) * t40;
@@ -131,7 +131,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t56 = t53 + t55;
   const T t57 = t48 * t56;
   const T t58 = t54 - t57;
-  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431755e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t59 = T(1.0) / t58;
   const T t60 = R[1] * T(0.045033320996790811);
   const T t61 = R[0] * T(0.078);

@@ -26,7 +26,7 @@ struct igm_signature {
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   q[9]: joint positions, leg by leg in KK order (rad for R, m for P)
-// Operations: mul 35, div 0, add 47, acos 3, atan2 6, sqrt 3.
+// Operations: mul 49, div 0, add 49, atan2 6, sqrt 3.
 // Checks first: 12 isfinite on the input elements (not counted).
 template <class T>
 int igm(const T* R, const T* p, T* q) {
@@ -116,42 +116,55 @@ int igm(const T* R, const T* p, T* q) {
   const T t61 = t13 * t13;
   const T t62 = T(1.0) - t61;
   const T t63 = sqrt(t62);
-  const T t64 = t63 * T(0.13750000000000001);
-  const T t65 = t13 * T(0.13750000000000001);
-  const T t66 = t65 + T(0.13700000000000001);
-  const T t67 = atan2(t64, t66);
-  const T t68 = atan2(t9, t5);
-  const T t69 = t68 - t67;
-  const T t70 = acos(t13);
-  const T t71 = t40 * t40;
-  const T t72 = T(1.0) - t71;
-  const T t73 = sqrt(t72);
-  const T t74 = T(0.13750000000000001) * t73;
-  const T t75 = t40 * T(0.13750000000000001);
-  const T t76 = T(0.13700000000000001) + t75;
-  const T t77 = atan2(t74, t76);
-  const T t78 = -t30;
-  const T t79 = atan2(t36, t78);
-  const T t80 = t79 - t77;
-  const T t81 = acos(t40);
-  const T t82 = t60 * t60;
-  const T t83 = T(1.0) - t82;
-  const T t84 = sqrt(t83);
-  const T t85 = T(0.13750000000000001) * t84;
-  const T t86 = t60 * T(0.13750000000000001);
-  const T t87 = T(0.13700000000000001) + t86;
-  const T t88 = atan2(t85, t87);
-  const T t89 = atan2(t56, t52);
-  const T t90 = t89 - t88;
-  const T t91 = acos(t60);
-  q[0] = t69;
-  q[1] = t70;
+  const T t64 = t5 * T(0.13750000000000001);
+  const T t65 = t63 * t64;
+  const T t66 = t13 * T(0.13750000000000001);
+  const T t67 = t66 + T(0.13700000000000001);
+  const T t68 = t9 * t67;
+  const T t69 = t68 - t65;
+  const T t70 = t63 * T(0.13750000000000001);
+  const T t71 = t9 * t70;
+  const T t72 = t5 * t67;
+  const T t73 = t71 + t72;
+  const T t74 = atan2(t69, t73);
+  const T t75 = atan2(t63, t13);
+  const T t76 = t40 * t40;
+  const T t77 = T(1.0) - t76;
+  const T t78 = sqrt(t77);
+  const T t79 = t30 * T(0.13750000000000001);
+  const T t80 = t78 * t79;
+  const T t81 = t40 * T(0.13750000000000001);
+  const T t82 = T(0.13700000000000001) + t81;
+  const T t83 = t36 * t82;
+  const T t84 = t80 + t83;
+  const T t85 = T(0.13750000000000001) * t78;
+  const T t86 = t36 * t85;
+  const T t87 = t30 * t82;
+  const T t88 = t86 - t87;
+  const T t89 = atan2(t84, t88);
+  const T t90 = atan2(t78, t40);
+  const T t91 = t60 * t60;
+  const T t92 = T(1.0) - t91;
+  const T t93 = sqrt(t92);
+  const T t94 = T(0.13750000000000001) * t93;
+  const T t95 = t52 * t94;
+  const T t96 = t60 * T(0.13750000000000001);
+  const T t97 = T(0.13700000000000001) + t96;
+  const T t98 = t56 * t97;
+  const T t99 = t98 - t95;
+  const T t100 = t56 * t94;
+  const T t101 = t52 * t97;
+  const T t102 = t100 + t101;
+  const T t103 = atan2(t99, t102);
+  const T t104 = atan2(t93, t60);
+  q[0] = t74;
+  q[1] = t75;
   q[2] = -t2;
-  q[3] = t80;
-  q[4] = t81;
+  q[3] = t89;
+  q[4] = t90;
   q[5] = -t26;
-  q[6] = t90;
-  q[7] = t91;
+  q[6] = t103;
+  q[7] = t104;
   q[8] = t49;
   return 0;
 }

@@ -65,7 +65,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t16 = t13 + t15;
   const T t17 = t8 * t16;
   const T t18 = t17 - t14;
-  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431748e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
+  if (!(abs(t18) >= guard_threshold<T>(1.7241790890431755e-08, 0.000194752603f))) return -2;  // leg 1 singular: det J_3i is zero
   const T t19 = T(1.0) / t18;
   const T t20 = sin(q[3]);
   const T t21 = T(0.13700000000000001) * t20;
@@ -86,7 +86,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t36 = t33 + t35;
   const T t37 = t28 * t36;
   const T t38 = t34 - t37;
-  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431741e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
+  if (!(abs(t38) >= guard_threshold<T>(1.7241790890431751e-08, 0.000194752603f))) return -2;  // leg 2 singular: det J_3i is zero
   const T t39 = T(1.0) / t38;
   const T t40 = sin(q[6]);
   const T t41 = T(0.13700000000000001) * t40;
@@ -107,7 +107,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t56 = t53 + t55;
   const T t57 = t48 * t56;
   const T t58 = t54 - t57;
-  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431745e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
+  if (!(abs(t58) >= guard_threshold<T>(1.7241790890431755e-08, 0.000194752603f))) return -2;  // leg 3 singular: det J_3i is zero
   const T t59 = T(1.0) / t58;
   const T t60 = t13 * t19;
   const T t61 = R[0] * T(0.051999999999999998);
@@ -129,7 +129,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t77 = t60 * t60;
   const T t78 = t75 + t76;
   const T t79 = t77 + t78;
-  if (!(t79 >= guard_threshold<T>(1.2719517721127443e-10, 0.0621070191f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
+  if (!(t79 >= guard_threshold<T>(1.2719517721127437e-10, 0.0621070191f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 1
   const T t80 = T(1.0) / t79;
   const T t81 = t16 * t19;
   const T t82 = t64 * t81;
@@ -162,7 +162,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t109 = t106 + t107;
   const T t110 = t108 + t109;
   const T t111 = t110 - t100;
-  if (!(t111 >= guard_threshold<T>(1.0578512396694204e-10, 0.0516528934f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= guard_threshold<T>(1.0578512396694202e-10, 0.0516528934f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
   const T t112 = T(1.0) / t111;
   const T t113 = t33 * t39;
   const T t114 = t113 * T(0.5);
@@ -229,7 +229,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t175 = t172 + t174;
   const T t176 = t175 - t147;
   const T t177 = t176 - t162;
-  if (!(t177 >= guard_threshold<T>(1.192454786355698e-10, 0.05822533f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= guard_threshold<T>(1.1924547863556974e-10, 0.05822533f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
   const T t178 = T(1.0) / t177;
   const T t179 = t36 * t39;
   const T t180 = T(0.5) * t179;
@@ -308,7 +308,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t253 = t252 - t235;
   const T t254 = t253 - t237;
   const T t255 = t254 - t239;
-  if (!(t255 >= guard_threshold<T>(9.9173553719008285e-11, 0.0484245867f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= guard_threshold<T>(9.9173553719008208e-11, 0.0484245867f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
   const T t256 = T(1.0) / t255;
   const T t257 = t53 * t59;
   const T t258 = T(0.5) * t257;
@@ -412,7 +412,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t356 = t355 - t300;
   const T t357 = t356 - t320;
   const T t358 = t357 - t341;
-  if (!(t358 >= guard_threshold<T>(1.1447565949014698e-10, 0.0558963194f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t358 >= guard_threshold<T>(1.1447565949014695e-10, 0.0558963194f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
   const T t359 = T(1.0) / t358;
   const T t360 = t56 * t59;
   const T t361 = T(0.5) * t360;
@@ -537,7 +537,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t480 = t479 - t420;
   const T t481 = t480 - t462;
   const T t482 = t481 - t464;
-  if (!(t482 >= guard_threshold<T>(9.5206611570247899e-11, 0.0464876033f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t482 >= guard_threshold<T>(9.5206611570247821e-11, 0.0464876033f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
   const T t483 = T(1.0) / t482;
   jm_lu[0] = T(0.0);
   jm_lu[1] = -t66;

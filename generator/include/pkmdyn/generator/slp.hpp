@@ -100,6 +100,15 @@ class program {
   void set_derivative(const ex& symbol, const ex& derivative);
   void set_constant(const ex& symbol) { set_derivative(symbol, 0); }
 
+  // Sine and cosine of a joint angle in closed form (a leg type's inverse
+  // geometry has them as ratios of values it computed): sin_of and cos_of
+  // then name those instead of calling sin and cos of the angle, and dt of
+  // what they return is cos q dt(q) and -sin q dt(q), so a joint rate declared
+  // for q stays the one rate used.
+  void set_sin_cos(const ex& angle, const ex& sine, const ex& cosine);
+  ex sin_of(const ex& angle);
+  ex cos_of(const ex& angle);
+
   struct temporary {
     ex symbol;
     ex definition;
@@ -128,6 +137,13 @@ class program {
   std::map<ex, ex, GiNaC::ex_is_less> memo_;         // definition -> temporary
   std::map<ex, std::size_t, GiNaC::ex_is_less> temp_index_;  // temporary -> index
   std::map<ex, ex, GiNaC::ex_is_less> derivative_;   // symbol -> d/dt
+  std::map<ex, std::pair<ex, ex>, GiNaC::ex_is_less> sin_cos_;  // angle -> (sin, cos)
+  struct trig_of {
+    ex angle;
+    bool is_sin;
+  };
+  std::map<ex, trig_of, GiNaC::ex_is_less> trig_;  // temporary sin_of/cos_of returned -> its angle
+  ex trig_value(const ex& angle, bool is_sin);
 };
 
 // Small vector algebra on GiNaC values; nothing is named here, the caller

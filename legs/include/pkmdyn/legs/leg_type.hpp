@@ -9,8 +9,10 @@
 //   branch_text, branch_of(leg, q).
 // `ops` is the instantiating side's policy: `scalar`, name(x) (a temporary
 // for the generator, identity for double), cos/sin of a KK angle,
-// sqrt/acos/atan2, inverse(x) = 1/x, check_range(value, range, leg, joint)
-// and check_cosine(c, leg) (unreachable unless |c| <= 1; returns c).
+// sqrt/atan2, inverse(x) = 1/x, angle(value, sine, cosine) (a revolute
+// joint's value with its sine and cosine in closed form, so the generated
+// code needs no sin/cos call; returns value), check_range(value, range, leg,
+// joint) and check_cosine(c, leg) (unreachable unless |c| <= 1; returns c).
 // docs/legs.md lists the steps to add a type.
 #pragma once
 

@@ -42,8 +42,15 @@ std::array<typename Ops::scalar, 3> inverse_geometry(Ops& o, const Leg& leg, con
   const S cb = o.check_cosine(o.name((rr - d2 * d2 - d3 * d3) * o.inverse(S(2) * d2 * d3)), leg_index);
   const S e = S(leg.elbow);
   const S sb = o.name(e * o.sqrt(o.name(S(1) - cb * cb)));
-  const S beta_b = o.name(e * o.acos(cb));
-  const S beta_a = o.name(o.atan2(x[1], x[0]) - o.atan2(o.name(d3 * sb), o.name(d2 + d3 * cb)));
+  // e acos(cb), written as the atan2 whose sine and cosine are sb and cb.
+  const S beta_b = o.angle(o.name(o.atan2(sb, cb)), sb, cb);
+  // beta_a = atan2(x1, x0) - atan2(Q, P), one atan2 of the difference
+  // formulas (in (-pi, pi]): both points lie at radius sqrt(rr) (P^2 + Q^2 = rr
+  // by cb's definition), so those over rr are its sine and cosine.
+  const S P = o.name(d2 + d3 * cb), Q = o.name(d3 * sb);
+  const S sa = o.name(x[1] * P - x[0] * Q), ca = o.name(x[0] * P + x[1] * Q);
+  const S inv_rr = o.name(o.inverse(rr));
+  const S beta_a = o.angle(o.name(o.atan2(sa, ca)), o.name(sa * inv_rr), o.name(ca * inv_rr));
   return {beta_a, beta_b, l};
 }
 

@@ -47,9 +47,9 @@ std::array<typename Ops::scalar, 3> inverse_geometry(Ops& o, const Leg& leg, con
   const S kappa = o.check_cosine(o.name(rhs * inv_rho), leg_index);
   const S sd = o.name(S(-leg.elbow) * o.sqrt(o.name(S(1) - kappa * kappa)));
   const S rho_s = o.name(b * kappa + a * sd), rho_c = o.name(a * kappa - b * sd);
-  const S q1 = o.name(o.atan2(rho_s, rho_c));
-  o.check_range(q1, leg.joints[0].range, leg_index, 0);
   const S s1 = o.name(rho_s * inv_rho), c1 = o.name(rho_c * inv_rho);
+  const S q1 = o.angle(o.name(o.atan2(rho_s, rho_c)), s1, c1);
+  o.check_range(q1, leg.joints[0].range, leg_index, 0);
   // C -> vertex in frame 1, then in frame 2 at q2 = 0.
   const vec<S> w1 = o.name(vec<S>{c1 * y[0] + s1 * y[1] - c[0], c1 * y[1] - s1 * y[0] - c[1], y[2] - c[2]});
   const std::array<S, 2> u = universal::angles(o, leg, o.name(mul_t(F2.R, w1)));

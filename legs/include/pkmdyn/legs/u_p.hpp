@@ -49,10 +49,14 @@ std::array<typename Ops::scalar, 3> inverse_geometry(Ops& o, const Leg& leg, con
   // The horizontal part turned back by gamma2: its angle is q1.
   const S u = o.name(cg * y[0] + sg * y[1]), w = o.name(cg * y[1] - sg * y[0]);
   const S rr = o.name(u * u + w * w);
-  const S l = o.name(o.sqrt(o.name(rr + z * z)) - S(leg.tip[2]));
+  const S n = o.name(o.sqrt(rr)), L = o.name(o.sqrt(o.name(rr + z * z)));
+  const S l = o.name(L - S(leg.tip[2]));
   o.check_range(l, leg.joints[2].range, leg_index, 2);
-  const S q1 = o.name(o.atan2(s * w, s * u));
-  const S q2 = o.name(o.atan2(s * o.sin(leg.joints[1].alpha) * z, o.sqrt(rr)));
+  // s and sin alpha2 are +-1: the atan2 arguments lie at radius n and L.
+  const S sz = o.sin(leg.joints[1].alpha) * s * z;
+  const S inv_n = o.name(o.inverse(n)), inv_L = o.name(o.inverse(L));
+  const S q1 = o.angle(o.name(o.atan2(s * w, s * u)), o.name(s * w * inv_n), o.name(s * u * inv_n));
+  const S q2 = o.angle(o.name(o.atan2(sz, n)), o.name(sz * inv_L), o.name(n * inv_L));
   return {q1, q2, l};
 }
 

@@ -37,8 +37,16 @@ std::array<typename Ops::scalar, 2> angles(Ops& o, const Leg& leg, const vec<typ
   const S s = leg.tip[0];
   const S cg = o.cos(j3.gamma), sg = o.sin(j3.gamma);
   const S u = o.name(cg * w[0] + sg * w[1]), v = o.name(cg * w[1] - sg * w[0]);
-  const S q2 = o.name(o.atan2(s * v, s * u));
-  const S q3 = o.name(o.atan2(s * o.sin(j3.alpha) * w[2], o.sqrt(o.name(s * s * o.name(w[0] * w[0] + w[1] * w[1])))));
+  // Both atan2s' points lie at radius |s| n and |s| m, n = |(u, v)| = |(w0, w1)|
+  // and m = |w|: their sines and cosines are the ratios, signed by s.
+  const S abs_s = o.sqrt(s * s);
+  const S sign = o.name(s * o.inverse(abs_s));
+  const S n = o.name(o.sqrt(o.name(w[0] * w[0] + w[1] * w[1])));
+  const S m = o.name(o.sqrt(o.name(n * n + w[2] * w[2])));
+  const S sz = o.sin(j3.alpha) * w[2];
+  const S inv_n = o.name(o.inverse(n)), inv_m = o.name(o.inverse(m));
+  const S q2 = o.angle(o.name(o.atan2(s * v, s * u)), o.name(sign * v * inv_n), o.name(sign * u * inv_n));
+  const S q3 = o.angle(o.name(o.atan2(s * sz, abs_s * n)), o.name(sign * sz * inv_m), o.name(n * inv_m));
   return {q2, q3};
 }
 
