@@ -85,8 +85,17 @@ add_test(NAME docs_examples COMMAND ${CMAKE_COMMAND} -DPKMDYN=$<TARGET_FILE:pkmd
 # (tests/firmware/check.cmake, docs/firmware.md). `ctest -L firmware`.
 add_executable(firmware_trajectory_states firmware/trajectory_states.cpp)
 target_link_libraries(firmware_trajectory_states PRIVATE pkmdyn::common pkmdyn_warnings)
+# stack_depth.py (the image's worst stack) needs a Python 3 interpreter; Debian's, as for the module.
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  message(STATUS "python3 not found (tools/setup installs it): the test firmware will fail")
+endif()
 add_test(NAME firmware
          COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/firmware
                  -DHOST_CC=${CMAKE_C_COMPILER} -DSTATES=$<TARGET_FILE:firmware_trajectory_states>
+                 -DPYTHON3=${Python3_EXECUTABLE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/check.cmake)
 set_tests_properties(firmware PROPERTIES LABELS firmware TIMEOUT 1800)

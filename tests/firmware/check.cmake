@@ -1,14 +1,19 @@
 # The CTest firmware (label firmware): the C99 output of generated/mepam on
 # a Cortex-M4F and on armhf.
 #   cmake -DSRC=<project root> -DOUT=<scratch dir> -DHOST_CC=<C compiler>
-#         -DSTATES=<firmware_trajectory_states binary> -P check.cmake
+#         -DSTATES=<firmware_trajectory_states binary> -DPYTHON3=<python3> -P check.cmake
 # 1. Cortex-M4F (-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os
 #    -Werror): m4_image.c calls mepam_fixed_pipeline_ki_base_f and
 #    mepam_fixed_ddm_ki_base_f; the image is linked with --gc-sections against
 #    newlib's libm and newlib-nano's libc only (-nostdlib ... -lm -lc_nano, no
 #    libgcc, no start files); of libc it may take only errno (newlib's libm
 #    wrappers set it: lib_a-errno.o, lib_a-impure.o); the image must hold no
-#    malloc and no __aeabi_d* (soft double in a float path).
+#    malloc and no __aeabi_d* (soft double in a float path). stack_depth.py
+#    reads the image's disassembly and prints its worst stack depth from
+#    reset_handler, newlib's libm included, with the path; it fails if a
+#    reachable function cannot be analysed (recursion, indirect call, unknown
+#    sp write) or if its frame for a function differs from -fstack-usage's.
+#    The depth is reported, not asserted.
 # 2. Every fixed-mode function on the M4F: .text bytes and stack frame
 #    (-fstack-usage) per precision, printed as a table (docs/firmware.md).
 # 3. armhf: trajectory_driver.c runs both functions, double and float, along
@@ -16,12 +21,13 @@
 #    reference (double within 1e-14, float within 1e-5, statuses equal).
 cmake_minimum_required(VERSION 3.18)
 
-foreach(var SRC OUT HOST_CC STATES)
+foreach(var SRC OUT HOST_CC STATES PYTHON3)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "firmware check.cmake: -D${var}=... is required")
   endif()
 endforeach()
-foreach(tool arm-none-eabi-gcc arm-none-eabi-nm arm-none-eabi-size arm-linux-gnueabihf-gcc qemu-arm)
+foreach(tool arm-none-eabi-gcc arm-none-eabi-nm arm-none-eabi-size arm-none-eabi-objdump arm-linux-gnueabihf-gcc
+             qemu-arm)
   string(REPLACE "-" "_" var ${tool})
   find_program(${var} ${tool})
   if(NOT ${var})
@@ -79,6 +85,15 @@ foreach(image pipeline both)
       message(FATAL_ERROR "firmware: the M4F image holds ${CMAKE_MATCH_1} (see ${OUT}/m4/${image}.map)")
     endif()
   endforeach()
+  # Worst stack from reset_handler over the call graph, cross-checked with -fstack-usage.
+  set(stack_usage --su ${OUT}/m4/${image}.su --su ${OUT}/m4/mepam_fixed_pipeline_ki_base.su)
+  if(image STREQUAL "both")
+    list(APPEND stack_usage --su ${OUT}/m4/mepam_fixed_ddm_ki_base.su)
+  endif()
+  run(${PYTHON3} ${here}/stack_depth.py --objdump ${arm_none_eabi_objdump} --elf ${OUT}/m4/${image}.elf
+      --root reset_handler --label "M4F image, ${image}" ${stack_usage})
+  string(STRIP "${run_output}" stack)
+  message(STATUS "${stack}")
   run(${arm_none_eabi_size} -A ${OUT}/m4/${image}.elf)
   string(REGEX MATCH "\\.text[ \t]+([0-9]+)" m "${run_output}")
   set(text ${CMAKE_MATCH_1})
