@@ -1,10 +1,10 @@
-# The CTest firmware (label firmware): the C99 output of generated/mepam on
-# a Cortex-M4F and on armhf.
+# The CTest firmware (label firmware): the C99 output of generated/mepam (and,
+# for the images of 1., generated/gough_stewart) on a Cortex-M4F and on armhf.
 #   cmake -DSRC=<project root> -DOUT=<scratch dir> -DHOST_CC=<C compiler>
 #         -DSTATES=<firmware_trajectory_states binary> -DPYTHON3=<python3> -P check.cmake
 # 1. Cortex-M4F (-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -Os
-#    -Werror): m4_image.c calls mepam_fixed_pipeline_ki_base_f and
-#    mepam_fixed_ddm_ki_base_f; the image is linked with --gc-sections against
+#    -Werror): per mechanism, m4_image.c calls <mech>_fixed_pipeline_ki_base_f
+#    and, in a second image, <mech>_fixed_ddm_ki_base_f; the image is linked with --gc-sections against
 #    newlib's libm and newlib-nano's libc only (-nostdlib ... -lm -lc_nano, no
 #    libgcc, no start files); of libc it may take only errno (newlib's libm
 #    wrappers set it: lib_a-errno.o, lib_a-impure.o); the image must hold no
@@ -54,64 +54,73 @@ function(run)
   set(run_output "${out}" PARENT_SCOPE)
 endfunction()
 
-# --- 1. the M4F image -------------------------------------------------------------
-set(objects "")
-foreach(name mepam_fixed_pipeline_ki_base mepam_fixed_ddm_ki_base)
-  run(${m4_compile} -c ${c}/${name}.c -o ${OUT}/m4/${name}.o)
-  list(APPEND objects ${OUT}/m4/${name}.o)
-endforeach()
-foreach(image pipeline both)
-  set(flags "")
-  set(image_objects ${OUT}/m4/${image}.o ${OUT}/m4/mepam_fixed_pipeline_ki_base.o)
-  if(image STREQUAL "both")
-    set(flags -DPKMDYN_FIRMWARE_DIRECT_MODEL)
-    list(APPEND image_objects ${OUT}/m4/mepam_fixed_ddm_ki_base.o)
-  endif()
-  run(${m4_compile} ${flags} -I${c} -c ${here}/m4_image.c -o ${OUT}/m4/${image}.o)
-  run(${arm_none_eabi_gcc} ${m4} -nostdlib -nostartfiles -T ${here}/m4.ld -Wl,--gc-sections
-      -Wl,-Map=${OUT}/m4/${image}.map -o ${OUT}/m4/${image}.elf ${image_objects} -lm -lc_nano)
-  file(STRINGS ${OUT}/m4/${image}.map members REGEX "^[^ ].*lib[a-z_]+\\.a\\([^)]+\\)$")
-  foreach(member ${members})
-    string(REGEX MATCH "(lib[a-z_]+\\.a)\\(([^)]+)\\)$" m "${member}")
-    if(NOT CMAKE_MATCH_1 STREQUAL "libm.a" AND NOT CMAKE_MATCH_2 MATCHES "^lib_a-(errno|impure)\\.o$")
-      message(FATAL_ERROR "firmware: the M4F image needs ${CMAKE_MATCH_1}(${CMAKE_MATCH_2}), outside libm and errno")
+# --- 1. the M4F images -------------------------------------------------------------
+# Per mechanism, name:joints:height: the generated folder, its joint count (3 a
+# leg) and a platform height inside its workspace (B_R_P = I), for m4_image.c.
+foreach(entry mepam:9:0.26f gough_stewart:18:0.45f)
+  string(REPLACE ":" ";" entry ${entry})
+  list(GET entry 0 mech)
+  list(GET entry 1 joints)
+  list(GET entry 2 height)
+  set(mc ${SRC}/generated/${mech}/c)
+  foreach(name ${mech}_fixed_pipeline_ki_base ${mech}_fixed_ddm_ki_base)
+    run(${m4_compile} -c ${mc}/${name}.c -o ${OUT}/m4/${name}.o)
+  endforeach()
+  foreach(kind pipeline both)
+    set(image ${mech}_${kind})
+    set(flags -DPKMDYN_FIRMWARE_HEADER="${mech}_fixed.h" -DPKMDYN_FIRMWARE_MECHANISM=${mech}
+              -DPKMDYN_FIRMWARE_JOINTS=${joints} -DPKMDYN_FIRMWARE_HEIGHT=${height})
+    set(image_objects ${OUT}/m4/${image}.o ${OUT}/m4/${mech}_fixed_pipeline_ki_base.o)
+    if(kind STREQUAL "both")
+      list(APPEND flags -DPKMDYN_FIRMWARE_DIRECT_MODEL)
+      list(APPEND image_objects ${OUT}/m4/${mech}_fixed_ddm_ki_base.o)
     endif()
-  endforeach()
-  run(${arm_none_eabi_nm} ${OUT}/m4/${image}.elf)
-  set(symbols "${run_output}")
-  foreach(forbidden "malloc" "__aeabi_d[a-z0-9_]*")
-    string(REGEX MATCH "[ \t](${forbidden})\n" hit "${symbols}")
-    if(hit)
-      message(FATAL_ERROR "firmware: the M4F image holds ${CMAKE_MATCH_1} (see ${OUT}/m4/${image}.map)")
+    run(${m4_compile} ${flags} -I${mc} -c ${here}/m4_image.c -o ${OUT}/m4/${image}.o)
+    run(${arm_none_eabi_gcc} ${m4} -nostdlib -nostartfiles -T ${here}/m4.ld -Wl,--gc-sections
+        -Wl,-Map=${OUT}/m4/${image}.map -o ${OUT}/m4/${image}.elf ${image_objects} -lm -lc_nano)
+    file(STRINGS ${OUT}/m4/${image}.map members REGEX "^[^ ].*lib[a-z_]+\\.a\\([^)]+\\)$")
+    foreach(member ${members})
+      string(REGEX MATCH "(lib[a-z_]+\\.a)\\(([^)]+)\\)$" m "${member}")
+      if(NOT CMAKE_MATCH_1 STREQUAL "libm.a" AND NOT CMAKE_MATCH_2 MATCHES "^lib_a-(errno|impure)\\.o$")
+        message(FATAL_ERROR "firmware: the M4F image needs ${CMAKE_MATCH_1}(${CMAKE_MATCH_2}), outside libm and errno")
+      endif()
+    endforeach()
+    run(${arm_none_eabi_nm} ${OUT}/m4/${image}.elf)
+    set(symbols "${run_output}")
+    foreach(forbidden "malloc" "__aeabi_d[a-z0-9_]*")
+      string(REGEX MATCH "[ \t](${forbidden})\n" hit "${symbols}")
+      if(hit)
+        message(FATAL_ERROR "firmware: the M4F image holds ${CMAKE_MATCH_1} (see ${OUT}/m4/${image}.map)")
+      endif()
+    endforeach()
+    # Worst stack from reset_handler over the call graph, cross-checked with -fstack-usage.
+    set(stack_usage --su ${OUT}/m4/${image}.su --su ${OUT}/m4/${mech}_fixed_pipeline_ki_base.su)
+    if(kind STREQUAL "both")
+      list(APPEND stack_usage --su ${OUT}/m4/${mech}_fixed_ddm_ki_base.su)
     endif()
+    run(${PYTHON3} ${here}/stack_depth.py --objdump ${arm_none_eabi_objdump} --elf ${OUT}/m4/${image}.elf
+        --root reset_handler --label "M4F image, ${image}" ${stack_usage})
+    string(STRIP "${run_output}" stack)
+    message(STATUS "${stack}")
+    run(${arm_none_eabi_size} -A ${OUT}/m4/${image}.elf)
+    string(REGEX MATCH "\\.text[ \t]+([0-9]+)" m "${run_output}")
+    set(text ${CMAKE_MATCH_1})
+    string(REGEX MATCH "\\.data[ \t]+([0-9]+)" m "${run_output}")
+    set(data ${CMAKE_MATCH_1})
+    string(REGEX MATCH "\\.bss[ \t]+([0-9]+)" m "${run_output}")
+    message(STATUS "M4F image, ${image} (-Os, newlib libm): .text ${text} B, .data ${data} B, .bss ${CMAKE_MATCH_1} B")
+    run(${arm_none_eabi_nm} -S --size-sort ${OUT}/m4/${image}.elf)
+    string(REGEX MATCHALL "[0-9a-f]+ [0-9a-f]+ [Tt] [a-z_0-9]+" funcs "${run_output}")
+    set(library "")
+    foreach(f ${funcs})
+      string(REGEX REPLACE "^[0-9a-f]+ ([0-9a-f]+) [Tt] ([a-z_0-9]+)$" "\\2;\\1" f "${f}")
+      list(GET f 0 fname)
+      list(GET f 1 fsize)
+      math(EXPR fsize "0x${fsize}")
+      string(APPEND library " ${fname} ${fsize}")
+    endforeach()
+    message(STATUS "  its functions (bytes):${library}")
   endforeach()
-  # Worst stack from reset_handler over the call graph, cross-checked with -fstack-usage.
-  set(stack_usage --su ${OUT}/m4/${image}.su --su ${OUT}/m4/mepam_fixed_pipeline_ki_base.su)
-  if(image STREQUAL "both")
-    list(APPEND stack_usage --su ${OUT}/m4/mepam_fixed_ddm_ki_base.su)
-  endif()
-  run(${PYTHON3} ${here}/stack_depth.py --objdump ${arm_none_eabi_objdump} --elf ${OUT}/m4/${image}.elf
-      --root reset_handler --label "M4F image, ${image}" ${stack_usage})
-  string(STRIP "${run_output}" stack)
-  message(STATUS "${stack}")
-  run(${arm_none_eabi_size} -A ${OUT}/m4/${image}.elf)
-  string(REGEX MATCH "\\.text[ \t]+([0-9]+)" m "${run_output}")
-  set(text ${CMAKE_MATCH_1})
-  string(REGEX MATCH "\\.data[ \t]+([0-9]+)" m "${run_output}")
-  set(data ${CMAKE_MATCH_1})
-  string(REGEX MATCH "\\.bss[ \t]+([0-9]+)" m "${run_output}")
-  message(STATUS "M4F image, ${image} (-Os, newlib libm): .text ${text} B, .data ${data} B, .bss ${CMAKE_MATCH_1} B")
-  run(${arm_none_eabi_nm} -S --size-sort ${OUT}/m4/${image}.elf)
-  string(REGEX MATCHALL "[0-9a-f]+ [0-9a-f]+ [Tt] [a-z_0-9]+" funcs "${run_output}")
-  set(library "")
-  foreach(f ${funcs})
-    string(REGEX REPLACE "^[0-9a-f]+ ([0-9a-f]+) [Tt] ([a-z_0-9]+)$" "\\2;\\1" f "${f}")
-    list(GET f 0 fname)
-    list(GET f 1 fsize)
-    math(EXPR fsize "0x${fsize}")
-    string(APPEND library " ${fname} ${fsize}")
-  endforeach()
-  message(STATUS "  its functions (bytes):${library}")
 endforeach()
 
 # --- 2. every fixed-mode function on the M4F ----------------------------------------
