@@ -35,6 +35,7 @@
 #include "pkmdyn/trajectory.hpp"
 #include "support/mechanical_energy.hpp"
 #include "support/mujoco_torques.hpp"
+#include "support/random_states.hpp"
 
 using namespace pkmdyn;
 
@@ -100,35 +101,12 @@ std::vector<double> active_rates(const mechanism_description& m, const mechanism
 // Seeded random states about home (pose within 1.5 cm and 5 deg, rates and
 // accelerations of the same amplitudes at 2 Hz), kept where the runtime's
 // margins are away from the limits (near them the models agree only to the
-// conditioning, which is not what is tested).
+// conditioning, which is not what is tested): test::random_states' rule.
 std::vector<platform_state> random_states(const mechanism_description& m, int count, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const double w = 2 * 3.14159265358979 * 2;
+  const double deg5 = 5 * test::pi / 180;
+  const test::state_spread spread{{0.015, 0.015, 0.015, deg5, deg5, deg5}, 4 * test::pi};
   std::vector<platform_state> out;
-  int rejected = 0;
-  while (static_cast<int>(out.size()) < count) {
-    REQUIRE(rejected < 10 * count);
-    pose_coordinates c;
-    for (int k = 0; k < 6; ++k) {
-      const double a = k < 3 ? 0.015 : 5 * 3.14159265358979 / 180;
-      c.x[k] = (*m.home)[k] + a * u(rng);
-      c.xd[k] = a * w * u(rng);
-      c.xdd[k] = a * w * w * u(rng);
-    }
-    const platform_state ps = platform_state_from_coordinates(c);
-    try {
-      const runtime::kinematic_margins g = runtime::margins(m, ps);
-      if (g.branch_margin < 0.1 || g.jm_condition > 1e3) {
-        ++rejected;
-        continue;
-      }
-      runtime::inverse_geometry(m, ps);
-      out.push_back(ps);
-    } catch (const kinematics_error&) {
-      ++rejected;
-    }
-  }
+  for (const auto& s : test::random_states(m, count, seed, false, spread).states) out.push_back(s.platform);
   return out;
 }
 

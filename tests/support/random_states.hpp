@@ -18,23 +18,30 @@ namespace pkmdyn::test {
 
 inline constexpr double pi = 3.14159265358979323846;
 
-// Seeded random reachable states: pose coordinates within the paper's
-// amplitudes about home, rates and accelerations within amplitude * w and
-// amplitude * w^2 (w = 6 pi / 10 s, the fastest harmonic of A and B), leg
+// Seeded random reachable states: pose coordinates within `spread.pose`
+// about home (by default the paper's amplitudes), rates and accelerations
+// within amplitude * w and amplitude * w^2 (by default w = 6 pi / 10 s, the
+// fastest harmonic of A and B), leg
 // states from the runtime kinematics. States close to a leg or parallel
 // singularity (|sin beta_b| < 0.1 or cond(J_M^-1) > 1e3) are drawn again: near
 // there the models agree only to the conditioning, which is not what is tested.
+struct state_spread {
+  std::array<double, 6> pose = {0.05, 0.04, 0.07, pi / 4, pi / 6, pi / 5};  // m, m, m, rad, rad, rad
+  double w = 6 * pi / 10;                                                   // rad/s
+};
+
 struct random_set {
   std::vector<mechanism_state> states;
   int rejected = 0;
 };
 
-inline random_set random_states(const mechanism_description& m, int count, unsigned seed, bool wrench) {
+inline random_set random_states(const mechanism_description& m, int count, unsigned seed, bool wrench,
+                                const state_spread& spread = {}) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const std::array<double, 6> home = m.home ? *m.home : std::array<double, 6>{0, 0, 0.26, 0, 0, 0};
-  const std::array<double, 6> amp = {0.05, 0.04, 0.07, pi / 4, pi / 6, pi / 5};
-  const double w = 6 * pi / 10;
+  const std::array<double, 6>& amp = spread.pose;
+  const double w = spread.w;
   random_set r;
   while (static_cast<int>(r.states.size()) < count) {
     REQUIRE(r.rejected < 20 * count);
