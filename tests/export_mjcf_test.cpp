@@ -4,8 +4,8 @@
 // qpos0 is the assembled home pose, and the loops close (equality rows of
 // efc_pos near zero after mj_forward, each leg tip on its vertex), while they
 // are not vacuous (a perturbed leg violates its loop) and survive simulation.
-// Without a home pose it is assembled where reference::find_assembly says, and
-// closes there. Bad input (unreachable home, missing output directory) writes nothing.
+// Without a home pose it is assembled at the automatic reference pose
+// (gen::automatic_reference_pose, where the thresholds are taken), and closes there. Bad input (unreachable home, missing output directory) writes nothing.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -20,6 +20,7 @@
 
 #include "pkmdyn/description.hpp"
 #include "pkmdyn/generator/mechanism.hpp"
+#include "pkmdyn/generator/reference_pose.hpp"
 #include "pkmdyn/reference_mujoco.hpp"
 #include "support/cli.hpp"
 
@@ -225,7 +226,8 @@ TEST_CASE("export-mjcf without a home pose: assembled at a pose it finds, and cl
     REQUIRE(r.code == 0);
     const auto mech = pkmdyn::gen::load_mechanism(cfg.string());
     REQUIRE(!mech.home);
-    CHECK(slurp(xml) == pkmdyn::reference::build_mjcf(mech, pkmdyn::reference::find_assembly(mech)));
+    const auto automatic = pkmdyn::gen::automatic_reference_pose(mech).pose;
+    CHECK(slurp(xml) == pkmdyn::reference::build_mjcf(mech, pkmdyn::reference::assemble(mech, automatic)));
     loaded_model lm(xml);
     REQUIRE(lm.m->neq == static_cast<int>(mech.legs.size()));
     mj_resetData(lm.m, lm.d);

@@ -186,47 +186,6 @@ std::optional<assembled_pose> assemble(const mechanism_description& mech, const 
   return out;
 }
 
-std::optional<assembled_pose> find_assembly(const mechanism_description& mech) {
-  check_supported(mech);
-  // The legs' size: every length of the KK tables, the ranges' ends and the tips.
-  Vector3d centre = Vector3d::Zero();
-  double size = 0.0;
-  for (const auto& leg : mech.legs) {
-    centre += kk_fixed(leg.joints[0]).t;
-    double s = Vector3d(leg.tip[0], leg.tip[1], leg.tip[2]).norm();
-    for (const auto& j : leg.joints) {
-      s += std::abs(j.b) + std::abs(j.d) + std::abs(j.r);
-      if (j.range && j.type == joint_type::prismatic) s += std::max(std::abs((*j.range)[0]), std::abs((*j.range)[1]));
-    }
-    size = std::max(size, s);
-  }
-  centre /= static_cast<double>(mech.legs.size());
-  std::optional<assembled_pose> best;
-  double best_condition = 0.0;
-  constexpr int steps = 12;  // heights size k / steps, k = +-1 .. +-steps, from the base
-  for (int k = 1; k <= steps; ++k) {
-    for (int sign : {1, -1}) {
-      const std::array<double, 6> pose{centre[0], centre[1], centre[2] + sign * size * k / steps, 0, 0, 0};
-      auto a = assemble(mech, pose);
-      if (!a) continue;
-      mujoco_reference probe(mech, std::nullopt);
-      double worst = 1.0;
-      for (std::size_t i = 0; i < mech.legs.size(); ++i) {
-        for (std::size_t j = 0; j < 3; ++j) probe.data_->qpos[probe.leg_qpos_[i][j]] = a->q[i][j];
-        mj_kinematics(probe.model_, probe.data_);
-        mj_comPos(probe.model_, probe.data_);
-        const Eigen::JacobiSVD<Matrix3d> svd(probe.tip_jacobian(i));
-        worst = std::min(worst, svd.singularValues()[2] / svd.singularValues()[0]);
-      }
-      if (worst > best_condition) {
-        best_condition = worst;
-        best = a;
-      }
-    }
-  }
-  return best;
-}
-
 std::string build_mjcf(const mechanism_description& mech, const std::optional<assembled_pose>& pose) {
   check_supported(mech);
   if (pose && pose->q.size() != mech.legs.size())
@@ -573,8 +532,8 @@ mechanism_state mujoco_reference::complete_state(const platform_state& ps, const
   std::vector<Eigen::PartialPivLU<Matrix3d>> lu(legs);
   for (std::size_t i = 0; i < legs; ++i) {
     const Matrix3d J = tip_jacobian(i);
-    const Eigen::JacobiSVD<Matrix3d> svd(J);
-    if (!(svd.singularValues()[2] > 1e-10 * svd.singularValues()[0]))
+    const Vector3d sv = Eigen::JacobiSVD<Matrix3d>(J).singularValues();
+    if (!(sv[2] > 1e-10 * sv[0]))
       throw kinematics_error(kinematic_failure::leg_singular, static_cast<int>(i),
                              "MuJoCo reference: leg " + std::to_string(i + 1) + " is singular (tip Jacobian)");
     lu[i].compute(J);

@@ -4,8 +4,9 @@
 //
 // MuJoCo 2.2 derives the leg-side anchor of each `connect` from the pose the
 // model is compiled at (qpos0). The model is therefore emitted assembled at the
-// config's home pose, or without one at the pose reference::find_assembly
-// chooses: every body placed there (hinge/slide `ref` = the joint values), and
+// config's home pose, or without one at the automatic reference pose the
+// thresholds are taken at (gen::automatic_reference_pose, the pose baseparams
+// and report name), the legs solved there by the reference: every body placed there (hinge/slide `ref` = the joint values), and
 // one `connect` per leg with its platform-side anchor (the vertex, in the
 // platform frame) written explicitly. Before anything is written, the
 // model is compiled with MuJoCo and every leg tip checked to sit on its vertex.
@@ -15,6 +16,7 @@
 
 #include "cli_common.hpp"
 #include "pkmdyn/errors.hpp"
+#include "pkmdyn/generator/reference_pose.hpp"
 
 #ifdef PKMDYN_HAVE_MUJOCO
 #include <mujoco/mujoco.h>
@@ -34,7 +36,7 @@ struct export_mjcf_options {
 std::string export_mjcf(const mechanism_description& m) {
   const std::string where = m.source.empty() ? m.name : m.source;
   std::optional<reference::assembled_pose> pose;
-  std::string pose_text = "the pose found without a home";
+  std::string pose_text;
   if (m.home) {
     const auto& h = *m.home;
     pose_text = "home: [";
@@ -45,11 +47,13 @@ std::string export_mjcf(const mechanism_description& m) {
       throw kinematics_error(kinematic_failure::unreachable, -1,
                              where + ": " + pose_text + ": some leg cannot reach its vertex within its joint ranges");
   } else {
-    pose = reference::find_assembly(m);
+    // Throws input_error naming the config when no pose qualifies.
+    const std::array<double, 6> automatic = gen::automatic_reference_pose(m).pose;
+    pose_text = gen::describe_reference_pose(automatic, true);
+    pose = reference::assemble(m, automatic);
     if (!pose)
       throw kinematics_error(kinematic_failure::unreachable, -1,
-                             where + ": home: missing, and no platform pose R = I on the grid of heights over the legs' base assembles "
-                                     "every leg within its joint ranges; give a home pose");
+                             where + ": " + pose_text + ": the reference cannot assemble every leg there; give a home pose");
   }
 
   // Compile it and check that the loops close at qpos0: each leg tip on its vertex.

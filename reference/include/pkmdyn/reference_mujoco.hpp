@@ -41,13 +41,6 @@ struct assembled_pose {
 std::optional<assembled_pose> assemble(const mechanism_description& mech,
                                        const std::array<double, 6>& pose);
 
-// An assembled configuration for a mechanism without a `home`: of the poses
-// R = I, p = c + (0, 0, +-k s / 12), k = 1..12 (c the mean of the legs'
-// first-joint origins, s the largest sum of a leg's lengths, prismatic ranges
-// and tip), the one that assembles with the best worst leg conditioning
-// (sigma_min / sigma_max of the tip Jacobian). nullopt when none assembles.
-std::optional<assembled_pose> find_assembly(const mechanism_description& mech);
-
 // The MJCF text of the mechanism. Bodies "leg<i>_link<j>" (i, j from 1) with
 // joints "leg<i>_joint<j>" (hinge or slide along the body z axis, body frame =
 // KK frame j for every joint value), body "platform" with free joint
@@ -137,7 +130,6 @@ class mujoco_reference {
   Eigen::Matrix3d tip_jacobian(std::size_t leg);
 
   friend std::optional<assembled_pose> assemble(const mechanism_description&, const std::array<double, 6>&);
-  friend std::optional<assembled_pose> find_assembly(const mechanism_description&);
 
   mechanism_description mech_;
   std::string mjcf_;
