@@ -55,7 +55,7 @@ direct_dynamics_result direct_dynamics(program& p, const sym_mechanism& m, const
   std::array<ex, 6> rhs;
   for (int r = 0; r < 6; ++r) rhs[r] = p.name(lambda[r] - lambda0.at(r));
   const ldlt_guard g{ref.inertia_threshold, status_inertia_singular,
-                     "the generalised inertia matrix I_M is not positive definite"};
+                     "the generalised inertia matrix I_M is not positive definite", inertia_pivot_relative};
   const std::array<ex, 6> y = ldlt_solve(p, ldlt_factor(p, I, &g), rhs);
   std::vector<ex> a0;
   for (std::size_t i = 0; i < m.legs.size(); ++i)

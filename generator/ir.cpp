@@ -86,9 +86,9 @@ class lowering {
       ir_ref r = convert(g.value);
       if (!g.absolute && r.negated) r = {emit(op_kind::neg, r.node), false};
       const int protects = g.protects.is_zero() ? -1 : convert(g.protects).node;
-      f_.guards.push_back(
-          {r.node, g.at_least, g.threshold.value, g.status, g.reason, g.absolute, protects, g.threshold.home,
-           g.threshold.amplification});
+      const ir_ref scale = g.scale.is_zero() ? ir_ref{} : convert(g.scale);
+      f_.guards.push_back({r.node, g.at_least, g.threshold.value, g.status, g.reason, g.absolute, protects,
+                           g.threshold.home, g.threshold.amplification, g.threshold.rounding, scale});
     }
     for (const auto& o : p_.outputs()) {
       ir_array arr{o.name, o.doc, {}, o.values.size()};
@@ -501,7 +501,10 @@ class lowering {
     for (const auto& g : f_.guards)
       if (g.protects < 0 || live[g.protects]) guards.push_back(g);
     f_.guards = guards;
-    for (const auto& g : f_.guards) mark(g.node);
+    for (const auto& g : f_.guards) {
+      mark(g.node);
+      mark(g.scale.node);
+    }
     std::vector<int> remap(f_.nodes.size(), -1);
     std::vector<ir_node> kept;
     for (std::size_t k = 0; k < f_.nodes.size(); ++k) {
@@ -516,6 +519,7 @@ class lowering {
     for (auto& g : f_.guards) {
       g.node = remap[g.node];
       g.protects = g.protects >= 0 ? remap[g.protects] : -1;
+      if (g.scale.node >= 0) g.scale.node = remap[g.scale.node];
     }
     for (auto& o : f_.outputs)
       for (auto& r : o.values) r.node = remap[r.node];
@@ -538,7 +542,7 @@ ir_function lower(const program& p, const std::string& name, const std::string& 
 
 double ir_guard::threshold_in(double epsilon) const {
   if (!(home > 0.0)) return threshold;
-  const double a = guard_margin * guard_rounding * epsilon, b = guard_margin * amplification * epsilon;
+  const double a = guard_margin * rounding * epsilon, b = guard_margin * amplification * epsilon;
   const double r = 0.5 * (a + std::sqrt(a * a + 4.0 * b));  // the root of r^2 - a r - b
   return std::max(threshold, r * home);
 }
@@ -560,6 +564,9 @@ op_counts ir_function::counts() const {
   for (const auto& o : outputs)
     for (const auto& r : o.values)
       if (r.negated && !(nodes[r.node].op == op_kind::constant)) ++c.add;
+  // A guard against a scale multiplies its threshold by the scale's value.
+  for (const auto& g : guards)
+    if (g.scale.node >= 0) ++c.mul;
   return c;
 }
 
@@ -579,7 +586,7 @@ int ir_function::evaluate(const std::vector<std::vector<double>>& in, std::vecto
       if (!std::isfinite(x)) return status_non_finite;
   std::vector<double> v(nodes.size());
   std::vector<std::vector<const ir_guard*>> guards_at(nodes.size());
-  for (const auto& g : guards) guards_at[g.node].push_back(&g);
+  for (const auto& g : guards) guards_at[g.checked_at()].push_back(&g);
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     const ir_node& n = nodes[k];
     const double a = n.a >= 0 ? v[n.a] : 0.0, b = n.b >= 0 ? v[n.b] : 0.0;
@@ -600,8 +607,9 @@ int ir_function::evaluate(const std::vector<std::vector<double>>& in, std::vecto
       case op_kind::asin: v[k] = std::asin(a); break;
     }
     for (const ir_guard* g : guards_at[k]) {
-      const double m = g->absolute ? std::fabs(v[k]) : v[k];
-      const double t = g->threshold_in(std::numeric_limits<double>::epsilon());
+      const double m = g->absolute ? std::fabs(v[g->node]) : v[g->node];
+      double t = g->threshold_in(std::numeric_limits<double>::epsilon());
+      if (g->scale.node >= 0) t *= g->scale.negated ? -v[g->scale.node] : v[g->scale.node];
       if (g->at_least ? !(m >= t) : !(m <= t)) return g->status;
     }
   }

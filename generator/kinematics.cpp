@@ -216,7 +216,7 @@ lu_factors lu_factor(program& p, const std::vector<ex>& B, const pivot_order& or
       M[6 * i + j] = p.name(lin + f.s2 * p.name(ang));
     }
   const ldlt_guard g{order.threshold, status_parallel_singular,
-                     "parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1)"};
+                     "parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1)", gram_pivot_relative};
   f.gram = ldlt_factor(p, M, guard ? &g : nullptr);
   return f;
 }

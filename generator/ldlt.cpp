@@ -18,10 +18,19 @@ ldlt_factors ldlt_factor(program& p, const std::vector<ex>& M, const ldlt_guard*
     }
     d[j] = p.name(s);
     f.inv_d[j] = p.name(pow(d[j], -1));
-    if (guard)
+    if (guard) {
       // Signed: a negative pivot (indefinite matrix) fails as well as a small one.
       p.guard(d[j], true, guard->threshold[j], guard->status,
               guard->what + ", pivot " + std::to_string(j + 1), false, f.inv_d[j]);
+      // Scale-free: of an SPD matrix, every term of d_j = M_jj - sum L_jk^2 d_k
+      // is at most M_jj, so d_j's rounding error is epsilons of M_jj however
+      // large M is, more as the pivots before it lose rank (ldlt_guard::relative).
+      // d_1 is M_11 itself.
+      if (j > 0)
+        p.guard(d[j], true, guard->relative, guard->status,
+                guard->what + ", pivot " + std::to_string(j + 1) + " small against its diagonal", false, f.inv_d[j],
+                M[6 * j + j]);
+    }
     for (int i = j + 1; i < 6; ++i) {
       ex t = M[6 * i + j];
       for (int k = 0; k < j; ++k) t -= f.L[6 * i + k] * v[k];

@@ -17,7 +17,7 @@ class body_printer {
 
   std::string run() {
     std::vector<std::vector<const ir_guard*>> guards_at(f_.nodes.size());
-    for (const auto& g : f_.guards) guards_at[g.node].push_back(&g);
+    for (const auto& g : f_.guards) guards_at[g.checked_at()].push_back(&g);
     const std::string scalar = d_.scalar();
     int next = 0;
     for (std::size_t k = 0; k < f_.nodes.size(); ++k) {
@@ -31,8 +31,10 @@ class body_printer {
         out_ += "  const " + scalar + " " + names_[k] + " = " + expression(n) + ";\n";
       }
       for (const ir_guard* g : guards_at[k]) {
-        const std::string v = g->absolute ? d_.call("abs") + "(" + names_[k] + ")" : names_[k];
-        out_ += "  if (!(" + v + (g->at_least ? " >= " : " <= ") + d_.threshold(*g) + ")) return " +
+        const std::string v = g->absolute ? d_.call("abs") + "(" + names_[g->node] + ")" : names_[g->node];
+        std::string t = d_.threshold(*g);
+        if (g->scale.node >= 0) t += " * " + std::string(g->scale.negated ? "-" : "") + names_[g->scale.node];
+        out_ += "  if (!(" + v + (g->at_least ? " >= " : " <= ") + t + ")) return " +
                 std::to_string(g->status) + ";  // " + g->reason + "\n";
       }
     }

@@ -60,7 +60,7 @@ int gough_stewart_fixed_kinematics_f(const float* R, const float* p, const float
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 458, div 12, add 246, cos 12, sin 12.
+// Operations: mul 463, div 12, add 246, cos 12, sin 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_jm_lu_d(const double* q, const double* R, const double* p, double* jm_lu);
 int gough_stewart_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* jm_lu);
@@ -79,7 +79,7 @@ int gough_stewart_fixed_jm_lu_f(const float* q, const float* R, const float* p, 
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1117, div 12, add 641, cos 12, sin 12.
+// Operations: mul 1122, div 12, add 641, cos 12, sin 12.
 // Checks first: 84 isfinite on the input elements (not counted).
 int gough_stewart_fixed_idm_ki_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int gough_stewart_fixed_idm_ki_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -98,7 +98,7 @@ int gough_stewart_fixed_idm_ki_full_f(const float* q, const float* qd, const flo
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1784, div 12, add 947, cos 12, sin 12.
+// Operations: mul 1789, div 12, add 947, cos 12, sin 12.
 // Checks first: 84 isfinite on the input elements (not counted).
 int gough_stewart_fixed_idm_noc_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int gough_stewart_fixed_idm_noc_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -117,7 +117,7 @@ int gough_stewart_fixed_idm_noc_full_f(const float* q, const float* qd, const fl
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 14880, div 24, add 11838, cos 12, sin 12.
+// Operations: mul 14885, div 24, add 11838, cos 12, sin 12.
 // Checks first: 84 isfinite on the input elements (not counted).
 int gough_stewart_fixed_idm_noc_full_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int gough_stewart_fixed_idm_noc_full_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -129,7 +129,7 @@ int gough_stewart_fixed_idm_noc_full_dense_f(const float* q, const float* qd, co
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4729, div 12, add 3148, cos 12, sin 12.
+// Operations: mul 4734, div 12, add 3148, cos 12, sin 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_inertia_noc_full_d(const double* q, const double* R, const double* p, double* inertia);
 int gough_stewart_fixed_inertia_noc_full_f(const float* q, const float* R, const float* p, float* inertia);
@@ -147,7 +147,7 @@ int gough_stewart_fixed_inertia_noc_full_f(const float* q, const float* R, const
 //   omegadot[3]: angular acceleration of the platform, in B (rad/s^2)
 // Outputs:
 //   D[1140]: regressor, 6 x 190 row-major: lambda = D chi (standard order)
-// Operations: mul 10284, div 12, add 7389, cos 12, sin 12.
+// Operations: mul 10289, div 12, add 7389, cos 12, sin 12.
 // Checks first: 78 isfinite on the input elements (not counted).
 int gough_stewart_fixed_regressor_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 int gough_stewart_fixed_regressor_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
@@ -179,7 +179,7 @@ int gough_stewart_fixed_idm_ki_full_lu_f(const float* q, const float* qd, const 
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3325, div 12, add 2263, cos 12, sin 12.
+// Operations: mul 3330, div 12, add 2263, cos 12, sin 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_inertia_ki_full_d(const double* q, const double* R, const double* p, double* inertia);
 int gough_stewart_fixed_inertia_ki_full_f(const float* q, const float* R, const float* p, float* inertia);
@@ -197,7 +197,7 @@ int gough_stewart_fixed_inertia_ki_full_f(const float* q, const float* R, const 
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1592, div 12, add 1029, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1597, div 12, add 1029, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int gough_stewart_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -215,7 +215,7 @@ int gough_stewart_fixed_pipeline_ki_full_f(const float* R, const float* p, const
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2420, div 12, add 1377, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2425, div 12, add 1377, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int gough_stewart_fixed_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -231,7 +231,7 @@ int gough_stewart_fixed_pipeline_noc_full_f(const float* R, const float* p, cons
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4400, div 18, add 3053, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 4410, div 18, add 3053, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -247,7 +247,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6523, div 18, add 4220, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 6533, div 18, add 4220, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -266,7 +266,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1065, div 12, add 602, cos 12, sin 12.
+// Operations: mul 1070, div 12, add 602, cos 12, sin 12.
 // Checks first: 84 isfinite on the input elements (not counted).
 int gough_stewart_fixed_idm_ki_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int gough_stewart_fixed_idm_ki_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -285,7 +285,7 @@ int gough_stewart_fixed_idm_ki_base_f(const float* q, const float* qd, const flo
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1714, div 12, add 902, cos 12, sin 12.
+// Operations: mul 1719, div 12, add 902, cos 12, sin 12.
 // Checks first: 84 isfinite on the input elements (not counted).
 int gough_stewart_fixed_idm_noc_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int gough_stewart_fixed_idm_noc_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -304,7 +304,7 @@ int gough_stewart_fixed_idm_noc_base_f(const float* q, const float* qd, const fl
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 13074, div 24, add 10035, cos 12, sin 12.
+// Operations: mul 13079, div 24, add 10035, cos 12, sin 12.
 // Checks first: 84 isfinite on the input elements (not counted).
 int gough_stewart_fixed_idm_noc_base_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int gough_stewart_fixed_idm_noc_base_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -316,7 +316,7 @@ int gough_stewart_fixed_idm_noc_base_dense_f(const float* q, const float* qd, co
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4097, div 12, add 2632, cos 12, sin 12.
+// Operations: mul 4102, div 12, add 2632, cos 12, sin 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_inertia_noc_base_d(const double* q, const double* R, const double* p, double* inertia);
 int gough_stewart_fixed_inertia_noc_base_f(const float* q, const float* R, const float* p, float* inertia);
@@ -334,7 +334,7 @@ int gough_stewart_fixed_inertia_noc_base_f(const float* q, const float* R, const
 //   omegadot[3]: angular acceleration of the platform, in B (rad/s^2)
 // Outputs:
 //   D[528]: regressor, 6 x 88 row-major: lambda = D chi_base (base parameters in the order of `pkmdyn baseparams`)
-// Operations: mul 8664, div 12, add 6201, cos 12, sin 12.
+// Operations: mul 8669, div 12, add 6201, cos 12, sin 12.
 // Checks first: 78 isfinite on the input elements (not counted).
 int gough_stewart_fixed_regressor_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 int gough_stewart_fixed_regressor_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
@@ -366,7 +366,7 @@ int gough_stewart_fixed_idm_ki_base_lu_f(const float* q, const float* qd, const 
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3033, div 12, add 2065, cos 12, sin 12.
+// Operations: mul 3038, div 12, add 2065, cos 12, sin 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_inertia_ki_base_d(const double* q, const double* R, const double* p, double* inertia);
 int gough_stewart_fixed_inertia_ki_base_f(const float* q, const float* R, const float* p, float* inertia);
@@ -384,7 +384,7 @@ int gough_stewart_fixed_inertia_ki_base_f(const float* q, const float* R, const 
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1543, div 12, add 984, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1548, div 12, add 984, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int gough_stewart_fixed_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -402,7 +402,7 @@ int gough_stewart_fixed_pipeline_ki_base_f(const float* R, const float* p, const
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2356, div 12, add 1332, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2361, div 12, add 1332, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -418,7 +418,7 @@ int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, cons
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4077, div 18, add 2812, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 4087, div 18, add 2812, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -434,7 +434,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5800, div 18, add 3649, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5810, div 18, add 3649, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);

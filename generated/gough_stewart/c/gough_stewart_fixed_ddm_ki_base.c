@@ -527,6 +527,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t485 = t482 + t484;
   const double t486 = t485 - t473;
   if (!(t486 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 3.3717842608558549e-07 * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t177 * t188;
   const double t489 = t202 * t488;
@@ -598,6 +599,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t555 = t554 - t525;
   const double t556 = t555 - t542;
   if (!(t556 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 3.3717842608558549e-07 * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t557 = 1.0 / t556;
   const double t558 = t258 * t265;
   const double t559 = t246 * t250;
@@ -689,6 +691,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t645 = t644 - t629;
   const double t646 = t645 - t631;
   if (!(t646 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 3.3717842608558549e-07 * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t647 = 1.0 / t646;
   const double t648 = t323 * t329;
   const double t649 = t310 * t314;
@@ -802,6 +805,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t757 = t756 - t740;
   const double t758 = t757 - t742;
   if (!(t758 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 3.3717842608558549e-07 * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t759 = 1.0 / t758;
   const double t760 = t374 * t389;
   const double t761 = t399 * t760;
@@ -939,6 +943,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t893 = t892 - t875;
   const double t894 = t893 - t877;
   if (!(t894 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t895 = 1.0 / t894;
   const double t896 = t376 * t386;
   const double t897 = t399 * t896;
@@ -2642,6 +2647,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t2594 = t2592 * t2593;
   const double t2595 = t2585 - t2594;
   if (!(t2595 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2595 >= 3.3720389317368296e-07 * t2585)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2596 = 1.0 / t2595;
   const double t2597 = t627 * t734;
   const double t2598 = t2597 - t716;
@@ -3336,6 +3342,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t3287 = t3259 - t3284;
   const double t3288 = t3287 - t3286;
   if (!(t3288 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3288 >= 3.3720389317368296e-07 * t3259)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3289 = 1.0 / t3288;
   const double t3290 = t734 * t867;
   const double t3291 = t3290 - t847;
@@ -4031,6 +4038,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t3981 = t3980 - t3977;
   const double t3982 = t3981 - t3979;
   if (!(t3982 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3982 >= 3.3720389317368296e-07 * t3937)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t3983 = 1.0 / t3982;
   const double t3984 = t867 * t895;
   const double t3985 = t847 * t3984;
@@ -4732,6 +4740,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t4681 = t4680 - t4676;
   const double t4682 = t4681 - t4678;
   if (!(t4682 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4682 >= 3.3720389317368296e-07 * t4625)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t4683 = 1.0 / t4682;
   const double t4684 = t847 * t895;
   const double t4685 = t734 * t3984;
@@ -5443,6 +5452,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t5391 = t5390 - t5385;
   const double t5392 = t5391 - t5387;
   if (!(t5392 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5392 >= 3.3720389317368296e-07 * t5318)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5393 = 1.0 / t5392;
   const double t5394 = t16 * omega[0];
   const double t5395 = t2 * omega[2];
@@ -7540,6 +7550,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
   if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.0100060655f * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -7611,6 +7622,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
   if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.0100060655f * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -7702,6 +7714,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
   if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.0100060655f * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -7815,6 +7828,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
   if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.0100060655f * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -7952,6 +7966,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
   if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t895 = 1.0f / t894;
   const float t896 = t376 * t386;
   const float t897 = t399 * t896;
@@ -9655,6 +9670,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t2594 = t2592 * t2593;
   const float t2595 = t2585 - t2594;
   if (!(t2595 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2595 >= 0.0330942795f * t2585)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2596 = 1.0f / t2595;
   const float t2597 = t627 * t734;
   const float t2598 = t2597 - t716;
@@ -10349,6 +10365,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t3287 = t3259 - t3284;
   const float t3288 = t3287 - t3286;
   if (!(t3288 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3288 >= 0.0330942795f * t3259)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3289 = 1.0f / t3288;
   const float t3290 = t734 * t867;
   const float t3291 = t3290 - t847;
@@ -11044,6 +11061,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t3981 = t3980 - t3977;
   const float t3982 = t3981 - t3979;
   if (!(t3982 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3982 >= 0.0330942795f * t3937)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t3983 = 1.0f / t3982;
   const float t3984 = t867 * t895;
   const float t3985 = t847 * t3984;
@@ -11745,6 +11763,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t4681 = t4680 - t4676;
   const float t4682 = t4681 - t4678;
   if (!(t4682 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4682 >= 0.0330942795f * t4625)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t4683 = 1.0f / t4682;
   const float t4684 = t847 * t895;
   const float t4685 = t734 * t3984;
@@ -12456,6 +12475,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t5391 = t5390 - t5385;
   const float t5392 = t5391 - t5387;
   if (!(t5392 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5392 >= 0.0330942795f * t5318)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5393 = 1.0f / t5392;
   const float t5394 = t16 * omega[0];
   const float t5395 = t2 * omega[2];

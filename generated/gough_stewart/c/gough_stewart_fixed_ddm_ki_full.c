@@ -527,6 +527,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t485 = t482 + t484;
   const double t486 = t485 - t473;
   if (!(t486 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 3.3717842608558549e-07 * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t177 * t188;
   const double t489 = t202 * t488;
@@ -598,6 +599,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t555 = t554 - t525;
   const double t556 = t555 - t542;
   if (!(t556 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 3.3717842608558549e-07 * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t557 = 1.0 / t556;
   const double t558 = t258 * t265;
   const double t559 = t246 * t250;
@@ -689,6 +691,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t645 = t644 - t629;
   const double t646 = t645 - t631;
   if (!(t646 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 3.3717842608558549e-07 * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t647 = 1.0 / t646;
   const double t648 = t323 * t329;
   const double t649 = t310 * t314;
@@ -802,6 +805,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t757 = t756 - t740;
   const double t758 = t757 - t742;
   if (!(t758 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 3.3717842608558549e-07 * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t759 = 1.0 / t758;
   const double t760 = t374 * t389;
   const double t761 = t399 * t760;
@@ -939,6 +943,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t893 = t892 - t875;
   const double t894 = t893 - t877;
   if (!(t894 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t895 = 1.0 / t894;
   const double t896 = t471 * t608;
   const double t897 = t471 * t540;
@@ -2743,6 +2748,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t2695 = t2672 + t2694;
   const double t2696 = t2695 - t2682;
   if (!(t2696 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2696 >= 3.3720389317368296e-07 * t2695)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2697 = 1.0 / t2696;
   const double t2698 = t627 * t734;
   const double t2699 = t2698 - t716;
@@ -3513,6 +3519,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t3464 = t3463 - t3432;
   const double t3465 = t3464 - t3450;
   if (!(t3465 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3465 >= 3.3720389317368296e-07 * t3463)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3466 = 1.0 / t3465;
   const double t3467 = t734 * t867;
   const double t3468 = t3467 - t847;
@@ -4296,6 +4303,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t4246 = t4245 - t4229;
   const double t4247 = t4246 - t4231;
   if (!(t4247 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4247 >= 3.3720389317368296e-07 * t4244)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4248 = 1.0 / t4247;
   const double t4249 = t867 * t895;
   const double t4250 = t847 * t4249;
@@ -5098,6 +5106,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t5047 = t5046 - t5009;
   const double t5048 = t5047 - t5031;
   if (!(t5048 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5048 >= 3.3720389317368296e-07 * t5044)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5049 = 1.0 / t5048;
   const double t5050 = t847 * t895;
   const double t5051 = t734 * t4249;
@@ -5923,6 +5932,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t5871 = t5870 - t5852;
   const double t5872 = t5871 - t5854;
   if (!(t5872 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5872 >= 3.3720389317368296e-07 * t5867)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5873 = 1.0 / t5872;
   const double t5874 = t16 * omega[0];
   const double t5875 = t2 * omega[2];
@@ -8104,6 +8114,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
   if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.0100060655f * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -8175,6 +8186,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
   if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.0100060655f * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -8266,6 +8278,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
   if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.0100060655f * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -8379,6 +8392,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
   if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.0100060655f * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -8516,6 +8530,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
   if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t895 = 1.0f / t894;
   const float t896 = t471 * t608;
   const float t897 = t471 * t540;
@@ -10320,6 +10335,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t2695 = t2672 + t2694;
   const float t2696 = t2695 - t2682;
   if (!(t2696 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2696 >= 0.0330942795f * t2695)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2697 = 1.0f / t2696;
   const float t2698 = t627 * t734;
   const float t2699 = t2698 - t716;
@@ -11090,6 +11106,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t3464 = t3463 - t3432;
   const float t3465 = t3464 - t3450;
   if (!(t3465 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3465 >= 0.0330942795f * t3463)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3466 = 1.0f / t3465;
   const float t3467 = t734 * t867;
   const float t3468 = t3467 - t847;
@@ -11873,6 +11890,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t4246 = t4245 - t4229;
   const float t4247 = t4246 - t4231;
   if (!(t4247 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4247 >= 0.0330942795f * t4244)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4248 = 1.0f / t4247;
   const float t4249 = t867 * t895;
   const float t4250 = t847 * t4249;
@@ -12675,6 +12693,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t5047 = t5046 - t5009;
   const float t5048 = t5047 - t5031;
   if (!(t5048 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5048 >= 0.0330942795f * t5044)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5049 = 1.0f / t5048;
   const float t5050 = t847 * t895;
   const float t5051 = t734 * t4249;
@@ -13500,6 +13519,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t5871 = t5870 - t5852;
   const float t5872 = t5871 - t5854;
   if (!(t5872 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5872 >= 0.0330942795f * t5867)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5873 = 1.0f / t5872;
   const float t5874 = t16 * omega[0];
   const float t5875 = t2 * omega[2];

@@ -527,6 +527,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t485 = t482 + t484;
   const double t486 = t485 - t473;
   if (!(t486 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 3.3717842608558549e-07 * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t177 * t188;
   const double t489 = t202 * t488;
@@ -598,6 +599,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t555 = t554 - t525;
   const double t556 = t555 - t542;
   if (!(t556 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 3.3717842608558549e-07 * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t557 = 1.0 / t556;
   const double t558 = t258 * t265;
   const double t559 = t246 * t250;
@@ -689,6 +691,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t645 = t644 - t629;
   const double t646 = t645 - t631;
   if (!(t646 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 3.3717842608558549e-07 * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t647 = 1.0 / t646;
   const double t648 = t323 * t329;
   const double t649 = t310 * t314;
@@ -802,6 +805,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t757 = t756 - t740;
   const double t758 = t757 - t742;
   if (!(t758 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 3.3717842608558549e-07 * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t759 = 1.0 / t758;
   const double t760 = t374 * t389;
   const double t761 = t399 * t760;
@@ -939,6 +943,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t893 = t892 - t875;
   const double t894 = t893 - t877;
   if (!(t894 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t895 = 1.0 / t894;
   const double t896 = t471 * t608;
   const double t897 = t471 * t540;
@@ -2985,6 +2990,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t2937 = t2931 + t2936;
   const double t2938 = t2937 - t2834;
   if (!(t2938 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2938 >= 3.3720389317368296e-07 * t2937)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2939 = 1.0 / t2938;
   const double t2940 = t627 * t734;
   const double t2941 = t2940 - t716;
@@ -3859,6 +3865,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t3810 = t3809 - t3588;
   const double t3811 = t3810 - t3706;
   if (!(t3811 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3811 >= 3.3720389317368296e-07 * t3809)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3812 = 1.0 / t3811;
   const double t3813 = t734 * t867;
   const double t3814 = t3813 - t847;
@@ -4828,6 +4835,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t4778 = t4777 - t4671;
   const double t4779 = t4778 - t4673;
   if (!(t4779 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4779 >= 3.3720389317368296e-07 * t4776)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4780 = 1.0 / t4779;
   const double t4781 = t867 * t895;
   const double t4782 = t847 * t4781;
@@ -5896,6 +5904,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t5845 = t5844 - t5623;
   const double t5846 = t5845 - t5739;
   if (!(t5846 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5846 >= 3.3720389317368296e-07 * t5842)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5847 = 1.0 / t5846;
   const double t5848 = t847 * t895;
   const double t5849 = t734 * t4781;
@@ -7066,6 +7075,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t7014 = t7013 - t6905;
   const double t7015 = t7014 - t6907;
   if (!(t7015 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7015 >= 3.3720389317368296e-07 * t7010)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7016 = 1.0 / t7015;
   const double t7017 = t16 * omega[0];
   const double t7018 = t2 * omega[2];
@@ -10100,6 +10110,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
   if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.0100060655f * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -10171,6 +10182,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
   if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.0100060655f * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -10262,6 +10274,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
   if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.0100060655f * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -10375,6 +10388,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
   if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.0100060655f * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -10512,6 +10526,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
   if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t895 = 1.0f / t894;
   const float t896 = t471 * t608;
   const float t897 = t471 * t540;
@@ -12558,6 +12573,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t2937 = t2931 + t2936;
   const float t2938 = t2937 - t2834;
   if (!(t2938 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2938 >= 0.0330942795f * t2937)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2939 = 1.0f / t2938;
   const float t2940 = t627 * t734;
   const float t2941 = t2940 - t716;
@@ -13432,6 +13448,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t3810 = t3809 - t3588;
   const float t3811 = t3810 - t3706;
   if (!(t3811 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3811 >= 0.0330942795f * t3809)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3812 = 1.0f / t3811;
   const float t3813 = t734 * t867;
   const float t3814 = t3813 - t847;
@@ -14401,6 +14418,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t4778 = t4777 - t4671;
   const float t4779 = t4778 - t4673;
   if (!(t4779 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4779 >= 0.0330942795f * t4776)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4780 = 1.0f / t4779;
   const float t4781 = t867 * t895;
   const float t4782 = t847 * t4781;
@@ -15469,6 +15487,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t5845 = t5844 - t5623;
   const float t5846 = t5845 - t5739;
   if (!(t5846 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5846 >= 0.0330942795f * t5842)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5847 = 1.0f / t5846;
   const float t5848 = t847 * t895;
   const float t5849 = t734 * t4781;
@@ -16639,6 +16658,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t7014 = t7013 - t6905;
   const float t7015 = t7014 - t6907;
   if (!(t7015 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7015 >= 0.0330942795f * t7010)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7016 = 1.0f / t7015;
   const float t7017 = t16 * omega[0];
   const float t7018 = t2 * omega[2];

@@ -527,6 +527,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t485 = t482 + t484;
   const double t486 = t485 - t473;
   if (!(t486 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 3.3717842608558549e-07 * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t177 * t188;
   const double t489 = t202 * t488;
@@ -598,6 +599,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t555 = t554 - t525;
   const double t556 = t555 - t542;
   if (!(t556 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 3.3717842608558549e-07 * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t557 = 1.0 / t556;
   const double t558 = t258 * t265;
   const double t559 = t246 * t250;
@@ -689,6 +691,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t645 = t644 - t629;
   const double t646 = t645 - t631;
   if (!(t646 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 3.3717842608558549e-07 * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t647 = 1.0 / t646;
   const double t648 = t323 * t329;
   const double t649 = t310 * t314;
@@ -802,6 +805,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t757 = t756 - t740;
   const double t758 = t757 - t742;
   if (!(t758 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 3.3717842608558549e-07 * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t759 = 1.0 / t758;
   const double t760 = t374 * t389;
   const double t761 = t399 * t760;
@@ -939,6 +943,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t893 = t892 - t875;
   const double t894 = t893 - t877;
   if (!(t894 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t895 = 1.0 / t894;
   const double t896 = t471 * t608;
   const double t897 = t471 * t540;
@@ -3272,6 +3277,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t3224 = t3218 + t3223;
   const double t3225 = t3224 - t3075;
   if (!(t3225 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3225 >= 3.3720389317368296e-07 * t3224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3226 = 1.0 / t3225;
   const double t3227 = t627 * t734;
   const double t3228 = t3227 - t716;
@@ -4326,6 +4332,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t4277 = t4276 - t4125;
   const double t4278 = t4277 - t4127;
   if (!(t4278 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4278 >= 3.3720389317368296e-07 * t4276)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4279 = 1.0 / t4278;
   const double t4280 = t734 * t867;
   const double t4281 = t4280 - t847;
@@ -5501,6 +5508,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t5451 = t5450 - t5298;
   const double t5452 = t5451 - t5300;
   if (!(t5452 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5452 >= 3.3720389317368296e-07 * t5449)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5453 = 1.0 / t5452;
   const double t5454 = t867 * t895;
   const double t5455 = t847 * t5454;
@@ -6801,6 +6809,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t6750 = t6749 - t6596;
   const double t6751 = t6750 - t6598;
   if (!(t6751 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6751 >= 3.3720389317368296e-07 * t6747)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6752 = 1.0 / t6751;
   const double t6753 = t847 * t895;
   const double t6754 = t734 * t5454;
@@ -8229,6 +8238,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t8177 = t8176 - t8022;
   const double t8178 = t8177 - t8024;
   if (!(t8178 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8178 >= 3.3720389317368296e-07 * t8173)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t8179 = 1.0 / t8178;
   const double t8180 = t16 * omega[0];
   const double t8181 = t2 * omega[2];
@@ -11394,6 +11404,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
   if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.0100060655f * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -11465,6 +11476,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
   if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.0100060655f * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -11556,6 +11568,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
   if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.0100060655f * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -11669,6 +11682,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
   if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.0100060655f * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -11806,6 +11820,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
   if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t895 = 1.0f / t894;
   const float t896 = t471 * t608;
   const float t897 = t471 * t540;
@@ -14139,6 +14154,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t3224 = t3218 + t3223;
   const float t3225 = t3224 - t3075;
   if (!(t3225 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3225 >= 0.0330942795f * t3224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3226 = 1.0f / t3225;
   const float t3227 = t627 * t734;
   const float t3228 = t3227 - t716;
@@ -15193,6 +15209,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t4277 = t4276 - t4125;
   const float t4278 = t4277 - t4127;
   if (!(t4278 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4278 >= 0.0330942795f * t4276)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4279 = 1.0f / t4278;
   const float t4280 = t734 * t867;
   const float t4281 = t4280 - t847;
@@ -16368,6 +16385,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t5451 = t5450 - t5298;
   const float t5452 = t5451 - t5300;
   if (!(t5452 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5452 >= 0.0330942795f * t5449)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5453 = 1.0f / t5452;
   const float t5454 = t867 * t895;
   const float t5455 = t847 * t5454;
@@ -17668,6 +17686,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t6750 = t6749 - t6596;
   const float t6751 = t6750 - t6598;
   if (!(t6751 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6751 >= 0.0330942795f * t6747)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6752 = 1.0f / t6751;
   const float t6753 = t847 * t895;
   const float t6754 = t734 * t5454;
@@ -19096,6 +19115,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t8177 = t8176 - t8022;
   const float t8178 = t8177 - t8024;
   if (!(t8178 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8178 >= 0.0330942795f * t8173)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t8179 = 1.0f / t8178;
   const float t8180 = t16 * omega[0];
   const float t8181 = t2 * omega[2];

@@ -63,7 +63,7 @@ int gough_stewart_geometry_kinematics_f(const float* R, const float* p, const fl
 //   geometry[24]: lengths (m), in this order: d1_1 r1_1 bx_1 by_1 d1_2 r1_2 bx_2 by_2 d1_3 r1_3 bx_3 by_3 d1_4 r1_4 bx_4 by_4 d1_5 r1_5 bx_5 by_5 d1_6 r1_6 bx_6 by_6
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 476, div 12, add 246, cos 12, sin 12.
+// Operations: mul 481, div 12, add 246, cos 12, sin 12.
 // Checks first: 54 isfinite on the input elements (not counted).
 int gough_stewart_geometry_jm_lu_d(const double* q, const double* R, const double* p, const double* geometry, double* jm_lu);
 int gough_stewart_geometry_jm_lu_f(const float* q, const float* R, const float* p, const float* geometry, float* jm_lu);
@@ -84,7 +84,7 @@ int gough_stewart_geometry_jm_lu_f(const float* q, const float* R, const float* 
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1532, div 12, add 1002, cos 12, sin 12.
+// Operations: mul 1537, div 12, add 1002, cos 12, sin 12.
 // Checks first: 298 isfinite on the input elements (not counted).
 int gough_stewart_geometry_idm_ki_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* lambda);
 int gough_stewart_geometry_idm_ki_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* lambda);
@@ -105,7 +105,7 @@ int gough_stewart_geometry_idm_ki_full_f(const float* q, const float* qd, const 
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 2181, div 12, add 1308, cos 12, sin 12.
+// Operations: mul 2186, div 12, add 1308, cos 12, sin 12.
 // Checks first: 298 isfinite on the input elements (not counted).
 int gough_stewart_geometry_idm_noc_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* lambda);
 int gough_stewart_geometry_idm_noc_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* lambda);
@@ -126,7 +126,7 @@ int gough_stewart_geometry_idm_noc_full_f(const float* q, const float* qd, const
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 17699, div 24, add 14558, cos 12, sin 12.
+// Operations: mul 17704, div 24, add 14558, cos 12, sin 12.
 // Checks first: 298 isfinite on the input elements (not counted).
 int gough_stewart_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* lambda);
 int gough_stewart_geometry_idm_noc_full_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* lambda);
@@ -140,7 +140,7 @@ int gough_stewart_geometry_idm_noc_full_dense_f(const float* q, const float* qd,
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 5610, div 12, add 4114, cos 12, sin 12.
+// Operations: mul 5615, div 12, add 4114, cos 12, sin 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_inertia_noc_full_d(const double* q, const double* R, const double* p, const double* geometry, const double* chi, double* inertia);
 int gough_stewart_geometry_inertia_noc_full_f(const float* q, const float* R, const float* p, const float* geometry, const float* chi, float* inertia);
@@ -159,7 +159,7 @@ int gough_stewart_geometry_inertia_noc_full_f(const float* q, const float* R, co
 //   geometry[24]: lengths (m), in this order: d1_1 r1_1 bx_1 by_1 d1_2 r1_2 bx_2 by_2 d1_3 r1_3 bx_3 by_3 d1_4 r1_4 bx_4 by_4 d1_5 r1_5 bx_5 by_5 d1_6 r1_6 bx_6 by_6
 // Outputs:
 //   D[1140]: regressor, 6 x 190 row-major: lambda = D chi (standard order)
-// Operations: mul 10304, div 12, add 7389, cos 12, sin 12.
+// Operations: mul 10309, div 12, add 7389, cos 12, sin 12.
 // Checks first: 102 isfinite on the input elements (not counted).
 int gough_stewart_geometry_regressor_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* geometry, double* D);
 int gough_stewart_geometry_regressor_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* geometry, float* D);
@@ -195,7 +195,7 @@ int gough_stewart_geometry_idm_ki_full_lu_f(const float* q, const float* qd, con
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4330, div 12, add 3214, cos 12, sin 12.
+// Operations: mul 4335, div 12, add 3214, cos 12, sin 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_inertia_ki_full_d(const double* q, const double* R, const double* p, const double* geometry, const double* chi, double* inertia);
 int gough_stewart_geometry_inertia_ki_full_f(const float* q, const float* R, const float* p, const float* geometry, const float* chi, float* inertia);
@@ -215,7 +215,7 @@ int gough_stewart_geometry_inertia_ki_full_f(const float* q, const float* R, con
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2039, div 12, add 1402, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2044, div 12, add 1402, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int gough_stewart_geometry_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -235,7 +235,7 @@ int gough_stewart_geometry_pipeline_ki_full_f(const float* R, const float* p, co
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2849, div 12, add 1750, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2854, div 12, add 1750, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -253,7 +253,7 @@ int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, c
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5861, div 18, add 4357, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5871, div 18, add 4357, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -271,7 +271,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7756, div 18, add 5542, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7766, div 18, add 5542, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -292,7 +292,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1346, div 12, add 834, cos 12, sin 12.
+// Operations: mul 1351, div 12, add 834, cos 12, sin 12.
 // Checks first: 196 isfinite on the input elements (not counted).
 int gough_stewart_geometry_idm_ki_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* lambda);
 int gough_stewart_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* lambda);
@@ -313,7 +313,7 @@ int gough_stewart_geometry_idm_ki_base_f(const float* q, const float* qd, const 
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 2003, div 12, add 1140, cos 12, sin 12.
+// Operations: mul 2008, div 12, add 1140, cos 12, sin 12.
 // Checks first: 196 isfinite on the input elements (not counted).
 int gough_stewart_geometry_idm_noc_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* lambda);
 int gough_stewart_geometry_idm_noc_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* lambda);
@@ -334,7 +334,7 @@ int gough_stewart_geometry_idm_noc_base_f(const float* q, const float* qd, const
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 16383, div 24, add 13286, cos 12, sin 12.
+// Operations: mul 16388, div 24, add 13286, cos 12, sin 12.
 // Checks first: 196 isfinite on the input elements (not counted).
 int gough_stewart_geometry_idm_noc_base_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* lambda);
 int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* lambda);
@@ -348,7 +348,7 @@ int gough_stewart_geometry_idm_noc_base_dense_f(const float* q, const float* qd,
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 5139, div 12, add 3646, cos 12, sin 12.
+// Operations: mul 5144, div 12, add 3646, cos 12, sin 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_inertia_noc_base_d(const double* q, const double* R, const double* p, const double* geometry, const double* chi_base, double* inertia);
 int gough_stewart_geometry_inertia_noc_base_f(const float* q, const float* R, const float* p, const float* geometry, const float* chi_base, float* inertia);
@@ -367,7 +367,7 @@ int gough_stewart_geometry_inertia_noc_base_f(const float* q, const float* R, co
 //   geometry[24]: lengths (m), in this order: d1_1 r1_1 bx_1 by_1 d1_2 r1_2 bx_2 by_2 d1_3 r1_3 bx_3 by_3 d1_4 r1_4 bx_4 by_4 d1_5 r1_5 bx_5 by_5 d1_6 r1_6 bx_6 by_6
 // Outputs:
 //   D[528]: regressor, 6 x 88 row-major: lambda = D chi_base (base parameters in the order of `pkmdyn baseparams`)
-// Operations: mul 8684, div 12, add 6201, cos 12, sin 12.
+// Operations: mul 8689, div 12, add 6201, cos 12, sin 12.
 // Checks first: 102 isfinite on the input elements (not counted).
 int gough_stewart_geometry_regressor_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* geometry, double* D);
 int gough_stewart_geometry_regressor_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* geometry, float* D);
@@ -403,7 +403,7 @@ int gough_stewart_geometry_idm_ki_base_lu_f(const float* q, const float* qd, con
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3866, div 12, add 2761, cos 12, sin 12.
+// Operations: mul 3871, div 12, add 2761, cos 12, sin 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_inertia_ki_base_d(const double* q, const double* R, const double* p, const double* geometry, const double* chi_base, double* inertia);
 int gough_stewart_geometry_inertia_ki_base_f(const float* q, const float* R, const float* p, const float* geometry, const float* chi_base, float* inertia);
@@ -423,7 +423,7 @@ int gough_stewart_geometry_inertia_ki_base_f(const float* q, const float* R, con
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1860, div 12, add 1234, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1865, div 12, add 1234, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -443,7 +443,7 @@ int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, co
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2652, div 12, add 1582, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2657, div 12, add 1582, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -461,7 +461,7 @@ int gough_stewart_geometry_pipeline_noc_base_f(const float* R, const float* p, c
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5201, div 18, add 3736, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5211, div 18, add 3736, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -479,7 +479,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7106, div 18, add 4906, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7116, div 18, add 4906, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);

@@ -585,6 +585,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t539 = t536 + t538;
   const double t540 = t539 - t527;
   if (!(t540 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 3.3717842608558549e-07 * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t541 = 1.0 / t540;
   const double t542 = t201 * t212;
   const double t543 = t226 * t542;
@@ -656,6 +657,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t609 = t608 - t594;
   const double t610 = t609 - t596;
   if (!(t610 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 3.3717842608558549e-07 * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t611 = 1.0 / t610;
   const double t612 = t276 * t291;
   const double t613 = t301 * t612;
@@ -747,6 +749,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t699 = t698 - t683;
   const double t700 = t699 - t685;
   if (!(t700 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 3.3717842608558549e-07 * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t701 = 1.0 / t700;
   const double t702 = t365 * t367;
   const double t703 = t377 * t702;
@@ -860,6 +863,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t811 = t810 - t794;
   const double t812 = t811 - t796;
   if (!(t812 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 3.3717842608558549e-07 * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t813 = 1.0 / t812;
   const double t814 = t441 * t447;
   const double t815 = t428 * t432;
@@ -997,6 +1001,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t947 = t946 - t929;
   const double t948 = t947 - t931;
   if (!(t948 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 3.3717842608558549e-07 * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t949 = 1.0 / t948;
   const double t950 = t525 * t592;
   const double t951 = t950 - t577;
@@ -3167,6 +3172,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t3115 = t3093 - t3114;
   const double t3116 = t3115 - t3111;
   if (!(t3116 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3116 >= 3.3720389317368296e-07 * t3115)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3117 = 1.0 / t3116;
   const double t3118 = t679 * t788;
   const double t3119 = t3118 - t769;
@@ -4113,6 +4119,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t4060 = t4059 - t4053;
   const double t4061 = t4060 - t4055;
   if (!(t4061 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4061 >= 3.3720389317368296e-07 * t4059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4062 = 1.0 / t4061;
   const double t4063 = t788 * t927;
   const double t4064 = t4063 - t902;
@@ -5086,6 +5093,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t5032 = t5031 - t5024;
   const double t5033 = t5032 - t5026;
   if (!(t5033 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5033 >= 3.3720389317368296e-07 * t5030)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5034 = 1.0 / t5033;
   const double t5035 = t927 * t949;
   const double t5036 = t902 * t5035;
@@ -6049,6 +6057,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t5994 = t5993 - t5985;
   const double t5995 = t5994 - t5987;
   if (!(t5995 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5995 >= 3.3720389317368296e-07 * t5991)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5996 = 1.0 / t5995;
   const double t5997 = t828 * t949;
   const double t5998 = t788 * t5035;
@@ -7024,6 +7033,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t6968 = t6967 - t6958;
   const double t6969 = t6968 - t6960;
   if (!(t6969 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6969 >= 3.3720389317368296e-07 * t6964)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6970 = 1.0 / t6969;
   const double t6971 = t22 * omega[0];
   const double t6972 = t4 * omega[2];
@@ -9650,6 +9660,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
   if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.0100060655f * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t212;
   const float t543 = t226 * t542;
@@ -9721,6 +9732,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t609 = t608 - t594;
   const float t610 = t609 - t596;
   if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.0100060655f * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t611 = 1.0f / t610;
   const float t612 = t276 * t291;
   const float t613 = t301 * t612;
@@ -9812,6 +9824,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
   if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.0100060655f * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t701 = 1.0f / t700;
   const float t702 = t365 * t367;
   const float t703 = t377 * t702;
@@ -9925,6 +9938,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
   if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.0100060655f * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t813 = 1.0f / t812;
   const float t814 = t441 * t447;
   const float t815 = t428 * t432;
@@ -10062,6 +10076,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t947 = t946 - t929;
   const float t948 = t947 - t931;
   if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.0100060655f * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t949 = 1.0f / t948;
   const float t950 = t525 * t592;
   const float t951 = t950 - t577;
@@ -12232,6 +12247,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t3115 = t3093 - t3114;
   const float t3116 = t3115 - t3111;
   if (!(t3116 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3116 >= 0.0330942795f * t3115)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3117 = 1.0f / t3116;
   const float t3118 = t679 * t788;
   const float t3119 = t3118 - t769;
@@ -13178,6 +13194,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t4060 = t4059 - t4053;
   const float t4061 = t4060 - t4055;
   if (!(t4061 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4061 >= 0.0330942795f * t4059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4062 = 1.0f / t4061;
   const float t4063 = t788 * t927;
   const float t4064 = t4063 - t902;
@@ -14151,6 +14168,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t5032 = t5031 - t5024;
   const float t5033 = t5032 - t5026;
   if (!(t5033 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5033 >= 0.0330942795f * t5030)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5034 = 1.0f / t5033;
   const float t5035 = t927 * t949;
   const float t5036 = t902 * t5035;
@@ -15114,6 +15132,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t5994 = t5993 - t5985;
   const float t5995 = t5994 - t5987;
   if (!(t5995 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5995 >= 0.0330942795f * t5991)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5996 = 1.0f / t5995;
   const float t5997 = t828 * t949;
   const float t5998 = t788 * t5035;
@@ -16089,6 +16108,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t6968 = t6967 - t6958;
   const float t6969 = t6968 - t6960;
   if (!(t6969 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6969 >= 0.0330942795f * t6964)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6970 = 1.0f / t6969;
   const float t6971 = t22 * omega[0];
   const float t6972 = t4 * omega[2];

@@ -585,6 +585,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t539 = t536 + t538;
   const double t540 = t539 - t527;
   if (!(t540 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 3.3717842608558549e-07 * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t541 = 1.0 / t540;
   const double t542 = t201 * t221;
   const double t543 = t209 * t216;
@@ -656,6 +657,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t609 = t608 - t579;
   const double t610 = t609 - t596;
   if (!(t610 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 3.3717842608558549e-07 * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t611 = 1.0 / t610;
   const double t612 = t284 * t295;
   const double t613 = t277 * t291;
@@ -747,6 +749,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t699 = t698 - t683;
   const double t700 = t699 - t685;
   if (!(t700 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 3.3717842608558549e-07 * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t701 = 1.0 / t700;
   const double t702 = t352 * t367;
   const double t703 = t359 * t372;
@@ -860,6 +863,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t811 = t810 - t794;
   const double t812 = t811 - t796;
   if (!(t812 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 3.3717842608558549e-07 * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t813 = 1.0 / t812;
   const double t814 = t437 * t447;
   const double t815 = t428 * t443;
@@ -997,6 +1001,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t947 = t946 - t908;
   const double t948 = t947 - t931;
   if (!(t948 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 3.3717842608558549e-07 * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t949 = 1.0 / t948;
   const double t950 = t57 * t58;
   const double t951 = t62 * t63;
@@ -3497,6 +3502,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t3445 = t3423 + t3444;
   const double t3446 = t3445 - t3439;
   if (!(t3446 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3446 >= 3.3720389317368296e-07 * t3445)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3447 = 1.0 / t3446;
   const double t3448 = t679 * t906;
   const double t3449 = t679 * t788;
@@ -4592,6 +4598,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t4539 = t4538 - t4530;
   const double t4540 = t4539 - t4532;
   if (!(t4540 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4540 >= 3.3720389317368296e-07 * t4538)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4541 = 1.0 / t4540;
   const double t4542 = t788 * t813;
   const double t4543 = t788 * t929;
@@ -5703,6 +5710,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t5649 = t5648 - t5628;
   const double t5650 = t5649 - t5641;
   if (!(t5650 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5650 >= 3.3720389317368296e-07 * t5647)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5651 = 1.0 / t5650;
   const double t5652 = t929 * t949;
   const double t5653 = t849 * t5652;
@@ -6817,6 +6825,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t6762 = t6761 - t6751;
   const double t6763 = t6762 - t6753;
   if (!(t6763 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6763 >= 3.3720389317368296e-07 * t6759)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6764 = 1.0 / t6763;
   const double t6765 = t834 * t949;
   const double t6766 = t849 * t949;
@@ -7946,6 +7955,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t7890 = t7889 - t7863;
   const double t7891 = t7890 - t7880;
   if (!(t7891 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7891 >= 3.3720389317368296e-07 * t7886)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7892 = 1.0 / t7891;
   const double t7893 = t22 * omega[1];
   const double t7894 = t13 * omega[2];
@@ -10931,6 +10941,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
   if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.0100060655f * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t221;
   const float t543 = t209 * t216;
@@ -11002,6 +11013,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t609 = t608 - t579;
   const float t610 = t609 - t596;
   if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.0100060655f * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t611 = 1.0f / t610;
   const float t612 = t284 * t295;
   const float t613 = t277 * t291;
@@ -11093,6 +11105,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
   if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.0100060655f * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t701 = 1.0f / t700;
   const float t702 = t352 * t367;
   const float t703 = t359 * t372;
@@ -11206,6 +11219,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
   if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.0100060655f * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t813 = 1.0f / t812;
   const float t814 = t437 * t447;
   const float t815 = t428 * t443;
@@ -11343,6 +11357,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t947 = t946 - t908;
   const float t948 = t947 - t931;
   if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.0100060655f * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t949 = 1.0f / t948;
   const float t950 = t57 * t58;
   const float t951 = t62 * t63;
@@ -13843,6 +13858,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t3445 = t3423 + t3444;
   const float t3446 = t3445 - t3439;
   if (!(t3446 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3446 >= 0.0330942795f * t3445)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3447 = 1.0f / t3446;
   const float t3448 = t679 * t906;
   const float t3449 = t679 * t788;
@@ -14938,6 +14954,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t4539 = t4538 - t4530;
   const float t4540 = t4539 - t4532;
   if (!(t4540 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4540 >= 0.0330942795f * t4538)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4541 = 1.0f / t4540;
   const float t4542 = t788 * t813;
   const float t4543 = t788 * t929;
@@ -16049,6 +16066,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t5649 = t5648 - t5628;
   const float t5650 = t5649 - t5641;
   if (!(t5650 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5650 >= 0.0330942795f * t5647)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5651 = 1.0f / t5650;
   const float t5652 = t929 * t949;
   const float t5653 = t849 * t5652;
@@ -17163,6 +17181,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t6762 = t6761 - t6751;
   const float t6763 = t6762 - t6753;
   if (!(t6763 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6763 >= 0.0330942795f * t6759)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6764 = 1.0f / t6763;
   const float t6765 = t834 * t949;
   const float t6766 = t849 * t949;
@@ -18292,6 +18311,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t7890 = t7889 - t7863;
   const float t7891 = t7890 - t7880;
   if (!(t7891 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7891 >= 0.0330942795f * t7886)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7892 = 1.0f / t7891;
   const float t7893 = t22 * omega[1];
   const float t7894 = t13 * omega[2];

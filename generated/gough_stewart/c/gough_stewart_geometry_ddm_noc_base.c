@@ -585,6 +585,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t539 = t536 + t538;
   const double t540 = t539 - t527;
   if (!(t540 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 3.3717842608558549e-07 * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t541 = 1.0 / t540;
   const double t542 = t201 * t212;
   const double t543 = t226 * t542;
@@ -656,6 +657,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t609 = t608 - t594;
   const double t610 = t609 - t596;
   if (!(t610 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 3.3717842608558549e-07 * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t611 = 1.0 / t610;
   const double t612 = t276 * t291;
   const double t613 = t301 * t612;
@@ -747,6 +749,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t699 = t698 - t683;
   const double t700 = t699 - t685;
   if (!(t700 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 3.3717842608558549e-07 * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t701 = 1.0 / t700;
   const double t702 = t365 * t367;
   const double t703 = t377 * t702;
@@ -860,6 +863,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t811 = t810 - t794;
   const double t812 = t811 - t796;
   if (!(t812 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 3.3717842608558549e-07 * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t813 = 1.0 / t812;
   const double t814 = t441 * t447;
   const double t815 = t428 * t432;
@@ -997,6 +1001,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t947 = t946 - t929;
   const double t948 = t947 - t931;
   if (!(t948 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 3.3717842608558549e-07 * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t949 = 1.0 / t948;
   const double t950 = t525 * t592;
   const double t951 = t950 - t577;
@@ -3587,6 +3592,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t3535 = t3529 + t3534;
   const double t3536 = t3535 - t3404;
   if (!(t3536 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3536 >= 3.3720389317368296e-07 * t3535)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3537 = 1.0 / t3536;
   const double t3538 = t679 * t788;
   const double t3539 = t3538 - t769;
@@ -4773,6 +4779,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t4720 = t4719 - t4586;
   const double t4721 = t4720 - t4588;
   if (!(t4721 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4721 >= 3.3720389317368296e-07 * t4719)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4722 = 1.0 / t4721;
   const double t4723 = t788 * t813;
   const double t4724 = t788 * t927;
@@ -6102,6 +6109,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t6048 = t6047 - t5777;
   const double t6049 = t6048 - t5915;
   if (!(t6049 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6049 >= 3.3720389317368296e-07 * t6046)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t6050 = 1.0 / t6049;
   const double t6051 = t927 * t949;
   const double t6052 = t902 * t6051;
@@ -7557,6 +7565,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t7502 = t7501 - t7366;
   const double t7503 = t7502 - t7368;
   if (!(t7503 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7503 >= 3.3720389317368296e-07 * t7499)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t7504 = 1.0 / t7503;
   const double t7505 = t788 * t6051;
   const double t7506 = t902 * t949;
@@ -9152,6 +9161,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t9096 = t9095 - t8959;
   const double t9097 = t9096 - t8961;
   if (!(t9097 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9097 >= 3.3720389317368296e-07 * t9092)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t9098 = 1.0 / t9097;
   const double t9099 = 0.89942686310255926 * t429;
   const double t9100 = t431 * t9099;
@@ -12725,6 +12735,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
   if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.0100060655f * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t212;
   const float t543 = t226 * t542;
@@ -12796,6 +12807,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t609 = t608 - t594;
   const float t610 = t609 - t596;
   if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.0100060655f * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t611 = 1.0f / t610;
   const float t612 = t276 * t291;
   const float t613 = t301 * t612;
@@ -12887,6 +12899,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
   if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.0100060655f * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t701 = 1.0f / t700;
   const float t702 = t365 * t367;
   const float t703 = t377 * t702;
@@ -13000,6 +13013,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
   if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.0100060655f * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t813 = 1.0f / t812;
   const float t814 = t441 * t447;
   const float t815 = t428 * t432;
@@ -13137,6 +13151,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t947 = t946 - t929;
   const float t948 = t947 - t931;
   if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.0100060655f * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t949 = 1.0f / t948;
   const float t950 = t525 * t592;
   const float t951 = t950 - t577;
@@ -15727,6 +15742,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t3535 = t3529 + t3534;
   const float t3536 = t3535 - t3404;
   if (!(t3536 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3536 >= 0.0330942795f * t3535)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3537 = 1.0f / t3536;
   const float t3538 = t679 * t788;
   const float t3539 = t3538 - t769;
@@ -16913,6 +16929,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t4720 = t4719 - t4586;
   const float t4721 = t4720 - t4588;
   if (!(t4721 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4721 >= 0.0330942795f * t4719)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4722 = 1.0f / t4721;
   const float t4723 = t788 * t813;
   const float t4724 = t788 * t927;
@@ -18242,6 +18259,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t6048 = t6047 - t5777;
   const float t6049 = t6048 - t5915;
   if (!(t6049 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6049 >= 0.0330942795f * t6046)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t6050 = 1.0f / t6049;
   const float t6051 = t927 * t949;
   const float t6052 = t902 * t6051;
@@ -19697,6 +19715,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t7502 = t7501 - t7366;
   const float t7503 = t7502 - t7368;
   if (!(t7503 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7503 >= 0.0330942795f * t7499)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t7504 = 1.0f / t7503;
   const float t7505 = t788 * t6051;
   const float t7506 = t902 * t949;
@@ -21292,6 +21311,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t9096 = t9095 - t8959;
   const float t9097 = t9096 - t8961;
   if (!(t9097 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9097 >= 0.0330942795f * t9092)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t9098 = 1.0f / t9097;
   const float t9099 = 0.899426877f * t429;
   const float t9100 = t431 * t9099;

@@ -585,6 +585,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t539 = t536 + t538;
   const double t540 = t539 - t527;
   if (!(t540 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 3.3717842608558549e-07 * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t541 = 1.0 / t540;
   const double t542 = t201 * t221;
   const double t543 = t209 * t216;
@@ -656,6 +657,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t609 = t608 - t579;
   const double t610 = t609 - t596;
   if (!(t610 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 3.3717842608558549e-07 * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t611 = 1.0 / t610;
   const double t612 = t284 * t295;
   const double t613 = t277 * t291;
@@ -747,6 +749,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t699 = t698 - t683;
   const double t700 = t699 - t685;
   if (!(t700 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 3.3717842608558549e-07 * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t701 = 1.0 / t700;
   const double t702 = t352 * t367;
   const double t703 = t359 * t372;
@@ -860,6 +863,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t811 = t810 - t794;
   const double t812 = t811 - t796;
   if (!(t812 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 3.3717842608558549e-07 * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t813 = 1.0 / t812;
   const double t814 = t437 * t447;
   const double t815 = t428 * t443;
@@ -997,6 +1001,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t947 = t946 - t908;
   const double t948 = t947 - t931;
   if (!(t948 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 3.3717842608558549e-07 * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t949 = 1.0 / t948;
   const double t950 = t525 * t594;
   const double t951 = t950 - t577;
@@ -3913,6 +3918,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t3861 = t3855 + t3860;
   const double t3862 = t3861 - t3730;
   if (!(t3862 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3862 >= 3.3720389317368296e-07 * t3861)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3863 = 1.0 / t3862;
   const double t3864 = t679 * t906;
   const double t3865 = t679 * t788;
@@ -5254,6 +5260,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t5201 = t5200 - t5067;
   const double t5202 = t5201 - t5069;
   if (!(t5202 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5202 >= 3.3720389317368296e-07 * t5200)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t5203 = 1.0 / t5202;
   const double t5204 = t788 * t813;
   const double t5205 = t788 * t929;
@@ -6732,6 +6739,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t6678 = t6677 - t6407;
   const double t6679 = t6678 - t6545;
   if (!(t6679 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6679 >= 3.3720389317368296e-07 * t6676)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t6680 = 1.0 / t6679;
   const double t6681 = t929 * t949;
   const double t6682 = t929 * t6681;
@@ -8342,6 +8350,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t8287 = t8286 - t8013;
   const double t8288 = t8287 - t8153;
   if (!(t8288 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8288 >= 3.3720389317368296e-07 * t8284)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t8289 = 1.0 / t8288;
   const double t8290 = t838 * t949;
   const double t8291 = t722 * t6681;
@@ -10092,6 +10101,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t10036 = t10035 - t9899;
   const double t10037 = t10036 - t9901;
   if (!(t10037 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t10037 >= 3.3720389317368296e-07 * t10032)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t10038 = 1.0 / t10037;
   const double t10039 = t22 * omega[1];
   const double t10040 = t13 * omega[2];
@@ -14011,6 +14021,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
   if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.0100060655f * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t221;
   const float t543 = t209 * t216;
@@ -14082,6 +14093,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t609 = t608 - t579;
   const float t610 = t609 - t596;
   if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.0100060655f * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t611 = 1.0f / t610;
   const float t612 = t284 * t295;
   const float t613 = t277 * t291;
@@ -14173,6 +14185,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
   if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.0100060655f * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t701 = 1.0f / t700;
   const float t702 = t352 * t367;
   const float t703 = t359 * t372;
@@ -14286,6 +14299,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
   if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.0100060655f * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t813 = 1.0f / t812;
   const float t814 = t437 * t447;
   const float t815 = t428 * t443;
@@ -14423,6 +14437,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t947 = t946 - t908;
   const float t948 = t947 - t931;
   if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.0100060655f * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t949 = 1.0f / t948;
   const float t950 = t525 * t594;
   const float t951 = t950 - t577;
@@ -17339,6 +17354,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t3861 = t3855 + t3860;
   const float t3862 = t3861 - t3730;
   if (!(t3862 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3862 >= 0.0330942795f * t3861)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3863 = 1.0f / t3862;
   const float t3864 = t679 * t906;
   const float t3865 = t679 * t788;
@@ -18680,6 +18696,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t5201 = t5200 - t5067;
   const float t5202 = t5201 - t5069;
   if (!(t5202 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5202 >= 0.0330942795f * t5200)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t5203 = 1.0f / t5202;
   const float t5204 = t788 * t813;
   const float t5205 = t788 * t929;
@@ -20158,6 +20175,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t6678 = t6677 - t6407;
   const float t6679 = t6678 - t6545;
   if (!(t6679 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6679 >= 0.0330942795f * t6676)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t6680 = 1.0f / t6679;
   const float t6681 = t929 * t949;
   const float t6682 = t929 * t6681;
@@ -21768,6 +21786,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t8287 = t8286 - t8013;
   const float t8288 = t8287 - t8153;
   if (!(t8288 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8288 >= 0.0330942795f * t8284)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t8289 = 1.0f / t8288;
   const float t8290 = t838 * t949;
   const float t8291 = t722 * t6681;
@@ -23518,6 +23537,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t10036 = t10035 - t9899;
   const float t10037 = t10036 - t9901;
   if (!(t10037 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t10037 >= 0.0330942795f * t10032)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t10038 = 1.0f / t10037;
   const float t10039 = t22 * omega[1];
   const float t10040 = t13 * omega[2];

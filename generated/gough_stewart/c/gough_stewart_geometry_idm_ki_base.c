@@ -349,6 +349,7 @@ int gough_stewart_geometry_idm_ki_base_d(const double* q, const double* qd, cons
   const double t307 = t304 + t306;
   const double t308 = t307 - t295;
   if (!(t308 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= 3.3717842608558549e-07 * t307)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t309 = 1.0 / t308;
   const double t310 = R[3] * geometry[10];
   const double t311 = R[4] * geometry[11];
@@ -429,6 +430,7 @@ int gough_stewart_geometry_idm_ki_base_d(const double* q, const double* qd, cons
   const double t386 = t385 - t356;
   const double t387 = t386 - t373;
   if (!(t387 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= 3.3717842608558549e-07 * t385)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t388 = 1.0 / t387;
   const double t389 = t117 * t125;
   const double t390 = t135 * t389;
@@ -529,6 +531,7 @@ int gough_stewart_geometry_idm_ki_base_d(const double* q, const double* qd, cons
   const double t485 = t484 - t452;
   const double t486 = t485 - t471;
   if (!(t486 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= 3.3717842608558549e-07 * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t153 * t155;
   const double t489 = t169 * t488;
@@ -651,6 +654,7 @@ int gough_stewart_geometry_idm_ki_base_d(const double* q, const double* qd, cons
   const double t606 = t605 - t589;
   const double t607 = t606 - t591;
   if (!(t607 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= 3.3717842608558549e-07 * t603)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t608 = 1.0 / t607;
   const double t609 = t178 * t193;
   const double t610 = t203 * t609;
@@ -797,6 +801,7 @@ int gough_stewart_geometry_idm_ki_base_d(const double* q, const double* qd, cons
   const double t751 = t750 - t712;
   const double t752 = t751 - t735;
   if (!(t752 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= 3.3717842608558549e-07 * t747)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t753 = 1.0 / t752;
   const double t754 = t195 * t203;
   const double t755 = 0.68656947846475613 * t754;
@@ -2611,6 +2616,7 @@ int gough_stewart_geometry_idm_ki_base_f(const float* q, const float* qd, const 
   const float t307 = t304 + t306;
   const float t308 = t307 - t295;
   if (!(t308 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= 0.0100060655f * t307)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t309 = 1.0f / t308;
   const float t310 = R[3] * geometry[10];
   const float t311 = R[4] * geometry[11];
@@ -2691,6 +2697,7 @@ int gough_stewart_geometry_idm_ki_base_f(const float* q, const float* qd, const 
   const float t386 = t385 - t356;
   const float t387 = t386 - t373;
   if (!(t387 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= 0.0100060655f * t385)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t388 = 1.0f / t387;
   const float t389 = t117 * t125;
   const float t390 = t135 * t389;
@@ -2791,6 +2798,7 @@ int gough_stewart_geometry_idm_ki_base_f(const float* q, const float* qd, const 
   const float t485 = t484 - t452;
   const float t486 = t485 - t471;
   if (!(t486 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= 0.0100060655f * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t153 * t155;
   const float t489 = t169 * t488;
@@ -2913,6 +2921,7 @@ int gough_stewart_geometry_idm_ki_base_f(const float* q, const float* qd, const 
   const float t606 = t605 - t589;
   const float t607 = t606 - t591;
   if (!(t607 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= 0.0100060655f * t603)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t608 = 1.0f / t607;
   const float t609 = t178 * t193;
   const float t610 = t203 * t609;
@@ -3059,6 +3068,7 @@ int gough_stewart_geometry_idm_ki_base_f(const float* q, const float* qd, const 
   const float t751 = t750 - t712;
   const float t752 = t751 - t735;
   if (!(t752 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= 0.0100060655f * t747)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t753 = 1.0f / t752;
   const float t754 = t195 * t203;
   const float t755 = 0.686569452f * t754;

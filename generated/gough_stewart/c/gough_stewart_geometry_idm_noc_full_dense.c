@@ -349,6 +349,7 @@ int gough_stewart_geometry_idm_noc_full_dense_d(const double* q, const double* q
   const double t307 = t304 + t306;
   const double t308 = t307 - t295;
   if (!(t308 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= 3.3717842608558549e-07 * t307)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t309 = 1.0 / t308;
   const double t310 = t76 * t91;
   const double t311 = t85 * t96;
@@ -429,6 +430,7 @@ int gough_stewart_geometry_idm_noc_full_dense_d(const double* q, const double* q
   const double t386 = t385 - t371;
   const double t387 = t386 - t373;
   if (!(t387 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= 3.3717842608558549e-07 * t385)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t388 = 1.0 / t387;
   const double t389 = R[3] * geometry[14];
   const double t390 = R[4] * geometry[15];
@@ -529,6 +531,7 @@ int gough_stewart_geometry_idm_noc_full_dense_d(const double* q, const double* q
   const double t485 = t484 - t469;
   const double t486 = t485 - t471;
   if (!(t486 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= 3.3717842608558549e-07 * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t153 * t155;
   const double t489 = t169 * t488;
@@ -651,6 +654,7 @@ int gough_stewart_geometry_idm_noc_full_dense_d(const double* q, const double* q
   const double t606 = t605 - t589;
   const double t607 = t606 - t591;
   if (!(t607 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= 3.3717842608558549e-07 * t603)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t608 = 1.0 / t607;
   const double t609 = R[0] * geometry[22];
   const double t610 = R[1] * geometry[23];
@@ -797,6 +801,7 @@ int gough_stewart_geometry_idm_noc_full_dense_d(const double* q, const double* q
   const double t751 = t750 - t712;
   const double t752 = t751 - t735;
   if (!(t752 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= 3.3717842608558549e-07 * t747)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t753 = 1.0 / t752;
   const double t754 = t293 * t449;
   const double t755 = t293 * t369;
@@ -32700,6 +32705,7 @@ int gough_stewart_geometry_idm_noc_full_dense_f(const float* q, const float* qd,
   const float t307 = t304 + t306;
   const float t308 = t307 - t295;
   if (!(t308 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= 0.0100060655f * t307)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t309 = 1.0f / t308;
   const float t310 = t76 * t91;
   const float t311 = t85 * t96;
@@ -32780,6 +32786,7 @@ int gough_stewart_geometry_idm_noc_full_dense_f(const float* q, const float* qd,
   const float t386 = t385 - t371;
   const float t387 = t386 - t373;
   if (!(t387 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= 0.0100060655f * t385)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t388 = 1.0f / t387;
   const float t389 = R[3] * geometry[14];
   const float t390 = R[4] * geometry[15];
@@ -32880,6 +32887,7 @@ int gough_stewart_geometry_idm_noc_full_dense_f(const float* q, const float* qd,
   const float t485 = t484 - t469;
   const float t486 = t485 - t471;
   if (!(t486 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= 0.0100060655f * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t153 * t155;
   const float t489 = t169 * t488;
@@ -33002,6 +33010,7 @@ int gough_stewart_geometry_idm_noc_full_dense_f(const float* q, const float* qd,
   const float t606 = t605 - t589;
   const float t607 = t606 - t591;
   if (!(t607 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= 0.0100060655f * t603)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t608 = 1.0f / t607;
   const float t609 = R[0] * geometry[22];
   const float t610 = R[1] * geometry[23];
@@ -33148,6 +33157,7 @@ int gough_stewart_geometry_idm_noc_full_dense_f(const float* q, const float* qd,
   const float t751 = t750 - t712;
   const float t752 = t751 - t735;
   if (!(t752 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= 0.0100060655f * t747)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t753 = 1.0f / t752;
   const float t754 = t293 * t449;
   const float t755 = t293 * t369;

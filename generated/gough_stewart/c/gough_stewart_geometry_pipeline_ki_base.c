@@ -587,6 +587,7 @@ int gough_stewart_geometry_pipeline_ki_base_d(const double* R, const double* p, 
   const double t539 = t536 + t538;
   const double t540 = t539 - t527;
   if (!(t540 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 3.3717842608558549e-07 * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t541 = 1.0 / t540;
   const double t542 = t201 * t221;
   const double t543 = t209 * t216;
@@ -658,6 +659,7 @@ int gough_stewart_geometry_pipeline_ki_base_d(const double* R, const double* p, 
   const double t609 = t608 - t579;
   const double t610 = t609 - t596;
   if (!(t610 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 3.3717842608558549e-07 * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t611 = 1.0 / t610;
   const double t612 = t284 * t295;
   const double t613 = t277 * t291;
@@ -749,6 +751,7 @@ int gough_stewart_geometry_pipeline_ki_base_d(const double* R, const double* p, 
   const double t699 = t698 - t683;
   const double t700 = t699 - t685;
   if (!(t700 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 3.3717842608558549e-07 * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t701 = 1.0 / t700;
   const double t702 = t352 * t367;
   const double t703 = t359 * t372;
@@ -862,6 +865,7 @@ int gough_stewart_geometry_pipeline_ki_base_d(const double* R, const double* p, 
   const double t811 = t810 - t794;
   const double t812 = t811 - t796;
   if (!(t812 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 3.3717842608558549e-07 * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t813 = 1.0 / t812;
   const double t814 = t437 * t447;
   const double t815 = t428 * t443;
@@ -999,6 +1003,7 @@ int gough_stewart_geometry_pipeline_ki_base_d(const double* R, const double* p, 
   const double t947 = t946 - t908;
   const double t948 = t947 - t931;
   if (!(t948 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 3.3717842608558549e-07 * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t949 = 1.0 / t948;
   const double t950 = t427 * t428;
   const double t951 = t436 * t437;
@@ -3817,6 +3822,7 @@ int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, co
   const float t539 = t536 + t538;
   const float t540 = t539 - t527;
   if (!(t540 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= 0.0100060655f * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t541 = 1.0f / t540;
   const float t542 = t201 * t221;
   const float t543 = t209 * t216;
@@ -3888,6 +3894,7 @@ int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, co
   const float t609 = t608 - t579;
   const float t610 = t609 - t596;
   if (!(t610 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= 0.0100060655f * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t611 = 1.0f / t610;
   const float t612 = t284 * t295;
   const float t613 = t277 * t291;
@@ -3979,6 +3986,7 @@ int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, co
   const float t699 = t698 - t683;
   const float t700 = t699 - t685;
   if (!(t700 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= 0.0100060655f * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t701 = 1.0f / t700;
   const float t702 = t352 * t367;
   const float t703 = t359 * t372;
@@ -4092,6 +4100,7 @@ int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, co
   const float t811 = t810 - t794;
   const float t812 = t811 - t796;
   if (!(t812 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= 0.0100060655f * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t813 = 1.0f / t812;
   const float t814 = t437 * t447;
   const float t815 = t428 * t443;
@@ -4229,6 +4238,7 @@ int gough_stewart_geometry_pipeline_ki_base_f(const float* R, const float* p, co
   const float t947 = t946 - t908;
   const float t948 = t947 - t931;
   if (!(t948 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= 0.0100060655f * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t949 = 1.0f / t948;
   const float t950 = t427 * t428;
   const float t951 = t436 * t437;

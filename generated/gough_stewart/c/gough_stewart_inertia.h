@@ -60,7 +60,7 @@ int gough_stewart_inertia_kinematics_f(const float* R, const float* p, const flo
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 458, div 12, add 246, cos 12, sin 12.
+// Operations: mul 463, div 12, add 246, cos 12, sin 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 int gough_stewart_inertia_jm_lu_d(const double* q, const double* R, const double* p, double* jm_lu);
 int gough_stewart_inertia_jm_lu_f(const float* q, const float* R, const float* p, float* jm_lu);
@@ -80,7 +80,7 @@ int gough_stewart_inertia_jm_lu_f(const float* q, const float* R, const float* p
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1514, div 12, add 1002, cos 12, sin 12.
+// Operations: mul 1519, div 12, add 1002, cos 12, sin 12.
 // Checks first: 274 isfinite on the input elements (not counted).
 int gough_stewart_inertia_idm_ki_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* lambda);
 int gough_stewart_inertia_idm_ki_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* lambda);
@@ -100,7 +100,7 @@ int gough_stewart_inertia_idm_ki_full_f(const float* q, const float* qd, const f
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 2164, div 12, add 1308, cos 12, sin 12.
+// Operations: mul 2169, div 12, add 1308, cos 12, sin 12.
 // Checks first: 274 isfinite on the input elements (not counted).
 int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* lambda);
 int gough_stewart_inertia_idm_noc_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* lambda);
@@ -120,7 +120,7 @@ int gough_stewart_inertia_idm_noc_full_f(const float* q, const float* qd, const 
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 17639, div 24, add 14582, cos 12, sin 12.
+// Operations: mul 17644, div 24, add 14582, cos 12, sin 12.
 // Checks first: 274 isfinite on the input elements (not counted).
 int gough_stewart_inertia_idm_noc_full_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* lambda);
 int gough_stewart_inertia_idm_noc_full_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* lambda);
@@ -133,7 +133,7 @@ int gough_stewart_inertia_idm_noc_full_dense_f(const float* q, const float* qd, 
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 5579, div 12, add 4102, cos 12, sin 12.
+// Operations: mul 5584, div 12, add 4102, cos 12, sin 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_inertia_noc_full_d(const double* q, const double* R, const double* p, const double* chi, double* inertia);
 int gough_stewart_inertia_inertia_noc_full_f(const float* q, const float* R, const float* p, const float* chi, float* inertia);
@@ -151,7 +151,7 @@ int gough_stewart_inertia_inertia_noc_full_f(const float* q, const float* R, con
 //   omegadot[3]: angular acceleration of the platform, in B (rad/s^2)
 // Outputs:
 //   D[1140]: regressor, 6 x 190 row-major: lambda = D chi (standard order)
-// Operations: mul 10284, div 12, add 7389, cos 12, sin 12.
+// Operations: mul 10289, div 12, add 7389, cos 12, sin 12.
 // Checks first: 78 isfinite on the input elements (not counted).
 int gough_stewart_inertia_regressor_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 int gough_stewart_inertia_regressor_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
@@ -185,7 +185,7 @@ int gough_stewart_inertia_idm_ki_full_lu_f(const float* q, const float* qd, cons
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4331, div 12, add 3214, cos 12, sin 12.
+// Operations: mul 4336, div 12, add 3214, cos 12, sin 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_inertia_ki_full_d(const double* q, const double* R, const double* p, const double* chi, double* inertia);
 int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, const float* p, const float* chi, float* inertia);
@@ -204,7 +204,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1995, div 12, add 1390, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2000, div 12, add 1390, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int gough_stewart_inertia_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -223,7 +223,7 @@ int gough_stewart_inertia_pipeline_ki_full_f(const float* R, const float* p, con
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2809, div 12, add 1738, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2814, div 12, add 1738, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int gough_stewart_inertia_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -240,7 +240,7 @@ int gough_stewart_inertia_pipeline_noc_full_f(const float* R, const float* p, co
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5789, div 18, add 4345, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5799, div 18, add 4345, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -257,7 +257,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7743, div 18, add 5521, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7753, div 18, add 5521, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -277,7 +277,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1327, div 12, add 834, cos 12, sin 12.
+// Operations: mul 1332, div 12, add 834, cos 12, sin 12.
 // Checks first: 172 isfinite on the input elements (not counted).
 int gough_stewart_inertia_idm_ki_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* lambda);
 int gough_stewart_inertia_idm_ki_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* lambda);
@@ -297,7 +297,7 @@ int gough_stewart_inertia_idm_ki_base_f(const float* q, const float* qd, const f
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1987, div 12, add 1140, cos 12, sin 12.
+// Operations: mul 1992, div 12, add 1140, cos 12, sin 12.
 // Checks first: 172 isfinite on the input elements (not counted).
 int gough_stewart_inertia_idm_noc_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* lambda);
 int gough_stewart_inertia_idm_noc_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* lambda);
@@ -317,7 +317,7 @@ int gough_stewart_inertia_idm_noc_base_f(const float* q, const float* qd, const 
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 16329, div 24, add 13310, cos 12, sin 12.
+// Operations: mul 16334, div 24, add 13310, cos 12, sin 12.
 // Checks first: 172 isfinite on the input elements (not counted).
 int gough_stewart_inertia_idm_noc_base_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* lambda);
 int gough_stewart_inertia_idm_noc_base_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* lambda);
@@ -330,7 +330,7 @@ int gough_stewart_inertia_idm_noc_base_dense_f(const float* q, const float* qd, 
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 5111, div 12, add 3634, cos 12, sin 12.
+// Operations: mul 5116, div 12, add 3634, cos 12, sin 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_inertia_noc_base_d(const double* q, const double* R, const double* p, const double* chi_base, double* inertia);
 int gough_stewart_inertia_inertia_noc_base_f(const float* q, const float* R, const float* p, const float* chi_base, float* inertia);
@@ -348,7 +348,7 @@ int gough_stewart_inertia_inertia_noc_base_f(const float* q, const float* R, con
 //   omegadot[3]: angular acceleration of the platform, in B (rad/s^2)
 // Outputs:
 //   D[528]: regressor, 6 x 88 row-major: lambda = D chi_base (base parameters in the order of `pkmdyn baseparams`)
-// Operations: mul 8664, div 12, add 6201, cos 12, sin 12.
+// Operations: mul 8669, div 12, add 6201, cos 12, sin 12.
 // Checks first: 78 isfinite on the input elements (not counted).
 int gough_stewart_inertia_regressor_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 int gough_stewart_inertia_regressor_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
@@ -382,7 +382,7 @@ int gough_stewart_inertia_idm_ki_base_lu_f(const float* q, const float* qd, cons
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3877, div 12, add 2761, cos 12, sin 12.
+// Operations: mul 3882, div 12, add 2761, cos 12, sin 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_inertia_ki_base_d(const double* q, const double* R, const double* p, const double* chi_base, double* inertia);
 int gough_stewart_inertia_inertia_ki_base_f(const float* q, const float* R, const float* p, const float* chi_base, float* inertia);
@@ -401,7 +401,7 @@ int gough_stewart_inertia_inertia_ki_base_f(const float* q, const float* R, cons
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1808, div 12, add 1222, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1813, div 12, add 1222, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int gough_stewart_inertia_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -420,7 +420,7 @@ int gough_stewart_inertia_pipeline_ki_base_f(const float* R, const float* p, con
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2620, div 12, add 1570, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2625, div 12, add 1570, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -437,7 +437,7 @@ int gough_stewart_inertia_pipeline_noc_base_f(const float* R, const float* p, co
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5150, div 18, add 3724, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5160, div 18, add 3724, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -454,7 +454,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7088, div 18, add 4885, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7098, div 18, add 4885, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);

@@ -529,6 +529,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t485 = t482 + t484;
   const double t486 = t485 - t473;
   if (!(t486 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 3.3717842608558549e-07 * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t177 * t188;
   const double t489 = t202 * t488;
@@ -600,6 +601,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t555 = t554 - t525;
   const double t556 = t555 - t542;
   if (!(t556 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 3.3717842608558549e-07 * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t557 = 1.0 / t556;
   const double t558 = t258 * t265;
   const double t559 = t246 * t250;
@@ -691,6 +693,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t645 = t644 - t629;
   const double t646 = t645 - t631;
   if (!(t646 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 3.3717842608558549e-07 * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t647 = 1.0 / t646;
   const double t648 = t323 * t329;
   const double t649 = t310 * t314;
@@ -804,6 +807,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t757 = t756 - t740;
   const double t758 = t757 - t742;
   if (!(t758 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 3.3717842608558549e-07 * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t759 = 1.0 / t758;
   const double t760 = t374 * t389;
   const double t761 = t399 * t760;
@@ -941,6 +945,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t893 = t892 - t875;
   const double t894 = t893 - t877;
   if (!(t894 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t895 = 1.0 / t894;
   const double t896 = t52 * t57;
   const double t897 = t69 * t896;
@@ -3122,6 +3127,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t3072 = t3058 - t3071;
   const double t3073 = t3072 - t3068;
   if (!(t3073 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3073 >= 3.3720389317368296e-07 * t3072)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3074 = 1.0 / t3073;
   const double t3075 = t627 * t734;
   const double t3076 = t3075 - t716;
@@ -4068,6 +4074,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t4017 = t4016 - t4003;
   const double t4018 = t4017 - t4012;
   if (!(t4018 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4018 >= 3.3720389317368296e-07 * t4016)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4019 = 1.0 / t4018;
   const double t4020 = t734 * t867;
   const double t4021 = t4020 - t847;
@@ -5021,6 +5028,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t4969 = t4968 - t4952;
   const double t4970 = t4969 - t4963;
   if (!(t4970 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4970 >= 3.3720389317368296e-07 * t4967)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4971 = 1.0 / t4970;
   const double t4972 = t867 * t895;
   const double t4973 = t847 * t4972;
@@ -5983,6 +5991,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t5930 = t5929 - t5910;
   const double t5931 = t5930 - t5923;
   if (!(t5931 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5931 >= 3.3720389317368296e-07 * t5927)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5932 = 1.0 / t5931;
   const double t5933 = t847 * t895;
   const double t5934 = t734 * t4972;
@@ -6971,6 +6980,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t6917 = t6916 - t6907;
   const double t6918 = t6917 - t6909;
   if (!(t6918 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6918 >= 3.3720389317368296e-07 * t6913)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6919 = 1.0 / t6918;
   const double t6920 = t16 * omega[0];
   const double t6921 = t2 * omega[2];
@@ -9529,6 +9539,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
   if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.0100060655f * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -9600,6 +9611,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
   if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.0100060655f * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -9691,6 +9703,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
   if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.0100060655f * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -9804,6 +9817,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
   if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.0100060655f * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -9941,6 +9955,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
   if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t895 = 1.0f / t894;
   const float t896 = t52 * t57;
   const float t897 = t69 * t896;
@@ -12122,6 +12137,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t3072 = t3058 - t3071;
   const float t3073 = t3072 - t3068;
   if (!(t3073 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3073 >= 0.0330942795f * t3072)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3074 = 1.0f / t3073;
   const float t3075 = t627 * t734;
   const float t3076 = t3075 - t716;
@@ -13068,6 +13084,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t4017 = t4016 - t4003;
   const float t4018 = t4017 - t4012;
   if (!(t4018 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4018 >= 0.0330942795f * t4016)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4019 = 1.0f / t4018;
   const float t4020 = t734 * t867;
   const float t4021 = t4020 - t847;
@@ -14021,6 +14038,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t4969 = t4968 - t4952;
   const float t4970 = t4969 - t4963;
   if (!(t4970 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4970 >= 0.0330942795f * t4967)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4971 = 1.0f / t4970;
   const float t4972 = t867 * t895;
   const float t4973 = t847 * t4972;
@@ -14983,6 +15001,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t5930 = t5929 - t5910;
   const float t5931 = t5930 - t5923;
   if (!(t5931 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5931 >= 0.0330942795f * t5927)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5932 = 1.0f / t5931;
   const float t5933 = t847 * t895;
   const float t5934 = t734 * t4972;
@@ -15971,6 +15990,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t6917 = t6916 - t6907;
   const float t6918 = t6917 - t6909;
   if (!(t6918 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6918 >= 0.0330942795f * t6913)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6919 = 1.0f / t6918;
   const float t6920 = t16 * omega[0];
   const float t6921 = t2 * omega[2];

@@ -529,6 +529,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t485 = t482 + t484;
   const double t486 = t485 - t473;
   if (!(t486 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 3.3717842608558549e-07 * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t177 * t188;
   const double t489 = t202 * t488;
@@ -600,6 +601,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t555 = t554 - t525;
   const double t556 = t555 - t542;
   if (!(t556 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 3.3717842608558549e-07 * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t557 = 1.0 / t556;
   const double t558 = t258 * t265;
   const double t559 = t246 * t250;
@@ -691,6 +693,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t645 = t644 - t629;
   const double t646 = t645 - t631;
   if (!(t646 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 3.3717842608558549e-07 * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t647 = 1.0 / t646;
   const double t648 = t323 * t329;
   const double t649 = t310 * t314;
@@ -804,6 +807,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t757 = t756 - t740;
   const double t758 = t757 - t742;
   if (!(t758 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 3.3717842608558549e-07 * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t759 = 1.0 / t758;
   const double t760 = t374 * t389;
   const double t761 = t399 * t760;
@@ -941,6 +945,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t893 = t892 - t875;
   const double t894 = t893 - t877;
   if (!(t894 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t895 = 1.0 / t894;
   const double t896 = t396 * t399;
   const double t897 = t336 * t896;
@@ -3417,6 +3422,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t3367 = t3346 + t3366;
   const double t3368 = t3367 - t3361;
   if (!(t3368 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3368 >= 3.3720389317368296e-07 * t3367)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3369 = 1.0 / t3368;
   const double t3370 = t627 * t734;
   const double t3371 = t3370 - t716;
@@ -4516,6 +4522,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t4465 = t4464 - t4456;
   const double t4466 = t4465 - t4458;
   if (!(t4466 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4466 >= 3.3720389317368296e-07 * t4464)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4467 = 1.0 / t4466;
   const double t4468 = t734 * t867;
   const double t4469 = t4468 - t847;
@@ -5620,6 +5627,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t5568 = t5567 - t5547;
   const double t5569 = t5568 - t5560;
   if (!(t5569 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5569 >= 3.3720389317368296e-07 * t5566)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5570 = 1.0 / t5569;
   const double t5571 = t867 * t895;
   const double t5572 = t847 * t5571;
@@ -6739,6 +6747,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t6686 = t6685 - t6675;
   const double t6687 = t6686 - t6677;
   if (!(t6687 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6687 >= 3.3720389317368296e-07 * t6683)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6688 = 1.0 / t6687;
   const double t6689 = t847 * t895;
   const double t6690 = t734 * t5571;
@@ -7877,6 +7886,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t7823 = t7822 - t7796;
   const double t7824 = t7823 - t7813;
   if (!(t7824 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7824 >= 3.3720389317368296e-07 * t7819)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7825 = 1.0 / t7824;
   const double t7826 = t16 * omega[0];
   const double t7827 = t2 * omega[2];
@@ -10789,6 +10799,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
   if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.0100060655f * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -10860,6 +10871,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
   if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.0100060655f * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -10951,6 +10963,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
   if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.0100060655f * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -11064,6 +11077,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
   if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.0100060655f * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -11201,6 +11215,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
   if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t895 = 1.0f / t894;
   const float t896 = t396 * t399;
   const float t897 = t336 * t896;
@@ -13677,6 +13692,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t3367 = t3346 + t3366;
   const float t3368 = t3367 - t3361;
   if (!(t3368 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3368 >= 0.0330942795f * t3367)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3369 = 1.0f / t3368;
   const float t3370 = t627 * t734;
   const float t3371 = t3370 - t716;
@@ -14776,6 +14792,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t4465 = t4464 - t4456;
   const float t4466 = t4465 - t4458;
   if (!(t4466 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4466 >= 0.0330942795f * t4464)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4467 = 1.0f / t4466;
   const float t4468 = t734 * t867;
   const float t4469 = t4468 - t847;
@@ -15880,6 +15897,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t5568 = t5567 - t5547;
   const float t5569 = t5568 - t5560;
   if (!(t5569 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5569 >= 0.0330942795f * t5566)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5570 = 1.0f / t5569;
   const float t5571 = t867 * t895;
   const float t5572 = t847 * t5571;
@@ -16999,6 +17017,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t6686 = t6685 - t6675;
   const float t6687 = t6686 - t6677;
   if (!(t6687 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6687 >= 0.0330942795f * t6683)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6688 = 1.0f / t6687;
   const float t6689 = t847 * t895;
   const float t6690 = t734 * t5571;
@@ -18137,6 +18156,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t7823 = t7822 - t7796;
   const float t7824 = t7823 - t7813;
   if (!(t7824 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7824 >= 0.0330942795f * t7819)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7825 = 1.0f / t7824;
   const float t7826 = t16 * omega[0];
   const float t7827 = t2 * omega[2];

@@ -529,6 +529,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t485 = t482 + t484;
   const double t486 = t485 - t473;
   if (!(t486 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 3.3717842608558549e-07 * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t177 * t188;
   const double t489 = t202 * t488;
@@ -600,6 +601,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t555 = t554 - t525;
   const double t556 = t555 - t542;
   if (!(t556 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 3.3717842608558549e-07 * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t557 = 1.0 / t556;
   const double t558 = t258 * t265;
   const double t559 = t246 * t250;
@@ -691,6 +693,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t645 = t644 - t629;
   const double t646 = t645 - t631;
   if (!(t646 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 3.3717842608558549e-07 * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t647 = 1.0 / t646;
   const double t648 = t323 * t329;
   const double t649 = t310 * t314;
@@ -804,6 +807,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t757 = t756 - t740;
   const double t758 = t757 - t742;
   if (!(t758 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 3.3717842608558549e-07 * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t759 = 1.0 / t758;
   const double t760 = t374 * t389;
   const double t761 = t399 * t760;
@@ -941,6 +945,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t893 = t892 - t875;
   const double t894 = t893 - t877;
   if (!(t894 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t895 = 1.0 / t894;
   const double t896 = t471 * t608;
   const double t897 = t471 * t540;
@@ -3538,6 +3543,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t3488 = t3482 + t3487;
   const double t3489 = t3488 - t3357;
   if (!(t3489 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3489 >= 3.3720389317368296e-07 * t3488)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3490 = 1.0 / t3489;
   const double t3491 = t627 * t734;
   const double t3492 = t3491 - t716;
@@ -4724,6 +4730,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t4673 = t4672 - t4539;
   const double t4674 = t4673 - t4541;
   if (!(t4674 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4674 >= 3.3720389317368296e-07 * t4672)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4675 = 1.0 / t4674;
   const double t4676 = t734 * t867;
   const double t4677 = t4676 - t847;
@@ -6043,6 +6050,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t5991 = t5990 - t5856;
   const double t5992 = t5991 - t5858;
   if (!(t5992 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5992 >= 3.3720389317368296e-07 * t5989)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5993 = 1.0 / t5992;
   const double t5994 = t867 * t895;
   const double t5995 = t847 * t5994;
@@ -7499,6 +7507,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t7446 = t7445 - t7310;
   const double t7447 = t7446 - t7312;
   if (!(t7447 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7447 >= 3.3720389317368296e-07 * t7443)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t7448 = 1.0 / t7447;
   const double t7449 = t847 * t895;
   const double t7450 = t734 * t5994;
@@ -9096,6 +9105,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t9042 = t9041 - t8765;
   const double t9043 = t9042 - t8907;
   if (!(t9043 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9043 >= 3.3720389317368296e-07 * t9038)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t9044 = 1.0 / t9043;
   const double t9045 = t16 * omega[0];
   const double t9046 = t2 * omega[2];
@@ -12628,6 +12638,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
   if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.0100060655f * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -12699,6 +12710,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
   if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.0100060655f * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -12790,6 +12802,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
   if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.0100060655f * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -12903,6 +12916,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
   if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.0100060655f * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -13040,6 +13054,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
   if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t895 = 1.0f / t894;
   const float t896 = t471 * t608;
   const float t897 = t471 * t540;
@@ -15637,6 +15652,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t3488 = t3482 + t3487;
   const float t3489 = t3488 - t3357;
   if (!(t3489 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3489 >= 0.0330942795f * t3488)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3490 = 1.0f / t3489;
   const float t3491 = t627 * t734;
   const float t3492 = t3491 - t716;
@@ -16823,6 +16839,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t4673 = t4672 - t4539;
   const float t4674 = t4673 - t4541;
   if (!(t4674 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4674 >= 0.0330942795f * t4672)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4675 = 1.0f / t4674;
   const float t4676 = t734 * t867;
   const float t4677 = t4676 - t847;
@@ -18142,6 +18159,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t5991 = t5990 - t5856;
   const float t5992 = t5991 - t5858;
   if (!(t5992 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5992 >= 0.0330942795f * t5989)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5993 = 1.0f / t5992;
   const float t5994 = t867 * t895;
   const float t5995 = t847 * t5994;
@@ -19598,6 +19616,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t7446 = t7445 - t7310;
   const float t7447 = t7446 - t7312;
   if (!(t7447 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7447 >= 0.0330942795f * t7443)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t7448 = 1.0f / t7447;
   const float t7449 = t847 * t895;
   const float t7450 = t734 * t5994;
@@ -21195,6 +21214,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t9042 = t9041 - t8765;
   const float t9043 = t9042 - t8907;
   if (!(t9043 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9043 >= 0.0330942795f * t9038)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t9044 = 1.0f / t9043;
   const float t9045 = t16 * omega[0];
   const float t9046 = t2 * omega[2];

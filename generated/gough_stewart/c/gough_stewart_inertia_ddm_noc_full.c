@@ -529,6 +529,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t485 = t482 + t484;
   const double t486 = t485 - t473;
   if (!(t486 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 3.3717842608558549e-07 * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t487 = 1.0 / t486;
   const double t488 = t177 * t188;
   const double t489 = t202 * t488;
@@ -600,6 +601,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t555 = t554 - t525;
   const double t556 = t555 - t542;
   if (!(t556 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 3.3717842608558549e-07 * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t557 = 1.0 / t556;
   const double t558 = t258 * t265;
   const double t559 = t246 * t250;
@@ -691,6 +693,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t645 = t644 - t629;
   const double t646 = t645 - t631;
   if (!(t646 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 3.3717842608558549e-07 * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t647 = 1.0 / t646;
   const double t648 = t323 * t329;
   const double t649 = t310 * t314;
@@ -804,6 +807,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t757 = t756 - t740;
   const double t758 = t757 - t742;
   if (!(t758 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 3.3717842608558549e-07 * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t759 = 1.0 / t758;
   const double t760 = t374 * t389;
   const double t761 = t399 * t760;
@@ -941,6 +945,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t893 = t892 - t875;
   const double t894 = t893 - t877;
   if (!(t894 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t895 = 1.0 / t894;
   const double t896 = t471 * t608;
   const double t897 = t471 * t540;
@@ -3848,6 +3853,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t3798 = t3792 + t3797;
   const double t3799 = t3798 - t3667;
   if (!(t3799 >= 7.4211592601337435e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3799 >= 3.3720389317368296e-07 * t3798)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3800 = 1.0 / t3799;
   const double t3801 = t627 * t734;
   const double t3802 = t3801 - t716;
@@ -5190,6 +5196,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t5139 = t5138 - t4871;
   const double t5140 = t5139 - t5007;
   if (!(t5140 >= 3.0481019984427184e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5140 >= 3.3720389317368296e-07 * t5138)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t5141 = 1.0 / t5140;
   const double t5142 = t734 * t867;
   const double t5143 = t5142 - t847;
@@ -6665,6 +6672,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t6613 = t6612 - t6478;
   const double t6614 = t6613 - t6480;
   if (!(t6614 >= 5.6466606067196446e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6614 >= 3.3720389317368296e-07 * t6611)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t6615 = 1.0 / t6614;
   const double t6616 = t867 * t895;
   const double t6617 = t847 * t6616;
@@ -8278,6 +8286,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t8225 = t8224 - t8089;
   const double t8226 = t8225 - t8091;
   if (!(t8226 >= 2.8110446850194844e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8226 >= 3.3720389317368296e-07 * t8222)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t8227 = 1.0 / t8226;
   const double t8228 = t847 * t895;
   const double t8229 = t734 * t6616;
@@ -10031,6 +10040,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t9977 = t9976 - t9840;
   const double t9978 = t9977 - t9842;
   if (!(t9978 >= 2.7516330141162178e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9978 >= 3.3720389317368296e-07 * t9973)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t9979 = 1.0 / t9978;
   const double t9980 = t16 * omega[0];
   const double t9981 = t2 * omega[2];
@@ -13919,6 +13929,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t485 = t482 + t484;
   const float t486 = t485 - t473;
   if (!(t486 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= 0.0100060655f * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t487 = 1.0f / t486;
   const float t488 = t177 * t188;
   const float t489 = t202 * t488;
@@ -13990,6 +14001,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t555 = t554 - t525;
   const float t556 = t555 - t542;
   if (!(t556 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= 0.0100060655f * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t557 = 1.0f / t556;
   const float t558 = t258 * t265;
   const float t559 = t246 * t250;
@@ -14081,6 +14093,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t645 = t644 - t629;
   const float t646 = t645 - t631;
   if (!(t646 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= 0.0100060655f * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t647 = 1.0f / t646;
   const float t648 = t323 * t329;
   const float t649 = t310 * t314;
@@ -14194,6 +14207,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t757 = t756 - t740;
   const float t758 = t757 - t742;
   if (!(t758 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= 0.0100060655f * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t759 = 1.0f / t758;
   const float t760 = t374 * t389;
   const float t761 = t399 * t760;
@@ -14331,6 +14345,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t893 = t892 - t875;
   const float t894 = t893 - t877;
   if (!(t894 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t895 = 1.0f / t894;
   const float t896 = t471 * t608;
   const float t897 = t471 * t540;
@@ -17238,6 +17253,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t3798 = t3792 + t3797;
   const float t3799 = t3798 - t3667;
   if (!(t3799 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3799 >= 0.0330942795f * t3798)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3800 = 1.0f / t3799;
   const float t3801 = t627 * t734;
   const float t3802 = t3801 - t716;
@@ -18580,6 +18596,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t5139 = t5138 - t4871;
   const float t5140 = t5139 - t5007;
   if (!(t5140 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5140 >= 0.0330942795f * t5138)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t5141 = 1.0f / t5140;
   const float t5142 = t734 * t867;
   const float t5143 = t5142 - t847;
@@ -20055,6 +20072,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t6613 = t6612 - t6478;
   const float t6614 = t6613 - t6480;
   if (!(t6614 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6614 >= 0.0330942795f * t6611)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t6615 = 1.0f / t6614;
   const float t6616 = t867 * t895;
   const float t6617 = t847 * t6616;
@@ -21668,6 +21686,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t8225 = t8224 - t8089;
   const float t8226 = t8225 - t8091;
   if (!(t8226 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8226 >= 0.0330942795f * t8222)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t8227 = 1.0f / t8226;
   const float t8228 = t847 * t895;
   const float t8229 = t734 * t6616;
@@ -23421,6 +23440,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t9977 = t9976 - t9840;
   const float t9978 = t9977 - t9842;
   if (!(t9978 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9978 >= 0.0330942795f * t9973)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t9979 = 1.0f / t9978;
   const float t9980 = t16 * omega[0];
   const float t9981 = t2 * omega[2];

@@ -341,6 +341,7 @@ int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, cons
   const double t301 = t298 + t300;
   const double t302 = t301 - t289;
   if (!(t302 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= 3.3717842608558549e-07 * t301)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t303 = 1.0 / t302;
   const double t304 = t76 * t91;
   const double t305 = t85 * t96;
@@ -421,6 +422,7 @@ int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, cons
   const double t380 = t379 - t365;
   const double t381 = t380 - t367;
   if (!(t381 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= 3.3717842608558549e-07 * t379)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t382 = 1.0 / t381;
   const double t383 = t109 * t123;
   const double t384 = t117 * t129;
@@ -521,6 +523,7 @@ int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, cons
   const double t479 = t478 - t463;
   const double t480 = t479 - t465;
   if (!(t480 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= 3.3717842608558549e-07 * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t481 = 1.0 / t480;
   const double t482 = t153 * t155;
   const double t483 = t169 * t482;
@@ -637,6 +640,7 @@ int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, cons
   const double t594 = t593 - t577;
   const double t595 = t594 - t579;
   if (!(t595 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= 3.3717842608558549e-07 * t591)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t596 = 1.0 / t595;
   const double t597 = t178 * t193;
   const double t598 = t203 * t597;
@@ -777,6 +781,7 @@ int gough_stewart_inertia_idm_noc_full_d(const double* q, const double* qd, cons
   const double t733 = t732 - t715;
   const double t734 = t733 - t717;
   if (!(t734 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= 3.3717842608558549e-07 * t729)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t735 = 1.0 / t734;
   const double t736 = 0.43707129616286866 * q[17];
   const double t737 = t171 * t736;
@@ -3893,6 +3898,7 @@ int gough_stewart_inertia_idm_noc_full_f(const float* q, const float* qd, const 
   const float t301 = t298 + t300;
   const float t302 = t301 - t289;
   if (!(t302 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= 0.0100060655f * t301)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t303 = 1.0f / t302;
   const float t304 = t76 * t91;
   const float t305 = t85 * t96;
@@ -3973,6 +3979,7 @@ int gough_stewart_inertia_idm_noc_full_f(const float* q, const float* qd, const 
   const float t380 = t379 - t365;
   const float t381 = t380 - t367;
   if (!(t381 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= 0.0100060655f * t379)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t382 = 1.0f / t381;
   const float t383 = t109 * t123;
   const float t384 = t117 * t129;
@@ -4073,6 +4080,7 @@ int gough_stewart_inertia_idm_noc_full_f(const float* q, const float* qd, const 
   const float t479 = t478 - t463;
   const float t480 = t479 - t465;
   if (!(t480 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= 0.0100060655f * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t481 = 1.0f / t480;
   const float t482 = t153 * t155;
   const float t483 = t169 * t482;
@@ -4189,6 +4197,7 @@ int gough_stewart_inertia_idm_noc_full_f(const float* q, const float* qd, const 
   const float t594 = t593 - t577;
   const float t595 = t594 - t579;
   if (!(t595 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= 0.0100060655f * t591)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t596 = 1.0f / t595;
   const float t597 = t178 * t193;
   const float t598 = t203 * t597;
@@ -4329,6 +4338,7 @@ int gough_stewart_inertia_idm_noc_full_f(const float* q, const float* qd, const 
   const float t733 = t732 - t715;
   const float t734 = t733 - t717;
   if (!(t734 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= 0.0100060655f * t729)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t735 = 1.0f / t734;
   const float t736 = 0.437071294f * q[17];
   const float t737 = t171 * t736;

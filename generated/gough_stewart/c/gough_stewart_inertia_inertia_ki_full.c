@@ -327,6 +327,7 @@ int gough_stewart_inertia_inertia_ki_full_d(const double* q, const double* R, co
   const double t301 = t298 + t300;
   const double t302 = t301 - t289;
   if (!(t302 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= 3.3717842608558549e-07 * t301)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t303 = 1.0 / t302;
   const double t304 = R[6] * 0.068404028665133745;
   const double t305 = R[7] * 0.18793852415718168;
@@ -407,6 +408,7 @@ int gough_stewart_inertia_inertia_ki_full_d(const double* q, const double* R, co
   const double t380 = t379 - t350;
   const double t381 = t380 - t367;
   if (!(t381 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= 3.3717842608558549e-07 * t379)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t382 = 1.0 / t381;
   const double t383 = t117 * t125;
   const double t384 = t135 * t383;
@@ -507,6 +509,7 @@ int gough_stewart_inertia_inertia_ki_full_d(const double* q, const double* R, co
   const double t479 = t478 - t463;
   const double t480 = t479 - t465;
   if (!(t480 >= 1.731243148742052e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= 3.3717842608558549e-07 * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t481 = 1.0 / t480;
   const double t482 = t153 * t155;
   const double t483 = t169 * t482;
@@ -623,6 +626,7 @@ int gough_stewart_inertia_inertia_ki_full_d(const double* q, const double* R, co
   const double t594 = t593 - t577;
   const double t595 = t594 - t579;
   if (!(t595 >= 9.6392622319913668e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= 3.3717842608558549e-07 * t591)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t596 = 1.0 / t595;
   const double t597 = t317 - t318;
   const double t598 = t178 * t182;
@@ -763,6 +767,7 @@ int gough_stewart_inertia_inertia_ki_full_d(const double* q, const double* R, co
   const double t733 = t732 - t715;
   const double t734 = t733 - t717;
   if (!(t734 >= 9.4342188531869374e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= 3.3717842608558549e-07 * t729)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t735 = 1.0 / t734;
   const double t736 = t200 * t203;
   const double t737 = t195 * t203;
@@ -7968,6 +7973,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t301 = t298 + t300;
   const float t302 = t301 - t289;
   if (!(t302 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= 0.0100060655f * t301)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t303 = 1.0f / t302;
   const float t304 = R[6] * 0.0684040263f;
   const float t305 = R[7] * 0.187938526f;
@@ -8048,6 +8054,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t380 = t379 - t350;
   const float t381 = t380 - t367;
   if (!(t381 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= 0.0100060655f * t379)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t382 = 1.0f / t381;
   const float t383 = t117 * t125;
   const float t384 = t135 * t383;
@@ -8148,6 +8155,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t479 = t478 - t463;
   const float t480 = t479 - t465;
   if (!(t480 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= 0.0100060655f * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t481 = 1.0f / t480;
   const float t482 = t153 * t155;
   const float t483 = t169 * t482;
@@ -8264,6 +8272,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t594 = t593 - t577;
   const float t595 = t594 - t579;
   if (!(t595 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= 0.0100060655f * t591)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t596 = 1.0f / t595;
   const float t597 = t317 - t318;
   const float t598 = t178 * t182;
@@ -8404,6 +8413,7 @@ int gough_stewart_inertia_inertia_ki_full_f(const float* q, const float* R, cons
   const float t733 = t732 - t715;
   const float t734 = t733 - t717;
   if (!(t734 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= 0.0100060655f * t729)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t735 = 1.0f / t734;
   const float t736 = t200 * t203;
   const float t737 = t195 * t203;

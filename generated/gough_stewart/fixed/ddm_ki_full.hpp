@@ -31,7 +31,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4400, div 18, add 3053, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 4410, div 18, add 3053, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -563,6 +563,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t485 = t482 + t484;
   const T t486 = t485 - t473;
   if (!(t486 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t487 = T(1.0) / t486;
   const T t488 = t177 * t188;
   const T t489 = t202 * t488;
@@ -634,6 +635,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t555 = t554 - t525;
   const T t556 = t555 - t542;
   if (!(t556 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t557 = T(1.0) / t556;
   const T t558 = t258 * t265;
   const T t559 = t246 * t250;
@@ -725,6 +727,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t645 = t644 - t629;
   const T t646 = t645 - t631;
   if (!(t646 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t647 = T(1.0) / t646;
   const T t648 = t323 * t329;
   const T t649 = t310 * t314;
@@ -838,6 +841,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t757 = t756 - t740;
   const T t758 = t757 - t742;
   if (!(t758 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t759 = T(1.0) / t758;
   const T t760 = t374 * t389;
   const T t761 = t399 * t760;
@@ -975,6 +979,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t893 = t892 - t875;
   const T t894 = t893 - t877;
   if (!(t894 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t895 = T(1.0) / t894;
   const T t896 = t471 * t608;
   const T t897 = t471 * t540;
@@ -2779,6 +2784,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2695 = t2672 + t2694;
   const T t2696 = t2695 - t2682;
   if (!(t2696 >= guard_threshold<T>(7.4211592601337435e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2696 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2695)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2697 = T(1.0) / t2696;
   const T t2698 = t627 * t734;
   const T t2699 = t2698 - t716;
@@ -3549,6 +3555,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3464 = t3463 - t3432;
   const T t3465 = t3464 - t3450;
   if (!(t3465 >= guard_threshold<T>(3.0481019984427184e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3465 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3463)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3466 = T(1.0) / t3465;
   const T t3467 = t734 * t867;
   const T t3468 = t3467 - t847;
@@ -4332,6 +4339,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4246 = t4245 - t4229;
   const T t4247 = t4246 - t4231;
   if (!(t4247 >= guard_threshold<T>(5.6466606067196446e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4247 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4244)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4248 = T(1.0) / t4247;
   const T t4249 = t867 * t895;
   const T t4250 = t847 * t4249;
@@ -5134,6 +5142,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5047 = t5046 - t5009;
   const T t5048 = t5047 - t5031;
   if (!(t5048 >= guard_threshold<T>(2.8110446850194844e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5048 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5044)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5049 = T(1.0) / t5048;
   const T t5050 = t847 * t895;
   const T t5051 = t734 * t4249;
@@ -5959,6 +5968,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5871 = t5870 - t5852;
   const T t5872 = t5871 - t5854;
   if (!(t5872 >= guard_threshold<T>(2.7516330141162178e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5872 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5867)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t5873 = T(1.0) / t5872;
   const T t5874 = t16 * omega[0];
   const T t5875 = t2 * omega[2];

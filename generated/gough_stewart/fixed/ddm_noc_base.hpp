@@ -31,7 +31,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5800, div 18, add 3649, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5810, div 18, add 3649, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -563,6 +563,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t485 = t482 + t484;
   const T t486 = t485 - t473;
   if (!(t486 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t487 = T(1.0) / t486;
   const T t488 = t177 * t188;
   const T t489 = t202 * t488;
@@ -634,6 +635,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t555 = t554 - t525;
   const T t556 = t555 - t542;
   if (!(t556 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t557 = T(1.0) / t556;
   const T t558 = t258 * t265;
   const T t559 = t246 * t250;
@@ -725,6 +727,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t645 = t644 - t629;
   const T t646 = t645 - t631;
   if (!(t646 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t647 = T(1.0) / t646;
   const T t648 = t323 * t329;
   const T t649 = t310 * t314;
@@ -838,6 +841,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t757 = t756 - t740;
   const T t758 = t757 - t742;
   if (!(t758 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t759 = T(1.0) / t758;
   const T t760 = t374 * t389;
   const T t761 = t399 * t760;
@@ -975,6 +979,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t893 = t892 - t875;
   const T t894 = t893 - t877;
   if (!(t894 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t895 = T(1.0) / t894;
   const T t896 = t471 * t608;
   const T t897 = t471 * t540;
@@ -3021,6 +3026,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2937 = t2931 + t2936;
   const T t2938 = t2937 - t2834;
   if (!(t2938 >= guard_threshold<T>(7.4211592601337435e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2938 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2937)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2939 = T(1.0) / t2938;
   const T t2940 = t627 * t734;
   const T t2941 = t2940 - t716;
@@ -3895,6 +3901,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3810 = t3809 - t3588;
   const T t3811 = t3810 - t3706;
   if (!(t3811 >= guard_threshold<T>(3.0481019984427184e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3811 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3809)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3812 = T(1.0) / t3811;
   const T t3813 = t734 * t867;
   const T t3814 = t3813 - t847;
@@ -4864,6 +4871,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4778 = t4777 - t4671;
   const T t4779 = t4778 - t4673;
   if (!(t4779 >= guard_threshold<T>(5.6466606067196446e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4779 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4776)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4780 = T(1.0) / t4779;
   const T t4781 = t867 * t895;
   const T t4782 = t847 * t4781;
@@ -5932,6 +5940,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5845 = t5844 - t5623;
   const T t5846 = t5845 - t5739;
   if (!(t5846 >= guard_threshold<T>(2.8110446850194844e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5846 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5842)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5847 = T(1.0) / t5846;
   const T t5848 = t847 * t895;
   const T t5849 = t734 * t4781;
@@ -7102,6 +7111,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t7014 = t7013 - t6905;
   const T t7015 = t7014 - t6907;
   if (!(t7015 >= guard_threshold<T>(2.7516330141162178e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7015 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t7010)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t7016 = T(1.0) / t7015;
   const T t7017 = t16 * omega[0];
   const T t7018 = t2 * omega[2];

@@ -34,7 +34,7 @@ struct idm_noc_base_signature {
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1714, div 12, add 902, cos 12, sin 12.
+// Operations: mul 1719, div 12, add 902, cos 12, sin 12.
 // Checks first: 84 isfinite on the input elements (not counted).
 template <class T>
 int idm_noc_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, T* lambda) {
@@ -378,6 +378,7 @@ int idm_noc_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, 
   const T t301 = t298 + t300;
   const T t302 = t301 - t289;
   if (!(t302 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t301)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t303 = T(1.0) / t302;
   const T t304 = t76 * t91;
   const T t305 = t85 * t96;
@@ -458,6 +459,7 @@ int idm_noc_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, 
   const T t380 = t379 - t365;
   const T t381 = t380 - t367;
   if (!(t381 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t379)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t382 = T(1.0) / t381;
   const T t383 = t109 * t123;
   const T t384 = t117 * t129;
@@ -558,6 +560,7 @@ int idm_noc_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, 
   const T t479 = t478 - t463;
   const T t480 = t479 - t465;
   if (!(t480 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t481 = T(1.0) / t480;
   const T t482 = t153 * t155;
   const T t483 = t169 * t482;
@@ -674,6 +677,7 @@ int idm_noc_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, 
   const T t594 = t593 - t577;
   const T t595 = t594 - t579;
   if (!(t595 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t591)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t596 = T(1.0) / t595;
   const T t597 = t178 * t193;
   const T t598 = t203 * t597;
@@ -814,6 +818,7 @@ int idm_noc_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, 
   const T t733 = t732 - t715;
   const T t734 = t733 - t717;
   if (!(t734 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t729)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t735 = T(1.0) / t734;
   const T t736 = T(0.43707129616286866) * q[17];
   const T t737 = t171 * t736;

@@ -27,7 +27,7 @@ struct jm_lu_signature {
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 458, div 12, add 246, cos 12, sin 12.
+// Operations: mul 463, div 12, add 246, cos 12, sin 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
@@ -357,6 +357,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t301 = t298 + t300;
   const T t302 = t301 - t289;
   if (!(t302 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t301)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t303 = T(1.0) / t302;
   const T t304 = R[6] * T(0.068404028665133745);
   const T t305 = R[7] * T(0.18793852415718168);
@@ -437,6 +438,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t380 = t379 - t350;
   const T t381 = t380 - t367;
   if (!(t381 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t379)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t382 = T(1.0) / t381;
   const T t383 = t117 * t125;
   const T t384 = t135 * t383;
@@ -537,6 +539,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t479 = t478 - t463;
   const T t480 = t479 - t465;
   if (!(t480 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t481 = T(1.0) / t480;
   const T t482 = t153 * t155;
   const T t483 = t169 * t482;
@@ -653,6 +656,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t594 = t593 - t577;
   const T t595 = t594 - t579;
   if (!(t595 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t591)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t596 = T(1.0) / t595;
   const T t597 = t317 - t318;
   const T t598 = t178 * t182;
@@ -793,6 +797,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t733 = t732 - t715;
   const T t734 = t733 - t717;
   if (!(t734 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t729)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t735 = T(1.0) / t734;
   jm_lu[0] = t212;
   jm_lu[1] = -t222;

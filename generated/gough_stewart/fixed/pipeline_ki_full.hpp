@@ -33,7 +33,7 @@ struct pipeline_ki_full_signature {
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1592, div 12, add 1029, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 1597, div 12, add 1029, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, T* q, T* lambda, T* tau) {
@@ -567,6 +567,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t485 = t482 + t484;
   const T t486 = t485 - t473;
   if (!(t486 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t487 = T(1.0) / t486;
   const T t488 = t177 * t188;
   const T t489 = t202 * t488;
@@ -638,6 +639,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t555 = t554 - t525;
   const T t556 = t555 - t542;
   if (!(t556 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t557 = T(1.0) / t556;
   const T t558 = t258 * t265;
   const T t559 = t246 * t250;
@@ -729,6 +731,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t645 = t644 - t629;
   const T t646 = t645 - t631;
   if (!(t646 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t647 = T(1.0) / t646;
   const T t648 = t323 * t329;
   const T t649 = t310 * t314;
@@ -842,6 +845,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t757 = t756 - t740;
   const T t758 = t757 - t742;
   if (!(t758 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t759 = T(1.0) / t758;
   const T t760 = t374 * t389;
   const T t761 = t399 * t760;
@@ -979,6 +983,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t893 = t892 - t875;
   const T t894 = t893 - t877;
   if (!(t894 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t895 = T(1.0) / t894;
   const T t896 = t66 * t69;
   const T t897 = t8 * omega[0];

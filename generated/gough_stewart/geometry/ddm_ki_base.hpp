@@ -33,7 +33,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5201, div 18, add 3736, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5211, div 18, add 3736, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -623,6 +623,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t539 = t536 + t538;
   const T t540 = t539 - t527;
   if (!(t540 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t541 = T(1.0) / t540;
   const T t542 = t201 * t212;
   const T t543 = t226 * t542;
@@ -694,6 +695,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t609 = t608 - t594;
   const T t610 = t609 - t596;
   if (!(t610 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t611 = T(1.0) / t610;
   const T t612 = t276 * t291;
   const T t613 = t301 * t612;
@@ -785,6 +787,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t699 = t698 - t683;
   const T t700 = t699 - t685;
   if (!(t700 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t701 = T(1.0) / t700;
   const T t702 = t365 * t367;
   const T t703 = t377 * t702;
@@ -898,6 +901,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t811 = t810 - t794;
   const T t812 = t811 - t796;
   if (!(t812 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t813 = T(1.0) / t812;
   const T t814 = t441 * t447;
   const T t815 = t428 * t432;
@@ -1035,6 +1039,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t947 = t946 - t929;
   const T t948 = t947 - t931;
   if (!(t948 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t949 = T(1.0) / t948;
   const T t950 = t525 * t592;
   const T t951 = t950 - t577;
@@ -3205,6 +3210,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3115 = t3093 - t3114;
   const T t3116 = t3115 - t3111;
   if (!(t3116 >= guard_threshold<T>(7.4211592601337435e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3116 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3115)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3117 = T(1.0) / t3116;
   const T t3118 = t679 * t788;
   const T t3119 = t3118 - t769;
@@ -4151,6 +4157,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4060 = t4059 - t4053;
   const T t4061 = t4060 - t4055;
   if (!(t4061 >= guard_threshold<T>(3.0481019984427184e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4061 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4062 = T(1.0) / t4061;
   const T t4063 = t788 * t927;
   const T t4064 = t4063 - t902;
@@ -5124,6 +5131,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5032 = t5031 - t5024;
   const T t5033 = t5032 - t5026;
   if (!(t5033 >= guard_threshold<T>(5.6466606067196446e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5033 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5030)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5034 = T(1.0) / t5033;
   const T t5035 = t927 * t949;
   const T t5036 = t902 * t5035;
@@ -6087,6 +6095,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5994 = t5993 - t5985;
   const T t5995 = t5994 - t5987;
   if (!(t5995 >= guard_threshold<T>(2.8110446850194844e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5995 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5991)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5996 = T(1.0) / t5995;
   const T t5997 = t828 * t949;
   const T t5998 = t788 * t5035;
@@ -7062,6 +7071,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6968 = t6967 - t6958;
   const T t6969 = t6968 - t6960;
   if (!(t6969 >= guard_threshold<T>(2.7516330141162178e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6969 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6964)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6970 = T(1.0) / t6969;
   const T t6971 = t22 * omega[0];
   const T t6972 = t4 * omega[2];

@@ -33,7 +33,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5861, div 18, add 4357, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 5871, div 18, add 4357, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -623,6 +623,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t539 = t536 + t538;
   const T t540 = t539 - t527;
   if (!(t540 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t541 = T(1.0) / t540;
   const T t542 = t201 * t221;
   const T t543 = t209 * t216;
@@ -694,6 +695,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t609 = t608 - t579;
   const T t610 = t609 - t596;
   if (!(t610 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t611 = T(1.0) / t610;
   const T t612 = t284 * t295;
   const T t613 = t277 * t291;
@@ -785,6 +787,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t699 = t698 - t683;
   const T t700 = t699 - t685;
   if (!(t700 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t701 = T(1.0) / t700;
   const T t702 = t352 * t367;
   const T t703 = t359 * t372;
@@ -898,6 +901,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t811 = t810 - t794;
   const T t812 = t811 - t796;
   if (!(t812 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t813 = T(1.0) / t812;
   const T t814 = t437 * t447;
   const T t815 = t428 * t443;
@@ -1035,6 +1039,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t947 = t946 - t908;
   const T t948 = t947 - t931;
   if (!(t948 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t949 = T(1.0) / t948;
   const T t950 = t57 * t58;
   const T t951 = t62 * t63;
@@ -3535,6 +3540,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3445 = t3423 + t3444;
   const T t3446 = t3445 - t3439;
   if (!(t3446 >= guard_threshold<T>(7.4211592601337435e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3446 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3445)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3447 = T(1.0) / t3446;
   const T t3448 = t679 * t906;
   const T t3449 = t679 * t788;
@@ -4630,6 +4636,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4539 = t4538 - t4530;
   const T t4540 = t4539 - t4532;
   if (!(t4540 >= guard_threshold<T>(3.0481019984427184e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4540 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4538)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4541 = T(1.0) / t4540;
   const T t4542 = t788 * t813;
   const T t4543 = t788 * t929;
@@ -5741,6 +5748,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5649 = t5648 - t5628;
   const T t5650 = t5649 - t5641;
   if (!(t5650 >= guard_threshold<T>(5.6466606067196446e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5650 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5647)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5651 = T(1.0) / t5650;
   const T t5652 = t929 * t949;
   const T t5653 = t849 * t5652;
@@ -6855,6 +6863,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6762 = t6761 - t6751;
   const T t6763 = t6762 - t6753;
   if (!(t6763 >= guard_threshold<T>(2.8110446850194844e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6763 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6759)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t6764 = T(1.0) / t6763;
   const T t6765 = t834 * t949;
   const T t6766 = t849 * t949;
@@ -7984,6 +7993,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t7890 = t7889 - t7863;
   const T t7891 = t7890 - t7880;
   if (!(t7891 >= guard_threshold<T>(2.7516330141162178e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7891 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t7886)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t7892 = T(1.0) / t7891;
   const T t7893 = t22 * omega[1];
   const T t7894 = t13 * omega[2];

@@ -33,7 +33,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7106, div 18, add 4906, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7116, div 18, add 4906, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -623,6 +623,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t539 = t536 + t538;
   const T t540 = t539 - t527;
   if (!(t540 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t541 = T(1.0) / t540;
   const T t542 = t201 * t212;
   const T t543 = t226 * t542;
@@ -694,6 +695,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t609 = t608 - t594;
   const T t610 = t609 - t596;
   if (!(t610 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t611 = T(1.0) / t610;
   const T t612 = t276 * t291;
   const T t613 = t301 * t612;
@@ -785,6 +787,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t699 = t698 - t683;
   const T t700 = t699 - t685;
   if (!(t700 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t701 = T(1.0) / t700;
   const T t702 = t365 * t367;
   const T t703 = t377 * t702;
@@ -898,6 +901,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t811 = t810 - t794;
   const T t812 = t811 - t796;
   if (!(t812 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t813 = T(1.0) / t812;
   const T t814 = t441 * t447;
   const T t815 = t428 * t432;
@@ -1035,6 +1039,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t947 = t946 - t929;
   const T t948 = t947 - t931;
   if (!(t948 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t949 = T(1.0) / t948;
   const T t950 = t525 * t592;
   const T t951 = t950 - t577;
@@ -3625,6 +3630,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3535 = t3529 + t3534;
   const T t3536 = t3535 - t3404;
   if (!(t3536 >= guard_threshold<T>(7.4211592601337435e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3536 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3535)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3537 = T(1.0) / t3536;
   const T t3538 = t679 * t788;
   const T t3539 = t3538 - t769;
@@ -4811,6 +4817,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4720 = t4719 - t4586;
   const T t4721 = t4720 - t4588;
   if (!(t4721 >= guard_threshold<T>(3.0481019984427184e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4721 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4719)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4722 = T(1.0) / t4721;
   const T t4723 = t788 * t813;
   const T t4724 = t788 * t927;
@@ -6140,6 +6147,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6048 = t6047 - t5777;
   const T t6049 = t6048 - t5915;
   if (!(t6049 >= guard_threshold<T>(5.6466606067196446e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6049 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6046)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t6050 = T(1.0) / t6049;
   const T t6051 = t927 * t949;
   const T t6052 = t902 * t6051;
@@ -7595,6 +7603,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t7502 = t7501 - t7366;
   const T t7503 = t7502 - t7368;
   if (!(t7503 >= guard_threshold<T>(2.8110446850194844e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7503 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t7499)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t7504 = T(1.0) / t7503;
   const T t7505 = t788 * t6051;
   const T t7506 = t902 * t949;
@@ -9190,6 +9199,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t9096 = t9095 - t8959;
   const T t9097 = t9096 - t8961;
   if (!(t9097 >= guard_threshold<T>(2.7516330141162178e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9097 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t9092)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t9098 = T(1.0) / t9097;
   const T t9099 = T(0.89942686310255926) * t429;
   const T t9100 = t431 * t9099;

@@ -36,7 +36,7 @@ struct idm_ki_base_signature {
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1346, div 12, add 834, cos 12, sin 12.
+// Operations: mul 1351, div 12, add 834, cos 12, sin 12.
 // Checks first: 196 isfinite on the input elements (not counted).
 template <class T>
 int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* geometry, const T* chi_base, T* lambda) {
@@ -390,6 +390,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t307 = t304 + t306;
   const T t308 = t307 - t295;
   if (!(t308 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t307)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t309 = T(1.0) / t308;
   const T t310 = R[3] * geometry[10];
   const T t311 = R[4] * geometry[11];
@@ -470,6 +471,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t386 = t385 - t356;
   const T t387 = t386 - t373;
   if (!(t387 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t385)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t388 = T(1.0) / t387;
   const T t389 = t117 * t125;
   const T t390 = t135 * t389;
@@ -570,6 +572,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t485 = t484 - t452;
   const T t486 = t485 - t471;
   if (!(t486 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t487 = T(1.0) / t486;
   const T t488 = t153 * t155;
   const T t489 = t169 * t488;
@@ -692,6 +695,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t606 = t605 - t589;
   const T t607 = t606 - t591;
   if (!(t607 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t603)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t608 = T(1.0) / t607;
   const T t609 = t178 * t193;
   const T t610 = t203 * t609;
@@ -838,6 +842,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t751 = t750 - t712;
   const T t752 = t751 - t735;
   if (!(t752 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t747)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t753 = T(1.0) / t752;
   const T t754 = t195 * t203;
   const T t755 = T(0.68656947846475613) * t754;

@@ -29,7 +29,7 @@ struct inertia_ki_full_signature {
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4330, div 12, add 3214, cos 12, sin 12.
+// Operations: mul 4335, div 12, add 3214, cos 12, sin 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 template <class T>
 int inertia_ki_full(const T* q, const T* R, const T* p, const T* geometry, const T* chi, T* inertia) {
@@ -369,6 +369,7 @@ int inertia_ki_full(const T* q, const T* R, const T* p, const T* geometry, const
   const T t307 = t304 + t306;
   const T t308 = t307 - t295;
   if (!(t308 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t307)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t309 = T(1.0) / t308;
   const T t310 = t76 * t91;
   const T t311 = t85 * t96;
@@ -449,6 +450,7 @@ int inertia_ki_full(const T* q, const T* R, const T* p, const T* geometry, const
   const T t386 = t385 - t371;
   const T t387 = t386 - t373;
   if (!(t387 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t385)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t388 = T(1.0) / t387;
   const T t389 = R[6] * geometry[14];
   const T t390 = R[7] * geometry[15];
@@ -549,6 +551,7 @@ int inertia_ki_full(const T* q, const T* R, const T* p, const T* geometry, const
   const T t485 = t484 - t452;
   const T t486 = t485 - t471;
   if (!(t486 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t487 = T(1.0) / t486;
   const T t488 = t153 * t155;
   const T t489 = t169 * t488;
@@ -671,6 +674,7 @@ int inertia_ki_full(const T* q, const T* R, const T* p, const T* geometry, const
   const T t606 = t605 - t589;
   const T t607 = t606 - t591;
   if (!(t607 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t603)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t608 = T(1.0) / t607;
   const T t609 = t190 * t193;
   const T t610 = t203 * t609;
@@ -817,6 +821,7 @@ int inertia_ki_full(const T* q, const T* R, const T* p, const T* geometry, const
   const T t751 = t750 - t733;
   const T t752 = t751 - t735;
   if (!(t752 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t747)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t753 = T(1.0) / t752;
   const T t754 = t16 * t21;
   const T t755 = t33 * t754;

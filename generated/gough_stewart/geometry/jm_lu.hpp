@@ -28,7 +28,7 @@ struct jm_lu_signature {
 //   geometry[24]: lengths (m), in this order: d1_1 r1_1 bx_1 by_1 d1_2 r1_2 bx_2 by_2 d1_3 r1_3 bx_3 by_3 d1_4 r1_4 bx_4 by_4 d1_5 r1_5 bx_5 by_5 d1_6 r1_6 bx_6 by_6
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 476, div 12, add 246, cos 12, sin 12.
+// Operations: mul 481, div 12, add 246, cos 12, sin 12.
 // Checks first: 54 isfinite on the input elements (not counted).
 template <class T>
 int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
@@ -366,6 +366,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t307 = t304 + t306;
   const T t308 = t307 - t295;
   if (!(t308 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t308 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t307)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t309 = T(1.0) / t308;
   const T t310 = R[6] * geometry[10];
   const T t311 = R[7] * geometry[11];
@@ -446,6 +447,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t386 = t385 - t371;
   const T t387 = t386 - t373;
   if (!(t387 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t387 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t385)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t388 = T(1.0) / t387;
   const T t389 = R[3] * geometry[14];
   const T t390 = R[4] * geometry[15];
@@ -546,6 +548,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t485 = t484 - t469;
   const T t486 = t485 - t471;
   if (!(t486 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t486 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t487 = T(1.0) / t486;
   const T t488 = t153 * t159;
   const T t489 = t145 * t164;
@@ -668,6 +671,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t606 = t605 - t589;
   const T t607 = t606 - t591;
   if (!(t607 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t607 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t603)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t608 = T(1.0) / t607;
   const T t609 = R[3] * geometry[22];
   const T t610 = R[4] * geometry[23];
@@ -814,6 +818,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t751 = t750 - t733;
   const T t752 = t751 - t735;
   if (!(t752 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t752 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t747)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t753 = T(1.0) / t752;
   jm_lu[0] = t227;
   jm_lu[1] = -t218;

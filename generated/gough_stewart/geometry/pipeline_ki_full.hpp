@@ -35,7 +35,7 @@ struct pipeline_ki_full_signature {
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2039, div 12, add 1402, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 2044, div 12, add 1402, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 template <class T>
 int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* geometry, const T* chi, T* q, T* lambda, T* tau) {
@@ -627,6 +627,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t539 = t536 + t538;
   const T t540 = t539 - t527;
   if (!(t540 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t540 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t539)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t541 = T(1.0) / t540;
   const T t542 = t213 * t216;
   const T t543 = t226 * t542;
@@ -698,6 +699,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t609 = t608 - t579;
   const T t610 = t609 - t596;
   if (!(t610 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t610 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t608)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t611 = T(1.0) / t610;
   const T t612 = t276 * t280;
   const T t613 = t289 * t296;
@@ -789,6 +791,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t699 = t698 - t683;
   const T t700 = t699 - t685;
   if (!(t700 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t700 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t697)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t701 = T(1.0) / t700;
   const T t702 = t352 * t367;
   const T t703 = t360 * t371;
@@ -902,6 +905,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t811 = t810 - t794;
   const T t812 = t811 - t796;
   if (!(t812 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t812 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t808)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t813 = T(1.0) / t812;
   const T t814 = t438 * t448;
   const T t815 = t427 * t441;
@@ -1039,6 +1043,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t947 = t946 - t908;
   const T t948 = t947 - t931;
   if (!(t948 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t948 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t943)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t949 = T(1.0) / t948;
   const T t950 = chi[156] * T(9.8100000000000005);
   const T t951 = t419 * t950;

@@ -32,7 +32,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7088, div 18, add 4885, atan2 12, cos 12, sin 12, sqrt 12.
+// Operations: mul 7098, div 18, add 4885, atan2 12, cos 12, sin 12, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -566,6 +566,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t485 = t482 + t484;
   const T t486 = t485 - t473;
   if (!(t486 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t486 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t485)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t487 = T(1.0) / t486;
   const T t488 = t177 * t188;
   const T t489 = t202 * t488;
@@ -637,6 +638,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t555 = t554 - t525;
   const T t556 = t555 - t542;
   if (!(t556 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t556 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t554)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t557 = T(1.0) / t556;
   const T t558 = t258 * t265;
   const T t559 = t246 * t250;
@@ -728,6 +730,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t645 = t644 - t629;
   const T t646 = t645 - t631;
   if (!(t646 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t646 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t643)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t647 = T(1.0) / t646;
   const T t648 = t323 * t329;
   const T t649 = t310 * t314;
@@ -841,6 +844,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t757 = t756 - t740;
   const T t758 = t757 - t742;
   if (!(t758 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t758 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t754)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t759 = T(1.0) / t758;
   const T t760 = t374 * t389;
   const T t761 = t399 * t760;
@@ -978,6 +982,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t893 = t892 - t875;
   const T t894 = t893 - t877;
   if (!(t894 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t894 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t895 = T(1.0) / t894;
   const T t896 = t471 * t608;
   const T t897 = t471 * t540;
@@ -3575,6 +3580,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3488 = t3482 + t3487;
   const T t3489 = t3488 - t3357;
   if (!(t3489 >= guard_threshold<T>(7.4211592601337435e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3489 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3488)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3490 = T(1.0) / t3489;
   const T t3491 = t627 * t734;
   const T t3492 = t3491 - t716;
@@ -4761,6 +4767,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4673 = t4672 - t4539;
   const T t4674 = t4673 - t4541;
   if (!(t4674 >= guard_threshold<T>(3.0481019984427184e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4674 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4672)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4675 = T(1.0) / t4674;
   const T t4676 = t734 * t867;
   const T t4677 = t4676 - t847;
@@ -6080,6 +6087,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5991 = t5990 - t5856;
   const T t5992 = t5991 - t5858;
   if (!(t5992 >= guard_threshold<T>(5.6466606067196446e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5992 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5989)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5993 = T(1.0) / t5992;
   const T t5994 = t867 * t895;
   const T t5995 = t847 * t5994;
@@ -7536,6 +7544,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t7446 = t7445 - t7310;
   const T t7447 = t7446 - t7312;
   if (!(t7447 >= guard_threshold<T>(2.8110446850194844e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7447 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t7443)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t7448 = T(1.0) / t7447;
   const T t7449 = t847 * t895;
   const T t7450 = t734 * t5994;
@@ -9133,6 +9142,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t9042 = t9041 - t8765;
   const T t9043 = t9042 - t8907;
   if (!(t9043 >= guard_threshold<T>(2.7516330141162178e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9043 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t9038)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t9044 = T(1.0) / t9043;
   const T t9045 = t16 * omega[0];
   const T t9046 = t2 * omega[2];

@@ -35,7 +35,7 @@ struct idm_ki_base_signature {
 //   chi_base[88]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MYR1_1 XXR2_1 XYR2_1 XZR2_1 YZR2_1 ZZR2_1 MX2_1 MY2_1 MX3_1 MY3_1 MZ3_1 ZZR1_2 MXR1_2 MYR1_2 XXR2_2 XYR2_2 XZR2_2 YZR2_2 ZZR2_2 MX2_2 MY2_2 MX3_2 MY3_2 MZ3_2 ZZR1_3 MXR1_3 MYR1_3 XXR2_3 XYR2_3 XZR2_3 YZR2_3 ZZR2_3 MX2_3 MY2_3 MX3_3 MY3_3 MZ3_3 ZZR1_4 MXR1_4 MYR1_4 XXR2_4 XYR2_4 XZR2_4 YZR2_4 ZZR2_4 MX2_4 MY2_4 MX3_4 MY3_4 MZ3_4 ZZR1_5 MXR1_5 MYR1_5 XXR2_5 XYR2_5 XZR2_5 YZR2_5 ZZR2_5 MX2_5 MY2_5 MX3_5 MY3_5 MZ3_5 ZZR1_6 MXR1_6 MYR1_6 XXR2_6 XYR2_6 XZR2_6 YZR2_6 ZZR2_6 MX2_6 MY2_6 MX3_6 MY3_6 MZ3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1327, div 12, add 834, cos 12, sin 12.
+// Operations: mul 1332, div 12, add 834, cos 12, sin 12.
 // Checks first: 172 isfinite on the input elements (not counted).
 template <class T>
 int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* chi_base, T* lambda) {
@@ -381,6 +381,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t301 = t298 + t300;
   const T t302 = t301 - t289;
   if (!(t302 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t301)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t303 = T(1.0) / t302;
   const T t304 = t76 * t91;
   const T t305 = t85 * t96;
@@ -461,6 +462,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t380 = t379 - t365;
   const T t381 = t380 - t367;
   if (!(t381 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t379)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t382 = T(1.0) / t381;
   const T t383 = t109 * t123;
   const T t384 = t117 * t129;
@@ -561,6 +563,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t479 = t478 - t463;
   const T t480 = t479 - t465;
   if (!(t480 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t481 = T(1.0) / t480;
   const T t482 = t153 * t155;
   const T t483 = t169 * t482;
@@ -677,6 +680,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t594 = t593 - t577;
   const T t595 = t594 - t579;
   if (!(t595 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t591)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t596 = T(1.0) / t595;
   const T t597 = t178 * t193;
   const T t598 = t203 * t597;
@@ -817,6 +821,7 @@ int idm_ki_base(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t733 = t732 - t715;
   const T t734 = t733 - t717;
   if (!(t734 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t729)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t735 = T(1.0) / t734;
   const T t736 = t182 * t189;
   const T t737 = t177 * t197;

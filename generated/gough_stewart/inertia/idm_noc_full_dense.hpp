@@ -35,7 +35,7 @@ struct idm_noc_full_dense_signature {
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 17639, div 24, add 14582, cos 12, sin 12.
+// Operations: mul 17644, div 24, add 14582, cos 12, sin 12.
 // Checks first: 274 isfinite on the input elements (not counted).
 template <class T>
 int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* chi, T* lambda) {
@@ -381,6 +381,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t301 = t298 + t300;
   const T t302 = t301 - t289;
   if (!(t302 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t302 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t301)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t303 = T(1.0) / t302;
   const T t304 = t76 * t91;
   const T t305 = t85 * t96;
@@ -461,6 +462,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t380 = t379 - t365;
   const T t381 = t380 - t367;
   if (!(t381 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t381 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t379)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t382 = T(1.0) / t381;
   const T t383 = t109 * t123;
   const T t384 = t117 * t129;
@@ -561,6 +563,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t479 = t478 - t463;
   const T t480 = t479 - t465;
   if (!(t480 >= guard_threshold<T>(1.731243148742052e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t480 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t481 = T(1.0) / t480;
   const T t482 = t153 * t155;
   const T t483 = t169 * t482;
@@ -677,6 +680,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t594 = t593 - t577;
   const T t595 = t594 - t579;
   if (!(t595 >= guard_threshold<T>(9.6392622319913668e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t595 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t591)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t596 = T(1.0) / t595;
   const T t597 = t178 * t193;
   const T t598 = t203 * t597;
@@ -817,6 +821,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t733 = t732 - t715;
   const T t734 = t733 - t717;
   if (!(t734 >= guard_threshold<T>(9.4342188531869374e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t734 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t729)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t735 = T(1.0) / t734;
   const T t736 = t287 * t445;
   const T t737 = t287 * t363;

@@ -60,7 +60,7 @@ int hexa_fixed_kinematics_f(const float* R, const float* p, const float* v, cons
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 432, div 12, add 236, cos 18, sin 18.
+// Operations: mul 437, div 12, add 236, cos 18, sin 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_jm_lu_d(const double* q, const double* R, const double* p, double* jm_lu);
 int hexa_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* jm_lu);
@@ -79,7 +79,7 @@ int hexa_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* jm
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 985, div 12, add 557, cos 18, sin 18.
+// Operations: mul 990, div 12, add 557, cos 18, sin 18.
 // Checks first: 84 isfinite on the input elements (not counted).
 int hexa_fixed_idm_ki_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int hexa_fixed_idm_ki_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -98,7 +98,7 @@ int hexa_fixed_idm_ki_full_f(const float* q, const float* qd, const float* qdd, 
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1290, div 12, add 707, cos 18, sin 18.
+// Operations: mul 1295, div 12, add 707, cos 18, sin 18.
 // Checks first: 84 isfinite on the input elements (not counted).
 int hexa_fixed_idm_noc_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int hexa_fixed_idm_noc_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -117,7 +117,7 @@ int hexa_fixed_idm_noc_full_f(const float* q, const float* qd, const float* qdd,
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 9621, div 24, add 7364, cos 18, sin 18.
+// Operations: mul 9626, div 24, add 7364, cos 18, sin 18.
 // Checks first: 84 isfinite on the input elements (not counted).
 int hexa_fixed_idm_noc_full_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int hexa_fixed_idm_noc_full_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -129,7 +129,7 @@ int hexa_fixed_idm_noc_full_dense_f(const float* q, const float* qd, const float
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3029, div 12, add 1933, cos 18, sin 18.
+// Operations: mul 3034, div 12, add 1933, cos 18, sin 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_inertia_noc_full_d(const double* q, const double* R, const double* p, double* inertia);
 int hexa_fixed_inertia_noc_full_f(const float* q, const float* R, const float* p, float* inertia);
@@ -147,7 +147,7 @@ int hexa_fixed_inertia_noc_full_f(const float* q, const float* R, const float* p
 //   omegadot[3]: angular acceleration of the platform, in B (rad/s^2)
 // Outputs:
 //   D[1140]: regressor, 6 x 190 row-major: lambda = D chi (standard order)
-// Operations: mul 8007, div 12, add 5805, cos 18, sin 18.
+// Operations: mul 8012, div 12, add 5805, cos 18, sin 18.
 // Checks first: 78 isfinite on the input elements (not counted).
 int hexa_fixed_regressor_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 int hexa_fixed_regressor_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
@@ -179,7 +179,7 @@ int hexa_fixed_idm_ki_full_lu_f(const float* q, const float* qd, const float* qd
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3254, div 12, add 2176, cos 18, sin 18.
+// Operations: mul 3259, div 12, add 2176, cos 18, sin 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_inertia_ki_full_d(const double* q, const double* R, const double* p, double* inertia);
 int hexa_fixed_inertia_ki_full_f(const float* q, const float* R, const float* p, float* inertia);
@@ -197,7 +197,7 @@ int hexa_fixed_inertia_ki_full_f(const float* q, const float* R, const float* p,
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1594, div 18, add 963, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1599, div 18, add 963, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -215,7 +215,7 @@ int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1999, div 18, add 1137, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2004, div 18, add 1137, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int hexa_fixed_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -231,7 +231,7 @@ int hexa_fixed_pipeline_noc_full_f(const float* R, const float* p, const float* 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4408, div 24, add 2924, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4418, div 24, add 2924, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -247,7 +247,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4468, div 24, add 2809, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4478, div 24, add 2809, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -266,7 +266,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 832, div 12, add 488, cos 18, sin 18.
+// Operations: mul 837, div 12, add 488, cos 18, sin 18.
 // Checks first: 84 isfinite on the input elements (not counted).
 int hexa_fixed_idm_ki_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int hexa_fixed_idm_ki_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -285,7 +285,7 @@ int hexa_fixed_idm_ki_base_f(const float* q, const float* qd, const float* qdd, 
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1133, div 12, add 629, cos 18, sin 18.
+// Operations: mul 1138, div 12, add 629, cos 18, sin 18.
 // Checks first: 84 isfinite on the input elements (not counted).
 int hexa_fixed_idm_noc_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int hexa_fixed_idm_noc_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -304,7 +304,7 @@ int hexa_fixed_idm_noc_base_f(const float* q, const float* qd, const float* qdd,
 //   wrench[6]: external wrench on the platform from its environment, in B: force (N), then moment about P's origin (N m)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 9284, div 24, add 7094, cos 18, sin 18.
+// Operations: mul 9289, div 24, add 7094, cos 18, sin 18.
 // Checks first: 84 isfinite on the input elements (not counted).
 int hexa_fixed_idm_noc_base_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* lambda);
 int hexa_fixed_idm_noc_base_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* lambda);
@@ -316,7 +316,7 @@ int hexa_fixed_idm_noc_base_dense_f(const float* q, const float* qd, const float
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 2761, div 12, add 1759, cos 18, sin 18.
+// Operations: mul 2766, div 12, add 1759, cos 18, sin 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_inertia_noc_base_d(const double* q, const double* R, const double* p, double* inertia);
 int hexa_fixed_inertia_noc_base_f(const float* q, const float* R, const float* p, float* inertia);
@@ -334,7 +334,7 @@ int hexa_fixed_inertia_noc_base_f(const float* q, const float* R, const float* p
 //   omegadot[3]: angular acceleration of the platform, in B (rad/s^2)
 // Outputs:
 //   D[492]: regressor, 6 x 82 row-major: lambda = D chi_base (base parameters in the order of `pkmdyn baseparams`)
-// Operations: mul 6323, div 12, add 4551, cos 18, sin 18.
+// Operations: mul 6328, div 12, add 4551, cos 18, sin 18.
 // Checks first: 78 isfinite on the input elements (not counted).
 int hexa_fixed_regressor_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 int hexa_fixed_regressor_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
@@ -366,7 +366,7 @@ int hexa_fixed_idm_ki_base_lu_f(const float* q, const float* qd, const float* qd
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 2833, div 12, add 2071, cos 18, sin 18.
+// Operations: mul 2838, div 12, add 2071, cos 18, sin 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_inertia_ki_base_d(const double* q, const double* R, const double* p, double* inertia);
 int hexa_fixed_inertia_ki_base_f(const float* q, const float* R, const float* p, float* inertia);
@@ -384,7 +384,7 @@ int hexa_fixed_inertia_ki_base_f(const float* q, const float* R, const float* p,
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1472, div 18, add 894, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1477, div 18, add 894, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int hexa_fixed_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -402,7 +402,7 @@ int hexa_fixed_pipeline_ki_base_f(const float* R, const float* p, const float* v
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1850, div 18, add 1059, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1855, div 18, add 1059, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, double* q, double* lambda, double* tau);
 int hexa_fixed_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, float* q, float* lambda, float* tau);
@@ -418,7 +418,7 @@ int hexa_fixed_pipeline_noc_base_f(const float* R, const float* p, const float* 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 3825, div 24, add 2740, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 3835, div 24, add 2740, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -434,7 +434,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4073, div 24, add 2556, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4083, div 24, add 2556, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);

@@ -683,6 +683,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t635 = t632 + t634;
   const double t636 = t635 - t623;
   if (!(t636 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 3.3717842608558549e-07 * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t637 = 1.0 / t636;
   const double t638 = t272 * t277;
   const double t639 = 0.9659258262890682 * t638;
@@ -756,6 +757,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t707 = t706 - t692;
   const double t708 = t707 - t694;
   if (!(t708 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 3.3717842608558549e-07 * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = sin(t349);
   const double t711 = 0.29999999999999999 * t342;
@@ -848,6 +850,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 3.3717842608558549e-07 * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = sin(t436);
   const double t802 = 0.29999999999999999 * t444;
@@ -962,6 +965,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t911 = t910 - t875;
   const double t912 = t911 - t896;
   if (!(t912 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 3.3717842608558549e-07 * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t913 = 1.0 / t912;
   const double t914 = t537 * t544;
   const double t915 = 0.9659258262890682 * t914;
@@ -1102,6 +1106,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t1050 = t1049 - t1032;
   const double t1051 = t1050 - t1034;
   if (!(t1051 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 3.3717842608558549e-07 * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1052 = 1.0 / t1051;
   const double t1053 = t528 * t536;
   const double t1054 = t544 * t1053;
@@ -2676,6 +2681,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t2622 = t2608 + t2621;
   const double t2623 = t2622 - t2619;
   if (!(t2623 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2623 >= 3.3720389317368296e-07 * t2622)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2624 = 1.0 / t2623;
   const double t2625 = t780 * t894;
   const double t2626 = t2625 - t869;
@@ -3359,6 +3365,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t3304 = t3303 - t3292;
   const double t3305 = t3304 - t3300;
   if (!(t3305 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3305 >= 3.3720389317368296e-07 * t3303)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3306 = 1.0 / t3305;
   const double t3307 = t894 * t1030;
   const double t3308 = t3307 - t1007;
@@ -4050,6 +4057,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t3994 = t3993 - t3979;
   const double t3995 = t3994 - t3989;
   if (!(t3995 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3995 >= 3.3720389317368296e-07 * t3992)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t3996 = 1.0 / t3995;
   const double t3997 = t1030 * t1052;
   const double t3998 = t932 * t3997;
@@ -4734,6 +4742,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t4677 = t4676 - t4659;
   const double t4678 = t4677 - t4671;
   if (!(t4678 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4678 >= 3.3720389317368296e-07 * t4674)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t4679 = 1.0 / t4678;
   const double t4680 = t967 * t1052;
   const double t4681 = t852 * t3997;
@@ -5430,6 +5439,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t5372 = t5371 - t5351;
   const double t5373 = t5372 - t5365;
   if (!(t5373 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5373 >= 3.3720389317368296e-07 * t5368)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5374 = 1.0 / t5373;
   const double t5375 = t17 * omega[0];
   const double t5376 = t2 * omega[2];
@@ -7408,6 +7418,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
   if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.0100060655f * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -7481,6 +7492,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
   if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.0100060655f * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -7573,6 +7585,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.0100060655f * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -7687,6 +7700,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
   if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.0100060655f * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -7827,6 +7841,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
   if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0100060655f * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1052 = 1.0f / t1051;
   const float t1053 = t528 * t536;
   const float t1054 = t544 * t1053;
@@ -9401,6 +9416,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t2622 = t2608 + t2621;
   const float t2623 = t2622 - t2619;
   if (!(t2623 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2623 >= 0.0330942795f * t2622)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2624 = 1.0f / t2623;
   const float t2625 = t780 * t894;
   const float t2626 = t2625 - t869;
@@ -10084,6 +10100,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t3304 = t3303 - t3292;
   const float t3305 = t3304 - t3300;
   if (!(t3305 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3305 >= 0.0330942795f * t3303)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3306 = 1.0f / t3305;
   const float t3307 = t894 * t1030;
   const float t3308 = t3307 - t1007;
@@ -10775,6 +10792,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t3994 = t3993 - t3979;
   const float t3995 = t3994 - t3989;
   if (!(t3995 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3995 >= 0.0330942795f * t3992)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t3996 = 1.0f / t3995;
   const float t3997 = t1030 * t1052;
   const float t3998 = t932 * t3997;
@@ -11459,6 +11477,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t4677 = t4676 - t4659;
   const float t4678 = t4677 - t4671;
   if (!(t4678 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4678 >= 0.0330942795f * t4674)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t4679 = 1.0f / t4678;
   const float t4680 = t967 * t1052;
   const float t4681 = t852 * t3997;
@@ -12155,6 +12174,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t5372 = t5371 - t5351;
   const float t5373 = t5372 - t5365;
   if (!(t5373 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5373 >= 0.0330942795f * t5368)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5374 = 1.0f / t5373;
   const float t5375 = t17 * omega[0];
   const float t5376 = t2 * omega[2];

@@ -683,6 +683,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t635 = t632 + t634;
   const double t636 = t635 - t623;
   if (!(t636 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 3.3717842608558549e-07 * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t637 = 1.0 / t636;
   const double t638 = t272 * t277;
   const double t639 = 0.9659258262890682 * t638;
@@ -756,6 +757,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t707 = t706 - t692;
   const double t708 = t707 - t694;
   if (!(t708 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 3.3717842608558549e-07 * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = sin(t349);
   const double t711 = 0.29999999999999999 * t342;
@@ -848,6 +850,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 3.3717842608558549e-07 * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = sin(t436);
   const double t802 = 0.29999999999999999 * t444;
@@ -962,6 +965,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t911 = t910 - t875;
   const double t912 = t911 - t896;
   if (!(t912 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 3.3717842608558549e-07 * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t913 = 1.0 / t912;
   const double t914 = t537 * t544;
   const double t915 = 0.9659258262890682 * t914;
@@ -1102,6 +1106,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t1050 = t1049 - t1032;
   const double t1051 = t1050 - t1034;
   if (!(t1051 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 3.3717842608558549e-07 * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1052 = 1.0 / t1051;
   const double t1053 = t528 * t536;
   const double t1054 = t544 * t1053;
@@ -2791,6 +2796,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t2737 = t2705 + t2736;
   const double t2738 = t2737 - t2718;
   if (!(t2738 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2738 >= 3.3720389317368296e-07 * t2737)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2739 = 1.0 / t2738;
   const double t2740 = t780 * t894;
   const double t2741 = t2740 - t869;
@@ -3563,6 +3569,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t3508 = t3507 - t3464;
   const double t3509 = t3508 - t3488;
   if (!(t3509 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3509 >= 3.3720389317368296e-07 * t3507)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3510 = 1.0 / t3509;
   const double t3511 = t894 * t1030;
   const double t3512 = t3511 - t1007;
@@ -4357,6 +4364,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t4301 = t4300 - t4278;
   const double t4302 = t4301 - t4280;
   if (!(t4302 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4302 >= 3.3720389317368296e-07 * t4299)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4303 = 1.0 / t4302;
   const double t4304 = t1030 * t1052;
   const double t4305 = t932 * t4304;
@@ -5158,6 +5166,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t5101 = t5100 - t5077;
   const double t5102 = t5101 - t5079;
   if (!(t5102 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5102 >= 3.3720389317368296e-07 * t5098)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5103 = 1.0 / t5102;
   const double t5104 = t967 * t1052;
   const double t5105 = t852 * t4304;
@@ -5987,6 +5996,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t5929 = t5928 - t5904;
   const double t5930 = t5929 - t5906;
   if (!(t5930 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5930 >= 3.3720389317368296e-07 * t5925)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5931 = 1.0 / t5930;
   const double t5932 = t17 * omega[0];
   const double t5933 = t2 * omega[2];
@@ -8175,6 +8185,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
   if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.0100060655f * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -8248,6 +8259,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
   if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.0100060655f * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -8340,6 +8352,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.0100060655f * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -8454,6 +8467,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
   if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.0100060655f * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -8594,6 +8608,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
   if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0100060655f * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1052 = 1.0f / t1051;
   const float t1053 = t528 * t536;
   const float t1054 = t544 * t1053;
@@ -10283,6 +10298,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t2737 = t2705 + t2736;
   const float t2738 = t2737 - t2718;
   if (!(t2738 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2738 >= 0.0330942795f * t2737)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2739 = 1.0f / t2738;
   const float t2740 = t780 * t894;
   const float t2741 = t2740 - t869;
@@ -11055,6 +11071,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t3508 = t3507 - t3464;
   const float t3509 = t3508 - t3488;
   if (!(t3509 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3509 >= 0.0330942795f * t3507)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3510 = 1.0f / t3509;
   const float t3511 = t894 * t1030;
   const float t3512 = t3511 - t1007;
@@ -11849,6 +11866,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t4301 = t4300 - t4278;
   const float t4302 = t4301 - t4280;
   if (!(t4302 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4302 >= 0.0330942795f * t4299)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4303 = 1.0f / t4302;
   const float t4304 = t1030 * t1052;
   const float t4305 = t932 * t4304;
@@ -12650,6 +12668,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t5101 = t5100 - t5077;
   const float t5102 = t5101 - t5079;
   if (!(t5102 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5102 >= 0.0330942795f * t5098)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5103 = 1.0f / t5102;
   const float t5104 = t967 * t1052;
   const float t5105 = t852 * t4304;
@@ -13479,6 +13498,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t5929 = t5928 - t5904;
   const float t5930 = t5929 - t5906;
   if (!(t5930 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5930 >= 0.0330942795f * t5925)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5931 = 1.0f / t5930;
   const float t5932 = t17 * omega[0];
   const float t5933 = t2 * omega[2];

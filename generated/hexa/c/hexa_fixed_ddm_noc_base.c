@@ -683,6 +683,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t635 = t632 + t634;
   const double t636 = t635 - t623;
   if (!(t636 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 3.3717842608558549e-07 * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t637 = 1.0 / t636;
   const double t638 = t272 * t277;
   const double t639 = 0.9659258262890682 * t638;
@@ -756,6 +757,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t707 = t706 - t692;
   const double t708 = t707 - t694;
   if (!(t708 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 3.3717842608558549e-07 * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = sin(t349);
   const double t711 = 0.29999999999999999 * t342;
@@ -848,6 +850,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 3.3717842608558549e-07 * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = sin(t436);
   const double t802 = 0.29999999999999999 * t444;
@@ -962,6 +965,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t911 = t910 - t875;
   const double t912 = t911 - t896;
   if (!(t912 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 3.3717842608558549e-07 * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t913 = 1.0 / t912;
   const double t914 = t537 * t544;
   const double t915 = 0.9659258262890682 * t914;
@@ -1102,6 +1106,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t1050 = t1049 - t1032;
   const double t1051 = t1050 - t1034;
   if (!(t1051 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 3.3717842608558549e-07 * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1052 = 1.0 / t1051;
   const double t1053 = t621 * t690;
   const double t1054 = t1053 - t675;
@@ -2430,6 +2435,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t2376 = t2370 + t2375;
   const double t2377 = t2376 - t2308;
   if (!(t2377 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2377 >= 3.3720389317368296e-07 * t2376)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2378 = 1.0 / t2377;
   const double t2379 = t780 * t894;
   const double t2380 = t2379 - t869;
@@ -3015,6 +3021,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t2960 = t2959 - t2889;
   const double t2961 = t2960 - t2891;
   if (!(t2961 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t2961 >= 3.3720389317368296e-07 * t2959)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t2962 = 1.0 / t2961;
   const double t2963 = t894 * t1030;
   const double t2964 = t2963 - t1007;
@@ -3647,6 +3654,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t3591 = t3590 - t3519;
   const double t3592 = t3591 - t3521;
   if (!(t3592 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3592 >= 3.3720389317368296e-07 * t3589)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t3593 = 1.0 / t3592;
   const double t3594 = t1030 * t1052;
   const double t3595 = t1030 * t3594;
@@ -4325,6 +4333,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t4268 = t4267 - t4195;
   const double t4269 = t4268 - t4197;
   if (!(t4269 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4269 >= 3.3720389317368296e-07 * t4265)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t4270 = 1.0 / t4269;
   const double t4271 = t967 * t1052;
   const double t4272 = t852 * t3594;
@@ -5062,6 +5071,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t5004 = t5003 - t4930;
   const double t5005 = t5004 - t4932;
   if (!(t5005 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5005 >= 3.3720389317368296e-07 * t5000)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5006 = 1.0 / t5005;
   const double t5007 = t17 * omega[0];
   const double t5008 = t2 * omega[2];
@@ -7472,6 +7482,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
   if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.0100060655f * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -7545,6 +7556,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
   if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.0100060655f * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -7637,6 +7649,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.0100060655f * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -7751,6 +7764,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
   if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.0100060655f * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -7891,6 +7905,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
   if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0100060655f * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -9219,6 +9234,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t2376 = t2370 + t2375;
   const float t2377 = t2376 - t2308;
   if (!(t2377 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2377 >= 0.0330942795f * t2376)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2378 = 1.0f / t2377;
   const float t2379 = t780 * t894;
   const float t2380 = t2379 - t869;
@@ -9804,6 +9820,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t2960 = t2959 - t2889;
   const float t2961 = t2960 - t2891;
   if (!(t2961 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t2961 >= 0.0330942795f * t2959)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t2962 = 1.0f / t2961;
   const float t2963 = t894 * t1030;
   const float t2964 = t2963 - t1007;
@@ -10436,6 +10453,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t3591 = t3590 - t3519;
   const float t3592 = t3591 - t3521;
   if (!(t3592 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3592 >= 0.0330942795f * t3589)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t3593 = 1.0f / t3592;
   const float t3594 = t1030 * t1052;
   const float t3595 = t1030 * t3594;
@@ -11114,6 +11132,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t4268 = t4267 - t4195;
   const float t4269 = t4268 - t4197;
   if (!(t4269 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4269 >= 0.0330942795f * t4265)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t4270 = 1.0f / t4269;
   const float t4271 = t967 * t1052;
   const float t4272 = t852 * t3594;
@@ -11851,6 +11870,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t5004 = t5003 - t4930;
   const float t5005 = t5004 - t4932;
   if (!(t5005 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5005 >= 0.0330942795f * t5000)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5006 = 1.0f / t5005;
   const float t5007 = t17 * omega[0];
   const float t5008 = t2 * omega[2];

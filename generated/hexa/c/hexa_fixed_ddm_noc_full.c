@@ -683,6 +683,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t635 = t632 + t634;
   const double t636 = t635 - t623;
   if (!(t636 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 3.3717842608558549e-07 * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t637 = 1.0 / t636;
   const double t638 = t272 * t277;
   const double t639 = 0.9659258262890682 * t638;
@@ -756,6 +757,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t707 = t706 - t692;
   const double t708 = t707 - t694;
   if (!(t708 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 3.3717842608558549e-07 * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = sin(t349);
   const double t711 = 0.29999999999999999 * t342;
@@ -848,6 +850,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 3.3717842608558549e-07 * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = sin(t436);
   const double t802 = 0.29999999999999999 * t444;
@@ -962,6 +965,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t911 = t910 - t875;
   const double t912 = t911 - t896;
   if (!(t912 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 3.3717842608558549e-07 * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t913 = 1.0 / t912;
   const double t914 = t537 * t544;
   const double t915 = 0.9659258262890682 * t914;
@@ -1102,6 +1106,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t1050 = t1049 - t1032;
   const double t1051 = t1050 - t1034;
   if (!(t1051 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 3.3717842608558549e-07 * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1052 = 1.0 / t1051;
   const double t1053 = t621 * t690;
   const double t1054 = t1053 - t675;
@@ -2592,6 +2597,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t2538 = t2532 + t2537;
   const double t2539 = t2538 - t2438;
   if (!(t2539 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2539 >= 3.3720389317368296e-07 * t2538)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2540 = 1.0 / t2539;
   const double t2541 = t780 * t894;
   const double t2542 = t2541 - t869;
@@ -3248,6 +3254,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t3193 = t3192 - t3090;
   const double t3194 = t3193 - t3092;
   if (!(t3194 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3194 >= 3.3720389317368296e-07 * t3192)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3195 = 1.0 / t3194;
   const double t3196 = t894 * t1030;
   const double t3197 = t3196 - t1007;
@@ -3945,6 +3952,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t3889 = t3888 - t3792;
   const double t3890 = t3889 - t3794;
   if (!(t3890 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3890 >= 3.3720389317368296e-07 * t3887)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t3891 = 1.0 / t3890;
   const double t3892 = t1030 * t1052;
   const double t3893 = t1030 * t3892;
@@ -4684,6 +4692,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t4627 = t4626 - t4534;
   const double t4628 = t4627 - t4536;
   if (!(t4628 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4628 >= 3.3720389317368296e-07 * t4624)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t4629 = 1.0 / t4628;
   const double t4630 = t967 * t1052;
   const double t4631 = t852 * t3892;
@@ -5503,6 +5512,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t5445 = t5444 - t5339;
   const double t5446 = t5445 - t5341;
   if (!(t5446 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5446 >= 3.3720389317368296e-07 * t5441)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5447 = 1.0 / t5446;
   const double t5448 = t515 * t525;
   const double t5449 = t468 * omega[1];
@@ -8120,6 +8130,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
   if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.0100060655f * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -8193,6 +8204,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
   if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.0100060655f * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -8285,6 +8297,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.0100060655f * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -8399,6 +8412,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
   if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.0100060655f * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -8539,6 +8553,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
   if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0100060655f * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -10029,6 +10044,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t2538 = t2532 + t2537;
   const float t2539 = t2538 - t2438;
   if (!(t2539 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2539 >= 0.0330942795f * t2538)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2540 = 1.0f / t2539;
   const float t2541 = t780 * t894;
   const float t2542 = t2541 - t869;
@@ -10685,6 +10701,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t3193 = t3192 - t3090;
   const float t3194 = t3193 - t3092;
   if (!(t3194 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3194 >= 0.0330942795f * t3192)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3195 = 1.0f / t3194;
   const float t3196 = t894 * t1030;
   const float t3197 = t3196 - t1007;
@@ -11382,6 +11399,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t3889 = t3888 - t3792;
   const float t3890 = t3889 - t3794;
   if (!(t3890 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3890 >= 0.0330942795f * t3887)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t3891 = 1.0f / t3890;
   const float t3892 = t1030 * t1052;
   const float t3893 = t1030 * t3892;
@@ -12121,6 +12139,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t4627 = t4626 - t4534;
   const float t4628 = t4627 - t4536;
   if (!(t4628 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4628 >= 0.0330942795f * t4624)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t4629 = 1.0f / t4628;
   const float t4630 = t967 * t1052;
   const float t4631 = t852 * t3892;
@@ -12940,6 +12959,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t5445 = t5444 - t5339;
   const float t5446 = t5445 - t5341;
   if (!(t5446 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5446 >= 0.0330942795f * t5441)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5447 = 1.0f / t5446;
   const float t5448 = t515 * t525;
   const float t5449 = t468 * omega[1];

@@ -306,6 +306,7 @@ int hexa_fixed_regressor_base_d(const double* q, const double* qd, const double*
   const double t270 = t267 + t269;
   const double t271 = t270 - t258;
   if (!(t271 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= 3.3717842608558549e-07 * t270)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t272 = 1.0 / t271;
   const double t273 = sin(q[8]);
   const double t274 = 0.29999999999999999 * t273;
@@ -388,6 +389,7 @@ int hexa_fixed_regressor_base_d(const double* q, const double* qd, const double*
   const double t351 = t350 - t321;
   const double t352 = t351 - t338;
   if (!(t352 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= 3.3717842608558549e-07 * t350)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t353 = 1.0 / t352;
   const double t354 = sin(q[11]);
   const double t355 = 0.29999999999999999 * t354;
@@ -488,6 +490,7 @@ int hexa_fixed_regressor_base_d(const double* q, const double* qd, const double*
   const double t450 = t449 - t434;
   const double t451 = t450 - t436;
   if (!(t451 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= 3.3717842608558549e-07 * t448)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t452 = 1.0 / t451;
   const double t453 = t136 * t139;
   const double t454 = t370 + t371;
@@ -605,6 +608,7 @@ int hexa_fixed_regressor_base_d(const double* q, const double* qd, const double*
   const double t566 = t565 - t549;
   const double t567 = t566 - t551;
   if (!(t567 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= 3.3717842608558549e-07 * t563)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t568 = 1.0 / t567;
   const double t569 = t285 - t286;
   const double t570 = sin(q[17]);
@@ -747,6 +751,7 @@ int hexa_fixed_regressor_base_d(const double* q, const double* qd, const double*
   const double t707 = t706 - t668;
   const double t708 = t707 - t691;
   if (!(t708 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= 3.3717842608558549e-07 * t703)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = t4 * 9.8100000000000005;
   const double t711 = t0 * 9.8100000000000005;
@@ -11748,6 +11753,7 @@ int hexa_fixed_regressor_base_f(const float* q, const float* qd, const float* qd
   const float t270 = t267 + t269;
   const float t271 = t270 - t258;
   if (!(t271 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= 0.0100060655f * t270)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t272 = 1.0f / t271;
   const float t273 = sinf(q[8]);
   const float t274 = 0.300000012f * t273;
@@ -11830,6 +11836,7 @@ int hexa_fixed_regressor_base_f(const float* q, const float* qd, const float* qd
   const float t351 = t350 - t321;
   const float t352 = t351 - t338;
   if (!(t352 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= 0.0100060655f * t350)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t353 = 1.0f / t352;
   const float t354 = sinf(q[11]);
   const float t355 = 0.300000012f * t354;
@@ -11930,6 +11937,7 @@ int hexa_fixed_regressor_base_f(const float* q, const float* qd, const float* qd
   const float t450 = t449 - t434;
   const float t451 = t450 - t436;
   if (!(t451 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= 0.0100060655f * t448)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t452 = 1.0f / t451;
   const float t453 = t136 * t139;
   const float t454 = t370 + t371;
@@ -12047,6 +12055,7 @@ int hexa_fixed_regressor_base_f(const float* q, const float* qd, const float* qd
   const float t566 = t565 - t549;
   const float t567 = t566 - t551;
   if (!(t567 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= 0.0100060655f * t563)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t568 = 1.0f / t567;
   const float t569 = t285 - t286;
   const float t570 = sinf(q[17]);
@@ -12189,6 +12198,7 @@ int hexa_fixed_regressor_base_f(const float* q, const float* qd, const float* qd
   const float t707 = t706 - t668;
   const float t708 = t707 - t691;
   if (!(t708 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= 0.0100060655f * t703)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = t4 * 9.81000042f;
   const float t711 = t0 * 9.81000042f;

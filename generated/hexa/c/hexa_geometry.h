@@ -63,7 +63,7 @@ int hexa_geometry_kinematics_f(const float* R, const float* p, const float* v, c
 //   geometry[30]: lengths (m), in this order: d1_1 d2_1 bx_1 by_1 tipx_1 d1_2 d2_2 bx_2 by_2 tipx_2 d1_3 d2_3 bx_3 by_3 tipx_3 d1_4 d2_4 bx_4 by_4 tipx_4 d1_5 d2_5 bx_5 by_5 tipx_5 d1_6 d2_6 bx_6 by_6 tipx_6
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 448, div 12, add 236, cos 18, sin 18.
+// Operations: mul 453, div 12, add 236, cos 18, sin 18.
 // Checks first: 60 isfinite on the input elements (not counted).
 int hexa_geometry_jm_lu_d(const double* q, const double* R, const double* p, const double* geometry, double* jm_lu);
 int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const float* geometry, float* jm_lu);
@@ -84,7 +84,7 @@ int hexa_geometry_jm_lu_f(const float* q, const float* R, const float* p, const 
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1295, div 12, add 834, cos 18, sin 18.
+// Operations: mul 1300, div 12, add 834, cos 18, sin 18.
 // Checks first: 304 isfinite on the input elements (not counted).
 int hexa_geometry_idm_ki_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* lambda);
 int hexa_geometry_idm_ki_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* lambda);
@@ -105,7 +105,7 @@ int hexa_geometry_idm_ki_full_f(const float* q, const float* qd, const float* qd
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1617, div 12, add 1001, cos 18, sin 18.
+// Operations: mul 1622, div 12, add 1001, cos 18, sin 18.
 // Checks first: 304 isfinite on the input elements (not counted).
 int hexa_geometry_idm_noc_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* lambda);
 int hexa_geometry_idm_noc_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* lambda);
@@ -126,7 +126,7 @@ int hexa_geometry_idm_noc_full_f(const float* q, const float* qd, const float* q
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 14969, div 24, add 12378, cos 18, sin 18.
+// Operations: mul 14974, div 24, add 12378, cos 18, sin 18.
 // Checks first: 304 isfinite on the input elements (not counted).
 int hexa_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* lambda);
 int hexa_geometry_idm_noc_full_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* lambda);
@@ -140,7 +140,7 @@ int hexa_geometry_idm_noc_full_dense_f(const float* q, const float* qd, const fl
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4452, div 12, add 3243, cos 18, sin 18.
+// Operations: mul 4457, div 12, add 3243, cos 18, sin 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_inertia_noc_full_d(const double* q, const double* R, const double* p, const double* geometry, const double* chi, double* inertia);
 int hexa_geometry_inertia_noc_full_f(const float* q, const float* R, const float* p, const float* geometry, const float* chi, float* inertia);
@@ -159,7 +159,7 @@ int hexa_geometry_inertia_noc_full_f(const float* q, const float* R, const float
 //   geometry[30]: lengths (m), in this order: d1_1 d2_1 bx_1 by_1 tipx_1 d1_2 d2_2 bx_2 by_2 tipx_2 d1_3 d2_3 bx_3 by_3 tipx_3 d1_4 d2_4 bx_4 by_4 tipx_4 d1_5 d2_5 bx_5 by_5 tipx_5 d1_6 d2_6 bx_6 by_6 tipx_6
 // Outputs:
 //   D[1140]: regressor, 6 x 190 row-major: lambda = D chi (standard order)
-// Operations: mul 8026, div 12, add 5805, cos 18, sin 18.
+// Operations: mul 8031, div 12, add 5805, cos 18, sin 18.
 // Checks first: 108 isfinite on the input elements (not counted).
 int hexa_geometry_regressor_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* geometry, double* D);
 int hexa_geometry_regressor_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* geometry, float* D);
@@ -195,7 +195,7 @@ int hexa_geometry_idm_ki_full_lu_f(const float* q, const float* qd, const float*
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4058, div 12, add 2926, cos 18, sin 18.
+// Operations: mul 4063, div 12, add 2926, cos 18, sin 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_inertia_ki_full_d(const double* q, const double* R, const double* p, const double* geometry, const double* chi, double* inertia);
 int hexa_geometry_inertia_ki_full_f(const float* q, const float* R, const float* p, const float* geometry, const float* chi, float* inertia);
@@ -215,7 +215,7 @@ int hexa_geometry_inertia_ki_full_f(const float* q, const float* R, const float*
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1947, div 18, add 1246, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1952, div 18, add 1246, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -235,7 +235,7 @@ int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2345, div 18, add 1436, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2350, div 18, add 1436, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi, double* q, double* lambda, double* tau);
 int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi, float* q, float* lambda, float* tau);
@@ -253,7 +253,7 @@ int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5542, div 24, add 3937, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5552, div 24, add 3937, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -271,7 +271,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6226, div 24, add 4417, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 6236, div 24, add 4417, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -292,7 +292,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1182, div 12, add 714, cos 18, sin 18.
+// Operations: mul 1187, div 12, add 714, cos 18, sin 18.
 // Checks first: 196 isfinite on the input elements (not counted).
 int hexa_geometry_idm_ki_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* lambda);
 int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* lambda);
@@ -313,7 +313,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1490, div 12, add 873, cos 18, sin 18.
+// Operations: mul 1495, div 12, add 873, cos 18, sin 18.
 // Checks first: 196 isfinite on the input elements (not counted).
 int hexa_geometry_idm_noc_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* lambda);
 int hexa_geometry_idm_noc_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* lambda);
@@ -334,7 +334,7 @@ int hexa_geometry_idm_noc_base_f(const float* q, const float* qd, const float* q
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 12848, div 24, add 10087, cos 18, sin 18.
+// Operations: mul 12853, div 24, add 10087, cos 18, sin 18.
 // Checks first: 196 isfinite on the input elements (not counted).
 int hexa_geometry_idm_noc_base_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* lambda);
 int hexa_geometry_idm_noc_base_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* lambda);
@@ -348,7 +348,7 @@ int hexa_geometry_idm_noc_base_dense_f(const float* q, const float* qd, const fl
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3724, div 12, add 2531, cos 18, sin 18.
+// Operations: mul 3729, div 12, add 2531, cos 18, sin 18.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_inertia_noc_base_d(const double* q, const double* R, const double* p, const double* geometry, const double* chi_base, double* inertia);
 int hexa_geometry_inertia_noc_base_f(const float* q, const float* R, const float* p, const float* geometry, const float* chi_base, float* inertia);
@@ -367,7 +367,7 @@ int hexa_geometry_inertia_noc_base_f(const float* q, const float* R, const float
 //   geometry[30]: lengths (m), in this order: d1_1 d2_1 bx_1 by_1 tipx_1 d1_2 d2_2 bx_2 by_2 tipx_2 d1_3 d2_3 bx_3 by_3 tipx_3 d1_4 d2_4 bx_4 by_4 tipx_4 d1_5 d2_5 bx_5 by_5 tipx_5 d1_6 d2_6 bx_6 by_6 tipx_6
 // Outputs:
 //   D[492]: regressor, 6 x 82 row-major: lambda = D chi_base (base parameters in the order of `pkmdyn baseparams`)
-// Operations: mul 6342, div 12, add 4551, cos 18, sin 18.
+// Operations: mul 6347, div 12, add 4551, cos 18, sin 18.
 // Checks first: 108 isfinite on the input elements (not counted).
 int hexa_geometry_regressor_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* geometry, double* D);
 int hexa_geometry_regressor_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* geometry, float* D);
@@ -403,7 +403,7 @@ int hexa_geometry_idm_ki_base_lu_f(const float* q, const float* qd, const float*
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3608, div 12, add 2506, cos 18, sin 18.
+// Operations: mul 3613, div 12, add 2506, cos 18, sin 18.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_inertia_ki_base_d(const double* q, const double* R, const double* p, const double* geometry, const double* chi_base, double* inertia);
 int hexa_geometry_inertia_ki_base_f(const float* q, const float* R, const float* p, const float* geometry, const float* chi_base, float* inertia);
@@ -423,7 +423,7 @@ int hexa_geometry_inertia_ki_base_f(const float* q, const float* R, const float*
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1834, div 18, add 1126, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1839, div 18, add 1126, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -443,7 +443,7 @@ int hexa_geometry_pipeline_ki_base_f(const float* R, const float* p, const float
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2217, div 18, add 1312, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2222, div 18, add 1312, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* geometry, const double* chi_base, double* q, double* lambda, double* tau);
 int hexa_geometry_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* geometry, const float* chi_base, float* q, float* lambda, float* tau);
@@ -461,7 +461,7 @@ int hexa_geometry_pipeline_noc_base_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4940, div 24, add 3391, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4950, div 24, add 3391, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -479,7 +479,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5343, div 24, add 3568, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5353, div 24, add 3568, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 142 isfinite on the input elements (not counted).
 int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);

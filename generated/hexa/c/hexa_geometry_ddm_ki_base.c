@@ -742,6 +742,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t690 = t687 + t689;
   const double t691 = t690 - t678;
   if (!(t691 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 3.3717842608558549e-07 * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t692 = 1.0 / t691;
   const double t693 = t294 * t303;
   const double t694 = 0.9659258262890682 * t693;
@@ -815,6 +816,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t762 = t761 - t732;
   const double t763 = t762 - t749;
   if (!(t763 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 3.3717842608558549e-07 * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t764 = 1.0 / t763;
   const double t765 = t394 * t401;
   const double t766 = 0.70710678118654757 * t765;
@@ -906,6 +908,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t852 = t851 - t819;
   const double t853 = t852 - t838;
   if (!(t853 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 3.3717842608558549e-07 * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t854 = 1.0 / t853;
   const double t855 = t496 * t499;
   const double t856 = 0.70710678118654757 * t855;
@@ -1019,6 +1022,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t964 = t963 - t928;
   const double t965 = t964 - t949;
   if (!(t965 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 3.3717842608558549e-07 * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t966 = 1.0 / t965;
   const double t967 = sin(t569);
   const double t968 = geometry[29] * t967;
@@ -1158,6 +1162,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t1102 = t1101 - t1084;
   const double t1103 = t1102 - t1086;
   if (!(t1103 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 3.3717842608558549e-07 * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1104 = 1.0 / t1103;
   const double t1105 = t582 * t597;
   const double t1106 = t584 * t590;
@@ -3105,6 +3110,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t3047 = t3021 + t3046;
   const double t3048 = t3047 - t3034;
   if (!(t3048 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3048 >= 3.3720389317368296e-07 * t3047)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3049 = 1.0 / t3048;
   const double t3050 = t836 * t947;
   const double t3051 = t3050 - t926;
@@ -3974,6 +3980,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t3915 = t3914 - t3883;
   const double t3916 = t3915 - t3901;
   if (!(t3916 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3916 >= 3.3720389317368296e-07 * t3914)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3917 = 1.0 / t3916;
   const double t3918 = t947 * t1078;
   const double t3919 = t3918 - t1055;
@@ -4865,6 +4872,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t4805 = t4804 - t4788;
   const double t4806 = t4805 - t4790;
   if (!(t4806 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4806 >= 3.3720389317368296e-07 * t4803)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4807 = 1.0 / t4806;
   const double t4808 = t1078 * t1104;
   const double t4809 = t1078 * t4808;
@@ -5768,6 +5776,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t5707 = t5706 - t5669;
   const double t5708 = t5707 - t5691;
   if (!(t5708 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5708 >= 3.3720389317368296e-07 * t5704)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5709 = 1.0 / t5708;
   const double t5710 = t926 * t4808;
   const double t5711 = t947 * t4808;
@@ -6693,6 +6702,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t6631 = t6630 - t6612;
   const double t6632 = t6631 - t6614;
   if (!(t6632 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6632 >= 3.3720389317368296e-07 * t6627)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6633 = 1.0 / t6632;
   const double t6634 = t16 * omega[0];
   const double t6635 = t9 * omega[1];
@@ -9237,6 +9247,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
   if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.0100060655f * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t692 = 1.0f / t691;
   const float t693 = t294 * t303;
   const float t694 = 0.965925813f * t693;
@@ -9310,6 +9321,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
   if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.0100060655f * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t764 = 1.0f / t763;
   const float t765 = t394 * t401;
   const float t766 = 0.707106769f * t765;
@@ -9401,6 +9413,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t852 = t851 - t819;
   const float t853 = t852 - t838;
   if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.0100060655f * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t854 = 1.0f / t853;
   const float t855 = t496 * t499;
   const float t856 = 0.707106769f * t855;
@@ -9514,6 +9527,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t964 = t963 - t928;
   const float t965 = t964 - t949;
   if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.0100060655f * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t966 = 1.0f / t965;
   const float t967 = sinf(t569);
   const float t968 = geometry[29] * t967;
@@ -9653,6 +9667,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
   if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0100060655f * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1104 = 1.0f / t1103;
   const float t1105 = t582 * t597;
   const float t1106 = t584 * t590;
@@ -11600,6 +11615,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t3047 = t3021 + t3046;
   const float t3048 = t3047 - t3034;
   if (!(t3048 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3048 >= 0.0330942795f * t3047)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3049 = 1.0f / t3048;
   const float t3050 = t836 * t947;
   const float t3051 = t3050 - t926;
@@ -12469,6 +12485,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t3915 = t3914 - t3883;
   const float t3916 = t3915 - t3901;
   if (!(t3916 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3916 >= 0.0330942795f * t3914)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3917 = 1.0f / t3916;
   const float t3918 = t947 * t1078;
   const float t3919 = t3918 - t1055;
@@ -13360,6 +13377,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t4805 = t4804 - t4788;
   const float t4806 = t4805 - t4790;
   if (!(t4806 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4806 >= 0.0330942795f * t4803)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4807 = 1.0f / t4806;
   const float t4808 = t1078 * t1104;
   const float t4809 = t1078 * t4808;
@@ -14263,6 +14281,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t5707 = t5706 - t5669;
   const float t5708 = t5707 - t5691;
   if (!(t5708 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5708 >= 0.0330942795f * t5704)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5709 = 1.0f / t5708;
   const float t5710 = t926 * t4808;
   const float t5711 = t947 * t4808;
@@ -15188,6 +15207,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t6631 = t6630 - t6612;
   const float t6632 = t6631 - t6614;
   if (!(t6632 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6632 >= 0.0330942795f * t6627)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6633 = 1.0f / t6632;
   const float t6634 = t16 * omega[0];
   const float t6635 = t9 * omega[1];

@@ -742,6 +742,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t690 = t687 + t689;
   const double t691 = t690 - t678;
   if (!(t691 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 3.3717842608558549e-07 * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t692 = 1.0 / t691;
   const double t693 = t298 * t303;
   const double t694 = t219 * t693;
@@ -815,6 +816,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t762 = t761 - t732;
   const double t763 = t762 - t749;
   if (!(t763 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 3.3717842608558549e-07 * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t764 = 1.0 / t763;
   const double t765 = sin(t380);
   const double t766 = geometry[19] * t765;
@@ -906,6 +908,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t852 = t851 - t836;
   const double t853 = t852 - t838;
   if (!(t853 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 3.3717842608558549e-07 * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t854 = 1.0 / t853;
   const double t855 = sin(t468);
   const double t856 = geometry[24] * t855;
@@ -1019,6 +1022,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t964 = t963 - t947;
   const double t965 = t964 - t949;
   if (!(t965 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 3.3717842608558549e-07 * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t966 = 1.0 / t965;
   const double t967 = t591 * t600;
   const double t968 = 0.9659258262890682 * t967;
@@ -1158,6 +1162,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t1102 = t1101 - t1084;
   const double t1103 = t1102 - t1086;
   if (!(t1103 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 3.3717842608558549e-07 * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1104 = 1.0 / t1103;
   const double t1105 = t596 * t973;
   const double t1106 = t593 * t971;
@@ -3306,6 +3311,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t3248 = t3202 + t3247;
   const double t3249 = t3248 - t3214;
   if (!(t3249 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3249 >= 3.3720389317368296e-07 * t3248)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3250 = 1.0 / t3249;
   const double t3251 = t834 * t945;
   const double t3252 = t3251 - t924;
@@ -4327,6 +4333,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t4268 = t4267 - t4231;
   const double t4269 = t4268 - t4233;
   if (!(t4269 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4269 >= 3.3720389317368296e-07 * t4267)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4270 = 1.0 / t4269;
   const double t4271 = t945 * t1076;
   const double t4272 = t4271 - t1055;
@@ -5374,6 +5381,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t5314 = t5313 - t5276;
   const double t5315 = t5314 - t5278;
   if (!(t5315 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5315 >= 3.3720389317368296e-07 * t5312)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5316 = 1.0 / t5315;
   const double t5317 = t1076 * t1104;
   const double t5318 = t1076 * t5317;
@@ -6460,6 +6468,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t6399 = t6398 - t6319;
   const double t6400 = t6399 - t6362;
   if (!(t6400 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6400 >= 3.3720389317368296e-07 * t6396)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6401 = 1.0 / t6400;
   const double t6402 = t924 * t5317;
   const double t6403 = t945 * t5317;
@@ -7589,6 +7598,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t7527 = t7526 - t7487;
   const double t7528 = t7527 - t7489;
   if (!(t7528 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7528 >= 3.3720389317368296e-07 * t7523)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7529 = 1.0 / t7528;
   const double t7530 = t10 * omega[0];
   const double t7531 = t3 * omega[1];
@@ -10385,6 +10395,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
   if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.0100060655f * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t692 = 1.0f / t691;
   const float t693 = t298 * t303;
   const float t694 = t219 * t693;
@@ -10458,6 +10469,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
   if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.0100060655f * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t764 = 1.0f / t763;
   const float t765 = sinf(t380);
   const float t766 = geometry[19] * t765;
@@ -10549,6 +10561,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t852 = t851 - t836;
   const float t853 = t852 - t838;
   if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.0100060655f * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t854 = 1.0f / t853;
   const float t855 = sinf(t468);
   const float t856 = geometry[24] * t855;
@@ -10662,6 +10675,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t964 = t963 - t947;
   const float t965 = t964 - t949;
   if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.0100060655f * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t966 = 1.0f / t965;
   const float t967 = t591 * t600;
   const float t968 = 0.965925813f * t967;
@@ -10801,6 +10815,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
   if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0100060655f * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1104 = 1.0f / t1103;
   const float t1105 = t596 * t973;
   const float t1106 = t593 * t971;
@@ -12949,6 +12964,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t3248 = t3202 + t3247;
   const float t3249 = t3248 - t3214;
   if (!(t3249 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3249 >= 0.0330942795f * t3248)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3250 = 1.0f / t3249;
   const float t3251 = t834 * t945;
   const float t3252 = t3251 - t924;
@@ -13970,6 +13986,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t4268 = t4267 - t4231;
   const float t4269 = t4268 - t4233;
   if (!(t4269 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4269 >= 0.0330942795f * t4267)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4270 = 1.0f / t4269;
   const float t4271 = t945 * t1076;
   const float t4272 = t4271 - t1055;
@@ -15017,6 +15034,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t5314 = t5313 - t5276;
   const float t5315 = t5314 - t5278;
   if (!(t5315 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5315 >= 0.0330942795f * t5312)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5316 = 1.0f / t5315;
   const float t5317 = t1076 * t1104;
   const float t5318 = t1076 * t5317;
@@ -16103,6 +16121,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t6399 = t6398 - t6319;
   const float t6400 = t6399 - t6362;
   if (!(t6400 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6400 >= 0.0330942795f * t6396)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6401 = 1.0f / t6400;
   const float t6402 = t924 * t5317;
   const float t6403 = t945 * t5317;
@@ -17232,6 +17251,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t7527 = t7526 - t7487;
   const float t7528 = t7527 - t7489;
   if (!(t7528 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7528 >= 0.0330942795f * t7523)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7529 = 1.0f / t7528;
   const float t7530 = t10 * omega[0];
   const float t7531 = t3 * omega[1];

@@ -742,6 +742,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t690 = t687 + t689;
   const double t691 = t690 - t678;
   if (!(t691 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 3.3717842608558549e-07 * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t692 = 1.0 / t691;
   const double t693 = t294 * t303;
   const double t694 = 0.9659258262890682 * t693;
@@ -815,6 +816,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t762 = t761 - t732;
   const double t763 = t762 - t749;
   if (!(t763 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 3.3717842608558549e-07 * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t764 = 1.0 / t763;
   const double t765 = t394 * t401;
   const double t766 = 0.70710678118654757 * t765;
@@ -906,6 +908,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t852 = t851 - t819;
   const double t853 = t852 - t838;
   if (!(t853 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 3.3717842608558549e-07 * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t854 = 1.0 / t853;
   const double t855 = t496 * t499;
   const double t856 = 0.70710678118654757 * t855;
@@ -1019,6 +1022,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t964 = t963 - t928;
   const double t965 = t964 - t949;
   if (!(t965 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 3.3717842608558549e-07 * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t966 = 1.0 / t965;
   const double t967 = sin(t569);
   const double t968 = geometry[29] * t967;
@@ -1158,6 +1162,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t1102 = t1101 - t1084;
   const double t1103 = t1102 - t1086;
   if (!(t1103 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 3.3717842608558549e-07 * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1104 = 1.0 / t1103;
   const double t1105 = t676 * t747;
   const double t1106 = t1105 - t730;
@@ -2956,6 +2961,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t2898 = t2892 + t2897;
   const double t2899 = t2898 - t2811;
   if (!(t2899 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2899 >= 3.3720389317368296e-07 * t2898)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2900 = 1.0 / t2899;
   const double t2901 = t836 * t947;
   const double t2902 = t2901 - t926;
@@ -3806,6 +3812,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t3747 = t3746 - t3562;
   const double t3748 = t3747 - t3659;
   if (!(t3748 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3748 >= 3.3720389317368296e-07 * t3746)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3749 = 1.0 / t3748;
   const double t3750 = t947 * t1078;
   const double t3751 = t3750 - t1055;
@@ -4728,6 +4735,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t4668 = t4667 - t4489;
   const double t4669 = t4668 - t4584;
   if (!(t4669 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4669 >= 3.3720389317368296e-07 * t4666)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4670 = 1.0 / t4669;
   const double t4671 = t1078 * t1104;
   const double t4672 = t1078 * t4671;
@@ -5697,6 +5705,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t5636 = t5635 - t5559;
   const double t5637 = t5636 - t5561;
   if (!(t5637 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5637 >= 3.3720389317368296e-07 * t5633)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5638 = 1.0 / t5637;
   const double t5639 = t926 * t4671;
   const double t5640 = t947 * t4671;
@@ -6827,6 +6836,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t6765 = t6764 - t6672;
   const double t6766 = t6765 - t6674;
   if (!(t6766 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6766 >= 3.3720389317368296e-07 * t6761)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6767 = 1.0 / t6766;
   const double t6768 = t16 * omega[0];
   const double t6769 = t9 * omega[1];
@@ -9817,6 +9827,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
   if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.0100060655f * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t692 = 1.0f / t691;
   const float t693 = t294 * t303;
   const float t694 = 0.965925813f * t693;
@@ -9890,6 +9901,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
   if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.0100060655f * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t764 = 1.0f / t763;
   const float t765 = t394 * t401;
   const float t766 = 0.707106769f * t765;
@@ -9981,6 +9993,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t852 = t851 - t819;
   const float t853 = t852 - t838;
   if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.0100060655f * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t854 = 1.0f / t853;
   const float t855 = t496 * t499;
   const float t856 = 0.707106769f * t855;
@@ -10094,6 +10107,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t964 = t963 - t928;
   const float t965 = t964 - t949;
   if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.0100060655f * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t966 = 1.0f / t965;
   const float t967 = sinf(t569);
   const float t968 = geometry[29] * t967;
@@ -10233,6 +10247,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
   if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0100060655f * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1104 = 1.0f / t1103;
   const float t1105 = t676 * t747;
   const float t1106 = t1105 - t730;
@@ -12031,6 +12046,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t2898 = t2892 + t2897;
   const float t2899 = t2898 - t2811;
   if (!(t2899 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2899 >= 0.0330942795f * t2898)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2900 = 1.0f / t2899;
   const float t2901 = t836 * t947;
   const float t2902 = t2901 - t926;
@@ -12881,6 +12897,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t3747 = t3746 - t3562;
   const float t3748 = t3747 - t3659;
   if (!(t3748 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3748 >= 0.0330942795f * t3746)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3749 = 1.0f / t3748;
   const float t3750 = t947 * t1078;
   const float t3751 = t3750 - t1055;
@@ -13803,6 +13820,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t4668 = t4667 - t4489;
   const float t4669 = t4668 - t4584;
   if (!(t4669 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4669 >= 0.0330942795f * t4666)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4670 = 1.0f / t4669;
   const float t4671 = t1078 * t1104;
   const float t4672 = t1078 * t4671;
@@ -14772,6 +14790,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t5636 = t5635 - t5559;
   const float t5637 = t5636 - t5561;
   if (!(t5637 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5637 >= 0.0330942795f * t5633)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5638 = 1.0f / t5637;
   const float t5639 = t926 * t4671;
   const float t5640 = t947 * t4671;
@@ -15902,6 +15921,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t6765 = t6764 - t6672;
   const float t6766 = t6765 - t6674;
   if (!(t6766 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6766 >= 0.0330942795f * t6761)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6767 = 1.0f / t6766;
   const float t6768 = t16 * omega[0];
   const float t6769 = t9 * omega[1];

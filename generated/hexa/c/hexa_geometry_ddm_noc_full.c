@@ -742,6 +742,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t690 = t687 + t689;
   const double t691 = t690 - t678;
   if (!(t691 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 3.3717842608558549e-07 * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t692 = 1.0 / t691;
   const double t693 = t298 * t303;
   const double t694 = t219 * t693;
@@ -815,6 +816,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t762 = t761 - t732;
   const double t763 = t762 - t749;
   if (!(t763 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 3.3717842608558549e-07 * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t764 = 1.0 / t763;
   const double t765 = sin(t380);
   const double t766 = geometry[19] * t765;
@@ -906,6 +908,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t852 = t851 - t836;
   const double t853 = t852 - t838;
   if (!(t853 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 3.3717842608558549e-07 * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t854 = 1.0 / t853;
   const double t855 = sin(t468);
   const double t856 = geometry[24] * t855;
@@ -1019,6 +1022,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t964 = t963 - t947;
   const double t965 = t964 - t949;
   if (!(t965 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 3.3717842608558549e-07 * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t966 = 1.0 / t965;
   const double t967 = t591 * t600;
   const double t968 = 0.9659258262890682 * t967;
@@ -1158,6 +1162,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t1102 = t1101 - t1084;
   const double t1103 = t1102 - t1086;
   if (!(t1103 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 3.3717842608558549e-07 * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1104 = 1.0 / t1103;
   const double t1105 = t676 * t747;
   const double t1106 = t1105 - t730;
@@ -3379,6 +3384,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t3321 = t3315 + t3320;
   const double t3322 = t3321 - t3176;
   if (!(t3322 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3322 >= 3.3720389317368296e-07 * t3321)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3323 = 1.0 / t3322;
   const double t3324 = t834 * t945;
   const double t3325 = t3324 - t924;
@@ -4456,6 +4462,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t4397 = t4396 - t4136;
   const double t4398 = t4397 - t4251;
   if (!(t4398 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4398 >= 3.3720389317368296e-07 * t4396)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4399 = 1.0 / t4398;
   const double t4400 = t945 * t1076;
   const double t4401 = t4400 - t1055;
@@ -5629,6 +5636,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t5569 = t5568 - t5428;
   const double t5570 = t5569 - t5430;
   if (!(t5570 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5570 >= 3.3720389317368296e-07 * t5567)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5571 = 1.0 / t5570;
   const double t5572 = t1076 * t1104;
   const double t5573 = t1076 * t5572;
@@ -6886,6 +6894,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t6825 = t6824 - t6705;
   const double t6826 = t6825 - t6707;
   if (!(t6826 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6826 >= 3.3720389317368296e-07 * t6822)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6827 = 1.0 / t6826;
   const double t6828 = t924 * t5572;
   const double t6829 = t945 * t5572;
@@ -8303,6 +8312,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t8241 = t8240 - t8090;
   const double t8242 = t8241 - t8092;
   if (!(t8242 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8242 >= 3.3720389317368296e-07 * t8237)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t8243 = 1.0 / t8242;
   const double t8244 = t506 * omega[0];
   const double t8245 = t513 * omega[2];
@@ -11549,6 +11559,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
   if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.0100060655f * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t692 = 1.0f / t691;
   const float t693 = t298 * t303;
   const float t694 = t219 * t693;
@@ -11622,6 +11633,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
   if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.0100060655f * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t764 = 1.0f / t763;
   const float t765 = sinf(t380);
   const float t766 = geometry[19] * t765;
@@ -11713,6 +11725,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t852 = t851 - t836;
   const float t853 = t852 - t838;
   if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.0100060655f * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t854 = 1.0f / t853;
   const float t855 = sinf(t468);
   const float t856 = geometry[24] * t855;
@@ -11826,6 +11839,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t964 = t963 - t947;
   const float t965 = t964 - t949;
   if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.0100060655f * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t966 = 1.0f / t965;
   const float t967 = t591 * t600;
   const float t968 = 0.965925813f * t967;
@@ -11965,6 +11979,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
   if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0100060655f * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1104 = 1.0f / t1103;
   const float t1105 = t676 * t747;
   const float t1106 = t1105 - t730;
@@ -14186,6 +14201,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t3321 = t3315 + t3320;
   const float t3322 = t3321 - t3176;
   if (!(t3322 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3322 >= 0.0330942795f * t3321)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3323 = 1.0f / t3322;
   const float t3324 = t834 * t945;
   const float t3325 = t3324 - t924;
@@ -15263,6 +15279,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t4397 = t4396 - t4136;
   const float t4398 = t4397 - t4251;
   if (!(t4398 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4398 >= 0.0330942795f * t4396)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4399 = 1.0f / t4398;
   const float t4400 = t945 * t1076;
   const float t4401 = t4400 - t1055;
@@ -16436,6 +16453,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t5569 = t5568 - t5428;
   const float t5570 = t5569 - t5430;
   if (!(t5570 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5570 >= 0.0330942795f * t5567)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5571 = 1.0f / t5570;
   const float t5572 = t1076 * t1104;
   const float t5573 = t1076 * t5572;
@@ -17693,6 +17711,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t6825 = t6824 - t6705;
   const float t6826 = t6825 - t6707;
   if (!(t6826 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6826 >= 0.0330942795f * t6822)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6827 = 1.0f / t6826;
   const float t6828 = t924 * t5572;
   const float t6829 = t945 * t5572;
@@ -19110,6 +19129,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t8241 = t8240 - t8090;
   const float t8242 = t8241 - t8092;
   if (!(t8242 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8242 >= 0.0330942795f * t8237)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t8243 = 1.0f / t8242;
   const float t8244 = t506 * omega[0];
   const float t8245 = t513 * omega[2];

@@ -317,6 +317,7 @@ int hexa_geometry_idm_ki_base_d(const double* q, const double* qd, const double*
   const double t275 = t272 + t274;
   const double t276 = t275 - t263;
   if (!(t276 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= 3.3717842608558549e-07 * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t277 = 1.0 / t276;
   const double t278 = t74 * t83;
   const double t279 = 0.9659258262890682 * t278;
@@ -399,6 +400,7 @@ int hexa_geometry_idm_ki_base_d(const double* q, const double* qd, const double*
   const double t356 = t355 - t326;
   const double t357 = t356 - t343;
   if (!(t357 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= 3.3717842608558549e-07 * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t358 = 1.0 / t357;
   const double t359 = t108 * t111;
   const double t360 = t359 * 0.70710678118654757;
@@ -499,6 +501,7 @@ int hexa_geometry_idm_ki_base_d(const double* q, const double* qd, const double*
   const double t455 = t454 - t422;
   const double t456 = t455 - t441;
   if (!(t456 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= 3.3717842608558549e-07 * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t457 = 1.0 / t456;
   const double t458 = t136 * t139;
   const double t459 = 0.70710678118654757 * t458;
@@ -621,6 +624,7 @@ int hexa_geometry_idm_ki_base_d(const double* q, const double* qd, const double*
   const double t576 = t575 - t559;
   const double t577 = t576 - t561;
   if (!(t577 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= 3.3717842608558549e-07 * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t578 = 1.0 / t577;
   const double t579 = t158 * t167;
   const double t580 = 0.9659258262890682 * t579;
@@ -769,6 +773,7 @@ int hexa_geometry_idm_ki_base_d(const double* q, const double* qd, const double*
   const double t723 = t722 - t705;
   const double t724 = t723 - t707;
   if (!(t724 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= 3.3717842608558549e-07 * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t725 = 1.0 / t724;
   const double t726 = qd[2] * qd[2];
   const double t727 = t726 * chi_base[11];
@@ -2307,6 +2312,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t275 = t272 + t274;
   const float t276 = t275 - t263;
   if (!(t276 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= 0.0100060655f * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t277 = 1.0f / t276;
   const float t278 = t74 * t83;
   const float t279 = 0.965925813f * t278;
@@ -2389,6 +2395,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t356 = t355 - t326;
   const float t357 = t356 - t343;
   if (!(t357 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= 0.0100060655f * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t358 = 1.0f / t357;
   const float t359 = t108 * t111;
   const float t360 = t359 * 0.707106769f;
@@ -2489,6 +2496,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t455 = t454 - t422;
   const float t456 = t455 - t441;
   if (!(t456 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= 0.0100060655f * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t457 = 1.0f / t456;
   const float t458 = t136 * t139;
   const float t459 = 0.707106769f * t458;
@@ -2611,6 +2619,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t576 = t575 - t559;
   const float t577 = t576 - t561;
   if (!(t577 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= 0.0100060655f * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t578 = 1.0f / t577;
   const float t579 = t158 * t167;
   const float t580 = 0.965925813f * t579;
@@ -2759,6 +2768,7 @@ int hexa_geometry_idm_ki_base_f(const float* q, const float* qd, const float* qd
   const float t723 = t722 - t705;
   const float t724 = t723 - t707;
   if (!(t724 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= 0.0100060655f * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t725 = 1.0f / t724;
   const float t726 = qd[2] * qd[2];
   const float t727 = t726 * chi_base[11];

@@ -317,6 +317,7 @@ int hexa_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const 
   const double t275 = t272 + t274;
   const double t276 = t275 - t263;
   if (!(t276 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= 3.3717842608558549e-07 * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t277 = 1.0 / t276;
   const double t278 = sin(q[8]);
   const double t279 = geometry[14] * t278;
@@ -399,6 +400,7 @@ int hexa_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const 
   const double t356 = t355 - t341;
   const double t357 = t356 - t343;
   if (!(t357 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= 3.3717842608558549e-07 * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t358 = 1.0 / t357;
   const double t359 = R[6] * geometry[17];
   const double t360 = R[7] * geometry[18];
@@ -499,6 +501,7 @@ int hexa_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const 
   const double t455 = t454 - t422;
   const double t456 = t455 - t441;
   if (!(t456 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= 3.3717842608558549e-07 * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t457 = 1.0 / t456;
   const double t458 = R[0] * geometry[22];
   const double t459 = R[1] * geometry[23];
@@ -621,6 +624,7 @@ int hexa_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const 
   const double t576 = t575 - t540;
   const double t577 = t576 - t561;
   if (!(t577 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= 3.3717842608558549e-07 * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t578 = 1.0 / t577;
   const double t579 = R[3] * geometry[27];
   const double t580 = R[4] * geometry[28];
@@ -769,6 +773,7 @@ int hexa_geometry_idm_noc_full_dense_d(const double* q, const double* qd, const 
   const double t723 = t722 - t705;
   const double t724 = t723 - t707;
   if (!(t724 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= 3.3717842608558549e-07 * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t725 = 1.0 / t724;
   const double t726 = t261 * t520;
   const double t727 = t261 * t339;
@@ -27770,6 +27775,7 @@ int hexa_geometry_idm_noc_full_dense_f(const float* q, const float* qd, const fl
   const float t275 = t272 + t274;
   const float t276 = t275 - t263;
   if (!(t276 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= 0.0100060655f * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t277 = 1.0f / t276;
   const float t278 = sinf(q[8]);
   const float t279 = geometry[14] * t278;
@@ -27852,6 +27858,7 @@ int hexa_geometry_idm_noc_full_dense_f(const float* q, const float* qd, const fl
   const float t356 = t355 - t341;
   const float t357 = t356 - t343;
   if (!(t357 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= 0.0100060655f * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t358 = 1.0f / t357;
   const float t359 = R[6] * geometry[17];
   const float t360 = R[7] * geometry[18];
@@ -27952,6 +27959,7 @@ int hexa_geometry_idm_noc_full_dense_f(const float* q, const float* qd, const fl
   const float t455 = t454 - t422;
   const float t456 = t455 - t441;
   if (!(t456 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= 0.0100060655f * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t457 = 1.0f / t456;
   const float t458 = R[0] * geometry[22];
   const float t459 = R[1] * geometry[23];
@@ -28074,6 +28082,7 @@ int hexa_geometry_idm_noc_full_dense_f(const float* q, const float* qd, const fl
   const float t576 = t575 - t540;
   const float t577 = t576 - t561;
   if (!(t577 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= 0.0100060655f * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t578 = 1.0f / t577;
   const float t579 = R[3] * geometry[27];
   const float t580 = R[4] * geometry[28];
@@ -28222,6 +28231,7 @@ int hexa_geometry_idm_noc_full_dense_f(const float* q, const float* qd, const fl
   const float t723 = t722 - t705;
   const float t724 = t723 - t707;
   if (!(t724 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= 0.0100060655f * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t725 = 1.0f / t724;
   const float t726 = t261 * t520;
   const float t727 = t261 * t339;

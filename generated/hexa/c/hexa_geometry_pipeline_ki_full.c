@@ -744,6 +744,7 @@ int hexa_geometry_pipeline_ki_full_d(const double* R, const double* p, const dou
   const double t690 = t687 + t689;
   const double t691 = t690 - t678;
   if (!(t691 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 3.3717842608558549e-07 * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t692 = 1.0 / t691;
   const double t693 = t298 * t303;
   const double t694 = 0.9659258262890682 * t693;
@@ -817,6 +818,7 @@ int hexa_geometry_pipeline_ki_full_d(const double* R, const double* p, const dou
   const double t762 = t761 - t732;
   const double t763 = t762 - t749;
   if (!(t763 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 3.3717842608558549e-07 * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t764 = 1.0 / t763;
   const double t765 = t398 * t401;
   const double t766 = 0.70710678118654757 * t765;
@@ -908,6 +910,7 @@ int hexa_geometry_pipeline_ki_full_d(const double* R, const double* p, const dou
   const double t852 = t851 - t836;
   const double t853 = t852 - t838;
   if (!(t853 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 3.3717842608558549e-07 * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t854 = 1.0 / t853;
   const double t855 = sin(t468);
   const double t856 = geometry[24] * t855;
@@ -1021,6 +1024,7 @@ int hexa_geometry_pipeline_ki_full_d(const double* R, const double* p, const dou
   const double t964 = t963 - t947;
   const double t965 = t964 - t949;
   if (!(t965 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 3.3717842608558549e-07 * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t966 = 1.0 / t965;
   const double t967 = sin(t569);
   const double t968 = geometry[29] * t967;
@@ -1160,6 +1164,7 @@ int hexa_geometry_pipeline_ki_full_d(const double* R, const double* p, const dou
   const double t1102 = t1101 - t1084;
   const double t1103 = t1102 - t1086;
   if (!(t1103 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 3.3717842608558549e-07 * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1104 = 1.0 / t1103;
   const double t1105 = t592 * t597;
   const double t1106 = t600 * t1105;
@@ -4109,6 +4114,7 @@ int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float
   const float t690 = t687 + t689;
   const float t691 = t690 - t678;
   if (!(t691 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= 0.0100060655f * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t692 = 1.0f / t691;
   const float t693 = t298 * t303;
   const float t694 = 0.965925813f * t693;
@@ -4182,6 +4188,7 @@ int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float
   const float t762 = t761 - t732;
   const float t763 = t762 - t749;
   if (!(t763 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= 0.0100060655f * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t764 = 1.0f / t763;
   const float t765 = t398 * t401;
   const float t766 = 0.707106769f * t765;
@@ -4273,6 +4280,7 @@ int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float
   const float t852 = t851 - t836;
   const float t853 = t852 - t838;
   if (!(t853 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= 0.0100060655f * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t854 = 1.0f / t853;
   const float t855 = sinf(t468);
   const float t856 = geometry[24] * t855;
@@ -4386,6 +4394,7 @@ int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float
   const float t964 = t963 - t947;
   const float t965 = t964 - t949;
   if (!(t965 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= 0.0100060655f * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t966 = 1.0f / t965;
   const float t967 = sinf(t569);
   const float t968 = geometry[29] * t967;
@@ -4525,6 +4534,7 @@ int hexa_geometry_pipeline_ki_full_f(const float* R, const float* p, const float
   const float t1102 = t1101 - t1084;
   const float t1103 = t1102 - t1086;
   if (!(t1103 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= 0.0100060655f * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1104 = 1.0f / t1103;
   const float t1105 = t592 * t597;
   const float t1106 = t600 * t1105;

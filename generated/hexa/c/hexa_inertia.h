@@ -60,7 +60,7 @@ int hexa_inertia_kinematics_f(const float* R, const float* p, const float* v, co
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 432, div 12, add 236, cos 18, sin 18.
+// Operations: mul 437, div 12, add 236, cos 18, sin 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 int hexa_inertia_jm_lu_d(const double* q, const double* R, const double* p, double* jm_lu);
 int hexa_inertia_jm_lu_f(const float* q, const float* R, const float* p, float* jm_lu);
@@ -80,7 +80,7 @@ int hexa_inertia_jm_lu_f(const float* q, const float* R, const float* p, float* 
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1279, div 12, add 834, cos 18, sin 18.
+// Operations: mul 1284, div 12, add 834, cos 18, sin 18.
 // Checks first: 274 isfinite on the input elements (not counted).
 int hexa_inertia_idm_ki_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* lambda);
 int hexa_inertia_idm_ki_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* lambda);
@@ -100,7 +100,7 @@ int hexa_inertia_idm_ki_full_f(const float* q, const float* qd, const float* qdd
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1612, div 12, add 997, cos 18, sin 18.
+// Operations: mul 1617, div 12, add 997, cos 18, sin 18.
 // Checks first: 274 isfinite on the input elements (not counted).
 int hexa_inertia_idm_noc_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* lambda);
 int hexa_inertia_idm_noc_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* lambda);
@@ -120,7 +120,7 @@ int hexa_inertia_idm_noc_full_f(const float* q, const float* qd, const float* qd
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 14922, div 24, add 12381, cos 18, sin 18.
+// Operations: mul 14927, div 24, add 12381, cos 18, sin 18.
 // Checks first: 274 isfinite on the input elements (not counted).
 int hexa_inertia_idm_noc_full_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* lambda);
 int hexa_inertia_idm_noc_full_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* lambda);
@@ -133,7 +133,7 @@ int hexa_inertia_idm_noc_full_dense_f(const float* q, const float* qd, const flo
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4449, div 12, add 3250, cos 18, sin 18.
+// Operations: mul 4454, div 12, add 3250, cos 18, sin 18.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_inertia_noc_full_d(const double* q, const double* R, const double* p, const double* chi, double* inertia);
 int hexa_inertia_inertia_noc_full_f(const float* q, const float* R, const float* p, const float* chi, float* inertia);
@@ -151,7 +151,7 @@ int hexa_inertia_inertia_noc_full_f(const float* q, const float* R, const float*
 //   omegadot[3]: angular acceleration of the platform, in B (rad/s^2)
 // Outputs:
 //   D[1140]: regressor, 6 x 190 row-major: lambda = D chi (standard order)
-// Operations: mul 8007, div 12, add 5805, cos 18, sin 18.
+// Operations: mul 8012, div 12, add 5805, cos 18, sin 18.
 // Checks first: 78 isfinite on the input elements (not counted).
 int hexa_inertia_regressor_full_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 int hexa_inertia_regressor_full_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
@@ -185,7 +185,7 @@ int hexa_inertia_idm_ki_full_lu_f(const float* q, const float* qd, const float* 
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4071, div 12, add 2926, cos 18, sin 18.
+// Operations: mul 4076, div 12, add 2926, cos 18, sin 18.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_inertia_ki_full_d(const double* q, const double* R, const double* p, const double* chi, double* inertia);
 int hexa_inertia_inertia_ki_full_f(const float* q, const float* R, const float* p, const float* chi, float* inertia);
@@ -204,7 +204,7 @@ int hexa_inertia_inertia_ki_full_f(const float* q, const float* R, const float* 
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1908, div 18, add 1240, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1913, div 18, add 1240, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_pipeline_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int hexa_inertia_pipeline_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -223,7 +223,7 @@ int hexa_inertia_pipeline_ki_full_f(const float* R, const float* p, const float*
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2316, div 18, add 1427, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2321, div 18, add 1427, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_pipeline_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi, double* q, double* lambda, double* tau);
 int hexa_inertia_pipeline_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi, float* q, float* lambda, float* tau);
@@ -240,7 +240,7 @@ int hexa_inertia_pipeline_noc_full_f(const float* R, const float* p, const float
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5506, div 24, add 3931, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5516, div 24, add 3931, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -257,7 +257,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6200, div 24, add 4402, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 6210, div 24, add 4402, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 220 isfinite on the input elements (not counted).
 int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -277,7 +277,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1165, div 12, add 714, cos 18, sin 18.
+// Operations: mul 1170, div 12, add 714, cos 18, sin 18.
 // Checks first: 166 isfinite on the input elements (not counted).
 int hexa_inertia_idm_ki_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* lambda);
 int hexa_inertia_idm_ki_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* lambda);
@@ -297,7 +297,7 @@ int hexa_inertia_idm_ki_base_f(const float* q, const float* qd, const float* qdd
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1482, div 12, add 871, cos 18, sin 18.
+// Operations: mul 1487, div 12, add 871, cos 18, sin 18.
 // Checks first: 166 isfinite on the input elements (not counted).
 int hexa_inertia_idm_noc_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* lambda);
 int hexa_inertia_idm_noc_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* lambda);
@@ -317,7 +317,7 @@ int hexa_inertia_idm_noc_base_f(const float* q, const float* qd, const float* qd
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 12798, div 24, add 10122, cos 18, sin 18.
+// Operations: mul 12803, div 24, add 10122, cos 18, sin 18.
 // Checks first: 166 isfinite on the input elements (not counted).
 int hexa_inertia_idm_noc_base_dense_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* lambda);
 int hexa_inertia_idm_noc_base_dense_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* lambda);
@@ -330,7 +330,7 @@ int hexa_inertia_idm_noc_base_dense_f(const float* q, const float* qd, const flo
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3707, div 12, add 2531, cos 18, sin 18.
+// Operations: mul 3712, div 12, add 2531, cos 18, sin 18.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_inertia_noc_base_d(const double* q, const double* R, const double* p, const double* chi_base, double* inertia);
 int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float* p, const float* chi_base, float* inertia);
@@ -348,7 +348,7 @@ int hexa_inertia_inertia_noc_base_f(const float* q, const float* R, const float*
 //   omegadot[3]: angular acceleration of the platform, in B (rad/s^2)
 // Outputs:
 //   D[492]: regressor, 6 x 82 row-major: lambda = D chi_base (base parameters in the order of `pkmdyn baseparams`)
-// Operations: mul 6323, div 12, add 4551, cos 18, sin 18.
+// Operations: mul 6328, div 12, add 4551, cos 18, sin 18.
 // Checks first: 78 isfinite on the input elements (not counted).
 int hexa_inertia_regressor_base_d(const double* q, const double* qd, const double* qdd, const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, double* D);
 int hexa_inertia_regressor_base_f(const float* q, const float* qd, const float* qdd, const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, float* D);
@@ -382,7 +382,7 @@ int hexa_inertia_idm_ki_base_lu_f(const float* q, const float* qd, const float* 
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 3606, div 12, add 2506, cos 18, sin 18.
+// Operations: mul 3611, div 12, add 2506, cos 18, sin 18.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_inertia_ki_base_d(const double* q, const double* R, const double* p, const double* chi_base, double* inertia);
 int hexa_inertia_inertia_ki_base_f(const float* q, const float* R, const float* p, const float* chi_base, float* inertia);
@@ -401,7 +401,7 @@ int hexa_inertia_inertia_ki_base_f(const float* q, const float* R, const float* 
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1788, div 18, add 1120, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1793, div 18, add 1120, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_pipeline_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -420,7 +420,7 @@ int hexa_inertia_pipeline_ki_base_f(const float* R, const float* p, const float*
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2191, div 18, add 1303, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 2196, div 18, add 1303, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_pipeline_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* vdot, const double* omegadot, const double* wrench, const double* chi_base, double* q, double* lambda, double* tau);
 int hexa_inertia_pipeline_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* vdot, const float* omegadot, const float* wrench, const float* chi_base, float* q, float* lambda, float* tau);
@@ -437,7 +437,7 @@ int hexa_inertia_pipeline_noc_base_f(const float* R, const float* p, const float
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4910, div 24, add 3385, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4920, div 24, add 3385, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -454,7 +454,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5330, div 24, add 3558, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5340, div 24, add 3558, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 112 isfinite on the input elements (not counted).
 int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);

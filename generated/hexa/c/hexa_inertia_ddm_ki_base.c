@@ -685,6 +685,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t635 = t632 + t634;
   const double t636 = t635 - t623;
   if (!(t636 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 3.3717842608558549e-07 * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t637 = 1.0 / t636;
   const double t638 = t272 * t277;
   const double t639 = 0.9659258262890682 * t638;
@@ -758,6 +759,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t707 = t706 - t692;
   const double t708 = t707 - t694;
   if (!(t708 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 3.3717842608558549e-07 * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = sin(t349);
   const double t711 = 0.29999999999999999 * t342;
@@ -850,6 +852,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 3.3717842608558549e-07 * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = sin(t436);
   const double t802 = 0.29999999999999999 * t444;
@@ -964,6 +967,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t911 = t910 - t875;
   const double t912 = t911 - t896;
   if (!(t912 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 3.3717842608558549e-07 * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t913 = 1.0 / t912;
   const double t914 = t537 * t544;
   const double t915 = 0.9659258262890682 * t914;
@@ -1104,6 +1108,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t1050 = t1049 - t1032;
   const double t1051 = t1050 - t1034;
   if (!(t1051 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 3.3717842608558549e-07 * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1052 = 1.0 / t1051;
   const double t1053 = t621 * t690;
   const double t1054 = t1053 - t675;
@@ -3052,6 +3057,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t2996 = t2973 + t2995;
   const double t2997 = t2996 - t2983;
   if (!(t2997 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2997 >= 3.3720389317368296e-07 * t2996)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2998 = 1.0 / t2997;
   const double t2999 = t780 * t1007;
   const double t3000 = t780 * t894;
@@ -3932,6 +3938,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t3875 = t3874 - t3859;
   const double t3876 = t3875 - t3861;
   if (!(t3876 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3876 >= 3.3720389317368296e-07 * t3874)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3877 = 1.0 / t3876;
   const double t3878 = t894 * t1030;
   const double t3879 = t3878 - t1007;
@@ -4828,6 +4835,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t4770 = t4769 - t4753;
   const double t4771 = t4770 - t4755;
   if (!(t4771 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4771 >= 3.3720389317368296e-07 * t4768)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4772 = 1.0 / t4771;
   const double t4773 = t1030 * t1052;
   const double t4774 = t932 * t4773;
@@ -5729,6 +5737,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t5670 = t5669 - t5652;
   const double t5671 = t5670 - t5654;
   if (!(t5671 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5671 >= 3.3720389317368296e-07 * t5667)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5672 = 1.0 / t5671;
   const double t5673 = t932 * t1052;
   const double t5674 = t1007 * t1052;
@@ -6654,6 +6663,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t6594 = t6593 - t6575;
   const double t6595 = t6594 - t6577;
   if (!(t6595 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6595 >= 3.3720389317368296e-07 * t6590)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6596 = 1.0 / t6595;
   const double t6597 = t17 * omega[0];
   const double t6598 = t2 * omega[2];
@@ -9142,6 +9152,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
   if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.0100060655f * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -9215,6 +9226,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
   if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.0100060655f * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -9307,6 +9319,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.0100060655f * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -9421,6 +9434,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
   if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.0100060655f * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -9561,6 +9575,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
   if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0100060655f * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -11509,6 +11524,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t2996 = t2973 + t2995;
   const float t2997 = t2996 - t2983;
   if (!(t2997 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2997 >= 0.0330942795f * t2996)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2998 = 1.0f / t2997;
   const float t2999 = t780 * t1007;
   const float t3000 = t780 * t894;
@@ -12389,6 +12405,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t3875 = t3874 - t3859;
   const float t3876 = t3875 - t3861;
   if (!(t3876 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3876 >= 0.0330942795f * t3874)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3877 = 1.0f / t3876;
   const float t3878 = t894 * t1030;
   const float t3879 = t3878 - t1007;
@@ -13285,6 +13302,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t4770 = t4769 - t4753;
   const float t4771 = t4770 - t4755;
   if (!(t4771 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4771 >= 0.0330942795f * t4768)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4772 = 1.0f / t4771;
   const float t4773 = t1030 * t1052;
   const float t4774 = t932 * t4773;
@@ -14186,6 +14204,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t5670 = t5669 - t5652;
   const float t5671 = t5670 - t5654;
   if (!(t5671 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5671 >= 0.0330942795f * t5667)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5672 = 1.0f / t5671;
   const float t5673 = t932 * t1052;
   const float t5674 = t1007 * t1052;
@@ -15111,6 +15130,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t6594 = t6593 - t6575;
   const float t6595 = t6594 - t6577;
   if (!(t6595 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6595 >= 0.0330942795f * t6590)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6596 = 1.0f / t6595;
   const float t6597 = t17 * omega[0];
   const float t6598 = t2 * omega[2];

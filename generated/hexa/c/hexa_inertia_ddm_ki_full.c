@@ -685,6 +685,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t635 = t632 + t634;
   const double t636 = t635 - t623;
   if (!(t636 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 3.3717842608558549e-07 * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t637 = 1.0 / t636;
   const double t638 = t272 * t277;
   const double t639 = 0.9659258262890682 * t638;
@@ -758,6 +759,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t707 = t706 - t692;
   const double t708 = t707 - t694;
   if (!(t708 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 3.3717842608558549e-07 * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = sin(t349);
   const double t711 = 0.29999999999999999 * t342;
@@ -850,6 +852,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 3.3717842608558549e-07 * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = sin(t436);
   const double t802 = 0.29999999999999999 * t444;
@@ -964,6 +967,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t911 = t910 - t875;
   const double t912 = t911 - t896;
   if (!(t912 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 3.3717842608558549e-07 * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t913 = 1.0 / t912;
   const double t914 = t537 * t544;
   const double t915 = 0.9659258262890682 * t914;
@@ -1104,6 +1108,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t1050 = t1049 - t1032;
   const double t1051 = t1050 - t1034;
   if (!(t1051 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 3.3717842608558549e-07 * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1052 = 1.0 / t1051;
   const double t1053 = t621 * t690;
   const double t1054 = t1053 - t675;
@@ -3247,6 +3252,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t3191 = t3111 + t3190;
   const double t3192 = t3191 - t3157;
   if (!(t3192 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3192 >= 3.3720389317368296e-07 * t3191)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3193 = 1.0 / t3192;
   const double t3194 = t780 * t1007;
   const double t3195 = t780 * t894;
@@ -4266,6 +4272,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t4209 = t4208 - t4172;
   const double t4210 = t4209 - t4174;
   if (!(t4210 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4210 >= 3.3720389317368296e-07 * t4208)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4211 = 1.0 / t4210;
   const double t4212 = t894 * t1030;
   const double t4213 = t4212 - t1007;
@@ -5327,6 +5334,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t5269 = t5268 - t5231;
   const double t5270 = t5269 - t5233;
   if (!(t5270 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5270 >= 3.3720389317368296e-07 * t5267)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5271 = 1.0 / t5270;
   const double t5272 = t1030 * t1052;
   const double t5273 = t932 * t5272;
@@ -6411,6 +6419,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t6352 = t6351 - t6313;
   const double t6353 = t6352 - t6315;
   if (!(t6353 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6353 >= 3.3720389317368296e-07 * t6349)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6354 = 1.0 / t6353;
   const double t6355 = t932 * t1052;
   const double t6356 = t1007 * t1052;
@@ -7538,6 +7547,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t7478 = t7477 - t7438;
   const double t7479 = t7478 - t7440;
   if (!(t7479 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7479 >= 3.3720389317368296e-07 * t7474)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7480 = 1.0 / t7479;
   const double t7481 = t468 * omega[1];
   const double t7482 = t461 * omega[2];
@@ -10284,6 +10294,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
   if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.0100060655f * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -10357,6 +10368,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
   if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.0100060655f * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -10449,6 +10461,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.0100060655f * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -10563,6 +10576,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
   if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.0100060655f * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -10703,6 +10717,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
   if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0100060655f * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -12846,6 +12861,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t3191 = t3111 + t3190;
   const float t3192 = t3191 - t3157;
   if (!(t3192 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3192 >= 0.0330942795f * t3191)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3193 = 1.0f / t3192;
   const float t3194 = t780 * t1007;
   const float t3195 = t780 * t894;
@@ -13865,6 +13881,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t4209 = t4208 - t4172;
   const float t4210 = t4209 - t4174;
   if (!(t4210 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4210 >= 0.0330942795f * t4208)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4211 = 1.0f / t4210;
   const float t4212 = t894 * t1030;
   const float t4213 = t4212 - t1007;
@@ -14926,6 +14943,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t5269 = t5268 - t5231;
   const float t5270 = t5269 - t5233;
   if (!(t5270 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5270 >= 0.0330942795f * t5267)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5271 = 1.0f / t5270;
   const float t5272 = t1030 * t1052;
   const float t5273 = t932 * t5272;
@@ -16010,6 +16028,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t6352 = t6351 - t6313;
   const float t6353 = t6352 - t6315;
   if (!(t6353 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6353 >= 0.0330942795f * t6349)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6354 = 1.0f / t6353;
   const float t6355 = t932 * t1052;
   const float t6356 = t1007 * t1052;
@@ -17137,6 +17156,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t7478 = t7477 - t7438;
   const float t7479 = t7478 - t7440;
   if (!(t7479 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7479 >= 0.0330942795f * t7474)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7480 = 1.0f / t7479;
   const float t7481 = t468 * omega[1];
   const float t7482 = t461 * omega[2];

@@ -685,6 +685,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t635 = t632 + t634;
   const double t636 = t635 - t623;
   if (!(t636 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 3.3717842608558549e-07 * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t637 = 1.0 / t636;
   const double t638 = t272 * t277;
   const double t639 = 0.9659258262890682 * t638;
@@ -758,6 +759,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t707 = t706 - t692;
   const double t708 = t707 - t694;
   if (!(t708 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 3.3717842608558549e-07 * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = sin(t349);
   const double t711 = 0.29999999999999999 * t342;
@@ -850,6 +852,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 3.3717842608558549e-07 * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = sin(t436);
   const double t802 = 0.29999999999999999 * t444;
@@ -964,6 +967,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t911 = t910 - t875;
   const double t912 = t911 - t896;
   if (!(t912 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 3.3717842608558549e-07 * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t913 = 1.0 / t912;
   const double t914 = t537 * t544;
   const double t915 = 0.9659258262890682 * t914;
@@ -1104,6 +1108,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t1050 = t1049 - t1032;
   const double t1051 = t1050 - t1034;
   if (!(t1051 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 3.3717842608558549e-07 * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1052 = 1.0 / t1051;
   const double t1053 = t621 * t690;
   const double t1054 = t1053 - t675;
@@ -2899,6 +2904,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t2843 = t2837 + t2842;
   const double t2844 = t2843 - t2756;
   if (!(t2844 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2844 >= 3.3720389317368296e-07 * t2843)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2845 = 1.0 / t2844;
   const double t2846 = t780 * t894;
   const double t2847 = t2846 - t869;
@@ -3756,6 +3762,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t3699 = t3698 - t3514;
   const double t3700 = t3699 - t3611;
   if (!(t3700 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3700 >= 3.3720389317368296e-07 * t3698)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3701 = 1.0 / t3700;
   const double t3702 = t894 * t1030;
   const double t3703 = t3702 - t1007;
@@ -4682,6 +4689,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t4624 = t4623 - t4538;
   const double t4625 = t4624 - t4540;
   if (!(t4625 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4625 >= 3.3720389317368296e-07 * t4622)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4626 = 1.0 / t4625;
   const double t4627 = t1030 * t1052;
   const double t4628 = t1030 * t4627;
@@ -5651,6 +5659,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t5592 = t5591 - t5515;
   const double t5593 = t5592 - t5517;
   if (!(t5593 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5593 >= 3.3720389317368296e-07 * t5589)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5594 = 1.0 / t5593;
   const double t5595 = t967 * t1052;
   const double t5596 = t852 * t4627;
@@ -6782,6 +6791,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t6722 = t6721 - t6629;
   const double t6723 = t6722 - t6631;
   if (!(t6723 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6723 >= 3.3720389317368296e-07 * t6718)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6724 = 1.0 / t6723;
   const double t6725 = t17 * omega[0];
   const double t6726 = t2 * omega[2];
@@ -9735,6 +9745,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
   if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.0100060655f * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -9808,6 +9819,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
   if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.0100060655f * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -9900,6 +9912,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.0100060655f * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -10014,6 +10027,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
   if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.0100060655f * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -10154,6 +10168,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
   if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0100060655f * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -11949,6 +11964,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t2843 = t2837 + t2842;
   const float t2844 = t2843 - t2756;
   if (!(t2844 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2844 >= 0.0330942795f * t2843)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2845 = 1.0f / t2844;
   const float t2846 = t780 * t894;
   const float t2847 = t2846 - t869;
@@ -12806,6 +12822,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t3699 = t3698 - t3514;
   const float t3700 = t3699 - t3611;
   if (!(t3700 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3700 >= 0.0330942795f * t3698)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3701 = 1.0f / t3700;
   const float t3702 = t894 * t1030;
   const float t3703 = t3702 - t1007;
@@ -13732,6 +13749,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t4624 = t4623 - t4538;
   const float t4625 = t4624 - t4540;
   if (!(t4625 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4625 >= 0.0330942795f * t4622)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4626 = 1.0f / t4625;
   const float t4627 = t1030 * t1052;
   const float t4628 = t1030 * t4627;
@@ -14701,6 +14719,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t5592 = t5591 - t5515;
   const float t5593 = t5592 - t5517;
   if (!(t5593 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5593 >= 0.0330942795f * t5589)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5594 = 1.0f / t5593;
   const float t5595 = t967 * t1052;
   const float t5596 = t852 * t4627;
@@ -15832,6 +15851,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t6722 = t6721 - t6629;
   const float t6723 = t6722 - t6631;
   if (!(t6723 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6723 >= 0.0330942795f * t6718)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6724 = 1.0f / t6723;
   const float t6725 = t17 * omega[0];
   const float t6726 = t2 * omega[2];

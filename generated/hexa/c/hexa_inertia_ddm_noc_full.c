@@ -685,6 +685,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t635 = t632 + t634;
   const double t636 = t635 - t623;
   if (!(t636 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 3.3717842608558549e-07 * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t637 = 1.0 / t636;
   const double t638 = t272 * t277;
   const double t639 = 0.9659258262890682 * t638;
@@ -758,6 +759,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t707 = t706 - t692;
   const double t708 = t707 - t694;
   if (!(t708 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 3.3717842608558549e-07 * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = sin(t349);
   const double t711 = 0.29999999999999999 * t342;
@@ -850,6 +852,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 3.3717842608558549e-07 * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = sin(t436);
   const double t802 = 0.29999999999999999 * t444;
@@ -964,6 +967,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t911 = t910 - t875;
   const double t912 = t911 - t896;
   if (!(t912 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 3.3717842608558549e-07 * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t913 = 1.0 / t912;
   const double t914 = t537 * t544;
   const double t915 = 0.9659258262890682 * t914;
@@ -1104,6 +1108,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t1050 = t1049 - t1032;
   const double t1051 = t1050 - t1034;
   if (!(t1051 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 3.3717842608558549e-07 * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1052 = 1.0 / t1051;
   const double t1053 = t621 * t690;
   const double t1054 = t1053 - t675;
@@ -3310,6 +3315,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t3254 = t3248 + t3253;
   const double t3255 = t3254 - t3109;
   if (!(t3255 >= 1.0439717947142083e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3255 >= 3.3720389317368296e-07 * t3254)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3256 = 1.0 / t3255;
   const double t3257 = t780 * t894;
   const double t3258 = t3257 - t869;
@@ -4393,6 +4399,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t4336 = t4335 - t4189;
   const double t4337 = t4336 - t4191;
   if (!(t4337 >= 7.606569758086969e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4337 >= 3.3720389317368296e-07 * t4335)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4338 = 1.0 / t4337;
   const double t4339 = t894 * t1030;
   const double t4340 = t4339 - t1007;
@@ -5570,6 +5577,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t5512 = t5511 - t5372;
   const double t5513 = t5512 - t5374;
   if (!(t5513 >= 8.0654922802600997e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5513 >= 3.3720389317368296e-07 * t5510)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5514 = 1.0 / t5513;
   const double t5515 = t1030 * t1052;
   const double t5516 = t1030 * t5515;
@@ -6823,6 +6831,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t6764 = t6763 - t6645;
   const double t6765 = t6764 - t6647;
   if (!(t6765 >= 6.7065304908915876e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6765 >= 3.3720389317368296e-07 * t6761)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6766 = 1.0 / t6765;
   const double t6767 = t967 * t1052;
   const double t6768 = t852 * t5515;
@@ -8241,6 +8250,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t8181 = t8180 - t8030;
   const double t8182 = t8181 - t8032;
   if (!(t8182 >= 6.6188028244066098e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8182 >= 3.3720389317368296e-07 * t8177)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t8183 = 1.0 / t8182;
   const double t8184 = t17 * omega[0];
   const double t8185 = t2 * omega[2];
@@ -11449,6 +11459,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t635 = t632 + t634;
   const float t636 = t635 - t623;
   if (!(t636 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= 0.0100060655f * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t637 = 1.0f / t636;
   const float t638 = t272 * t277;
   const float t639 = 0.965925813f * t638;
@@ -11522,6 +11533,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t707 = t706 - t692;
   const float t708 = t707 - t694;
   if (!(t708 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= 0.0100060655f * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = sinf(t349);
   const float t711 = 0.300000012f * t342;
@@ -11614,6 +11626,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= 0.0100060655f * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = sinf(t436);
   const float t802 = 0.300000012f * t444;
@@ -11728,6 +11741,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t911 = t910 - t875;
   const float t912 = t911 - t896;
   if (!(t912 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= 0.0100060655f * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t913 = 1.0f / t912;
   const float t914 = t537 * t544;
   const float t915 = 0.965925813f * t914;
@@ -11868,6 +11882,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t1050 = t1049 - t1032;
   const float t1051 = t1050 - t1034;
   if (!(t1051 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= 0.0100060655f * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1052 = 1.0f / t1051;
   const float t1053 = t621 * t690;
   const float t1054 = t1053 - t675;
@@ -14074,6 +14089,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t3254 = t3248 + t3253;
   const float t3255 = t3254 - t3109;
   if (!(t3255 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3255 >= 0.0330942795f * t3254)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3256 = 1.0f / t3255;
   const float t3257 = t780 * t894;
   const float t3258 = t3257 - t869;
@@ -15157,6 +15173,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t4336 = t4335 - t4189;
   const float t4337 = t4336 - t4191;
   if (!(t4337 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4337 >= 0.0330942795f * t4335)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4338 = 1.0f / t4337;
   const float t4339 = t894 * t1030;
   const float t4340 = t4339 - t1007;
@@ -16334,6 +16351,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t5512 = t5511 - t5372;
   const float t5513 = t5512 - t5374;
   if (!(t5513 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5513 >= 0.0330942795f * t5510)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5514 = 1.0f / t5513;
   const float t5515 = t1030 * t1052;
   const float t5516 = t1030 * t5515;
@@ -17587,6 +17605,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t6764 = t6763 - t6645;
   const float t6765 = t6764 - t6647;
   if (!(t6765 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6765 >= 0.0330942795f * t6761)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6766 = 1.0f / t6765;
   const float t6767 = t967 * t1052;
   const float t6768 = t852 * t5515;
@@ -19005,6 +19024,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t8181 = t8180 - t8030;
   const float t8182 = t8181 - t8032;
   if (!(t8182 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8182 >= 0.0330942795f * t8177)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t8183 = 1.0f / t8182;
   const float t8184 = t17 * omega[0];
   const float t8185 = t2 * omega[2];

@@ -296,6 +296,7 @@ int hexa_inertia_inertia_noc_full_d(const double* q, const double* R, const doub
   const double t270 = t267 + t269;
   const double t271 = t270 - t258;
   if (!(t271 >= 2.6770025490973517e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= 3.3717842608558549e-07 * t270)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t272 = 1.0 / t271;
   const double t273 = sin(q[8]);
   const double t274 = 0.29999999999999999 * t273;
@@ -378,6 +379,7 @@ int hexa_inertia_inertia_noc_full_d(const double* q, const double* R, const doub
   const double t351 = t350 - t321;
   const double t352 = t351 - t338;
   if (!(t352 >= 2.677090405183302e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= 3.3717842608558549e-07 * t350)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t353 = 1.0 / t352;
   const double t354 = sin(q[11]);
   const double t355 = 0.29999999999999999 * t354;
@@ -478,6 +480,7 @@ int hexa_inertia_inertia_noc_full_d(const double* q, const double* R, const doub
   const double t450 = t449 - t417;
   const double t451 = t450 - t436;
   if (!(t451 >= 2.435436915584389e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= 3.3717842608558549e-07 * t448)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t452 = 1.0 / t451;
   const double t453 = t371 + t372;
   const double t454 = t136 * t139;
@@ -595,6 +598,7 @@ int hexa_inertia_inertia_noc_full_d(const double* q, const double* R, const doub
   const double t566 = t565 - t530;
   const double t567 = t566 - t551;
   if (!(t567 >= 2.0932492511809877e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= 3.3717842608558549e-07 * t563)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t568 = 1.0 / t567;
   const double t569 = t160 * t167;
   const double t570 = 0.9659258262890682 * t569;
@@ -737,6 +741,7 @@ int hexa_inertia_inertia_noc_full_d(const double* q, const double* R, const doub
   const double t707 = t706 - t668;
   const double t708 = t707 - t691;
   if (!(t708 >= 1.8655070870933218e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= 3.3717842608558549e-07 * t703)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t709 = 1.0 / t708;
   const double t710 = t256 * t336;
   const double t711 = t710 - t319;
@@ -8103,6 +8108,7 @@ int hexa_inertia_inertia_noc_full_f(const float* q, const float* R, const float*
   const float t270 = t267 + t269;
   const float t271 = t270 - t258;
   if (!(t271 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= 0.0100060655f * t270)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t272 = 1.0f / t271;
   const float t273 = sinf(q[8]);
   const float t274 = 0.300000012f * t273;
@@ -8185,6 +8191,7 @@ int hexa_inertia_inertia_noc_full_f(const float* q, const float* R, const float*
   const float t351 = t350 - t321;
   const float t352 = t351 - t338;
   if (!(t352 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= 0.0100060655f * t350)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t353 = 1.0f / t352;
   const float t354 = sinf(q[11]);
   const float t355 = 0.300000012f * t354;
@@ -8285,6 +8292,7 @@ int hexa_inertia_inertia_noc_full_f(const float* q, const float* R, const float*
   const float t450 = t449 - t417;
   const float t451 = t450 - t436;
   if (!(t451 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= 0.0100060655f * t448)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t452 = 1.0f / t451;
   const float t453 = t371 + t372;
   const float t454 = t136 * t139;
@@ -8402,6 +8410,7 @@ int hexa_inertia_inertia_noc_full_f(const float* q, const float* R, const float*
   const float t566 = t565 - t530;
   const float t567 = t566 - t551;
   if (!(t567 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= 0.0100060655f * t563)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t568 = 1.0f / t567;
   const float t569 = t160 * t167;
   const float t570 = 0.965925813f * t569;
@@ -8544,6 +8553,7 @@ int hexa_inertia_inertia_noc_full_f(const float* q, const float* R, const float*
   const float t707 = t706 - t668;
   const float t708 = t707 - t691;
   if (!(t708 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= 0.0100060655f * t703)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t709 = 1.0f / t708;
   const float t710 = t256 * t336;
   const float t711 = t710 - t319;

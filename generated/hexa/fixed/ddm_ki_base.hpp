@@ -31,7 +31,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 3825, div 24, add 2740, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 3835, div 24, add 2740, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -719,6 +719,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t635 = t632 + t634;
   const T t636 = t635 - t623;
   if (!(t636 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t637 = T(1.0) / t636;
   const T t638 = t272 * t277;
   const T t639 = T(0.9659258262890682) * t638;
@@ -792,6 +793,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t707 = t706 - t692;
   const T t708 = t707 - t694;
   if (!(t708 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t709 = T(1.0) / t708;
   const T t710 = sin(t349);
   const T t711 = T(0.29999999999999999) * t342;
@@ -884,6 +886,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t798 = t797 - t782;
   const T t799 = t798 - t784;
   if (!(t799 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t800 = T(1.0) / t799;
   const T t801 = sin(t436);
   const T t802 = T(0.29999999999999999) * t444;
@@ -998,6 +1001,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t911 = t910 - t875;
   const T t912 = t911 - t896;
   if (!(t912 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t913 = T(1.0) / t912;
   const T t914 = t537 * t544;
   const T t915 = T(0.9659258262890682) * t914;
@@ -1138,6 +1142,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1050 = t1049 - t1032;
   const T t1051 = t1050 - t1034;
   if (!(t1051 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1052 = T(1.0) / t1051;
   const T t1053 = t528 * t536;
   const T t1054 = t544 * t1053;
@@ -2712,6 +2717,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2622 = t2608 + t2621;
   const T t2623 = t2622 - t2619;
   if (!(t2623 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2623 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2622)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2624 = T(1.0) / t2623;
   const T t2625 = t780 * t894;
   const T t2626 = t2625 - t869;
@@ -3395,6 +3401,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3304 = t3303 - t3292;
   const T t3305 = t3304 - t3300;
   if (!(t3305 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3305 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3303)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3306 = T(1.0) / t3305;
   const T t3307 = t894 * t1030;
   const T t3308 = t3307 - t1007;
@@ -4086,6 +4093,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3994 = t3993 - t3979;
   const T t3995 = t3994 - t3989;
   if (!(t3995 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3995 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3992)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t3996 = T(1.0) / t3995;
   const T t3997 = t1030 * t1052;
   const T t3998 = t932 * t3997;
@@ -4770,6 +4778,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4677 = t4676 - t4659;
   const T t4678 = t4677 - t4671;
   if (!(t4678 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4678 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4674)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t4679 = T(1.0) / t4678;
   const T t4680 = t967 * t1052;
   const T t4681 = t852 * t3997;
@@ -5466,6 +5475,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5372 = t5371 - t5351;
   const T t5373 = t5372 - t5365;
   if (!(t5373 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5373 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5368)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t5374 = T(1.0) / t5373;
   const T t5375 = t17 * omega[0];
   const T t5376 = t2 * omega[2];

@@ -31,7 +31,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4468, div 24, add 2809, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4478, div 24, add 2809, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -719,6 +719,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t635 = t632 + t634;
   const T t636 = t635 - t623;
   if (!(t636 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t637 = T(1.0) / t636;
   const T t638 = t272 * t277;
   const T t639 = T(0.9659258262890682) * t638;
@@ -792,6 +793,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t707 = t706 - t692;
   const T t708 = t707 - t694;
   if (!(t708 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t709 = T(1.0) / t708;
   const T t710 = sin(t349);
   const T t711 = T(0.29999999999999999) * t342;
@@ -884,6 +886,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t798 = t797 - t782;
   const T t799 = t798 - t784;
   if (!(t799 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t800 = T(1.0) / t799;
   const T t801 = sin(t436);
   const T t802 = T(0.29999999999999999) * t444;
@@ -998,6 +1001,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t911 = t910 - t875;
   const T t912 = t911 - t896;
   if (!(t912 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t913 = T(1.0) / t912;
   const T t914 = t537 * t544;
   const T t915 = T(0.9659258262890682) * t914;
@@ -1138,6 +1142,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1050 = t1049 - t1032;
   const T t1051 = t1050 - t1034;
   if (!(t1051 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1052 = T(1.0) / t1051;
   const T t1053 = t621 * t690;
   const T t1054 = t1053 - t675;
@@ -2628,6 +2633,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2538 = t2532 + t2537;
   const T t2539 = t2538 - t2438;
   if (!(t2539 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2539 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2538)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2540 = T(1.0) / t2539;
   const T t2541 = t780 * t894;
   const T t2542 = t2541 - t869;
@@ -3284,6 +3290,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3193 = t3192 - t3090;
   const T t3194 = t3193 - t3092;
   if (!(t3194 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3194 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3192)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3195 = T(1.0) / t3194;
   const T t3196 = t894 * t1030;
   const T t3197 = t3196 - t1007;
@@ -3981,6 +3988,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3889 = t3888 - t3792;
   const T t3890 = t3889 - t3794;
   if (!(t3890 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3890 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3887)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t3891 = T(1.0) / t3890;
   const T t3892 = t1030 * t1052;
   const T t3893 = t1030 * t3892;
@@ -4720,6 +4728,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4627 = t4626 - t4534;
   const T t4628 = t4627 - t4536;
   if (!(t4628 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4628 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4624)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t4629 = T(1.0) / t4628;
   const T t4630 = t967 * t1052;
   const T t4631 = t852 * t3892;
@@ -5539,6 +5548,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5445 = t5444 - t5339;
   const T t5446 = t5445 - t5341;
   if (!(t5446 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5446 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5441)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t5447 = T(1.0) / t5446;
   const T t5448 = t515 * t525;
   const T t5449 = t468 * omega[1];

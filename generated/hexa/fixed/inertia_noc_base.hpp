@@ -27,7 +27,7 @@ struct inertia_noc_base_signature {
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 2761, div 12, add 1759, cos 18, sin 18.
+// Operations: mul 2766, div 12, add 1759, cos 18, sin 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int inertia_noc_base(const T* q, const T* R, const T* p, T* inertia) {
@@ -326,6 +326,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t270 = t267 + t269;
   const T t271 = t270 - t258;
   if (!(t271 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t270)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t272 = T(1.0) / t271;
   const T t273 = sin(q[8]);
   const T t274 = T(0.29999999999999999) * t273;
@@ -408,6 +409,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t351 = t350 - t321;
   const T t352 = t351 - t338;
   if (!(t352 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t350)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t353 = T(1.0) / t352;
   const T t354 = sin(q[11]);
   const T t355 = T(0.29999999999999999) * t354;
@@ -508,6 +510,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t450 = t449 - t417;
   const T t451 = t450 - t436;
   if (!(t451 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t448)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t452 = T(1.0) / t451;
   const T t453 = t371 + t372;
   const T t454 = t136 * t139;
@@ -625,6 +628,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t566 = t565 - t530;
   const T t567 = t566 - t551;
   if (!(t567 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t563)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t568 = T(1.0) / t567;
   const T t569 = t160 * t167;
   const T t570 = T(0.9659258262890682) * t569;
@@ -767,6 +771,7 @@ int inertia_noc_base(const T* q, const T* R, const T* p, T* inertia) {
   const T t707 = t706 - t668;
   const T t708 = t707 - t691;
   if (!(t708 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t703)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t709 = T(1.0) / t708;
   const T t710 = t256 * t336;
   const T t711 = t710 - t319;

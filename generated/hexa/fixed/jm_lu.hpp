@@ -27,7 +27,7 @@ struct jm_lu_signature {
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 432, div 12, add 236, cos 18, sin 18.
+// Operations: mul 437, div 12, add 236, cos 18, sin 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
@@ -326,6 +326,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t270 = t267 + t269;
   const T t271 = t270 - t258;
   if (!(t271 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t270)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t272 = T(1.0) / t271;
   const T t273 = sin(q[8]);
   const T t274 = T(0.29999999999999999) * t273;
@@ -408,6 +409,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t351 = t350 - t321;
   const T t352 = t351 - t338;
   if (!(t352 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t350)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t353 = T(1.0) / t352;
   const T t354 = sin(q[11]);
   const T t355 = T(0.29999999999999999) * t354;
@@ -508,6 +510,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t450 = t449 - t417;
   const T t451 = t450 - t436;
   if (!(t451 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t448)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t452 = T(1.0) / t451;
   const T t453 = t371 + t372;
   const T t454 = t136 * t139;
@@ -625,6 +628,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t566 = t565 - t530;
   const T t567 = t566 - t551;
   if (!(t567 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t563)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t568 = T(1.0) / t567;
   const T t569 = t160 * t167;
   const T t570 = T(0.9659258262890682) * t569;
@@ -767,6 +771,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t707 = t706 - t668;
   const T t708 = t707 - t691;
   if (!(t708 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t703)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t709 = T(1.0) / t708;
   jm_lu[0] = t190;
   jm_lu[1] = -t183;

@@ -33,7 +33,7 @@ struct pipeline_ki_full_signature {
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1594, div 18, add 963, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1599, div 18, add 963, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, T* q, T* lambda, T* tau) {
@@ -723,6 +723,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t635 = t632 + t634;
   const T t636 = t635 - t623;
   if (!(t636 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t637 = T(1.0) / t636;
   const T t638 = t272 * t277;
   const T t639 = T(0.9659258262890682) * t638;
@@ -796,6 +797,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t707 = t706 - t692;
   const T t708 = t707 - t694;
   if (!(t708 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t709 = T(1.0) / t708;
   const T t710 = sin(t349);
   const T t711 = T(0.29999999999999999) * t342;
@@ -888,6 +890,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t798 = t797 - t782;
   const T t799 = t798 - t784;
   if (!(t799 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t800 = T(1.0) / t799;
   const T t801 = sin(t436);
   const T t802 = T(0.29999999999999999) * t444;
@@ -1002,6 +1005,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t911 = t910 - t875;
   const T t912 = t911 - t896;
   if (!(t912 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t913 = T(1.0) / t912;
   const T t914 = t537 * t544;
   const T t915 = T(0.9659258262890682) * t914;
@@ -1142,6 +1146,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t1050 = t1049 - t1032;
   const T t1051 = t1050 - t1034;
   if (!(t1051 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1052 = T(1.0) / t1051;
   const T t1053 = t17 * omega[0];
   const T t1054 = t2 * omega[2];

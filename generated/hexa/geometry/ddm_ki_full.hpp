@@ -33,7 +33,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5542, div 24, add 3937, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5552, div 24, add 3937, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -780,6 +780,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
   if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t692 = T(1.0) / t691;
   const T t693 = t298 * t303;
   const T t694 = t219 * t693;
@@ -853,6 +854,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
   if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t764 = T(1.0) / t763;
   const T t765 = sin(t380);
   const T t766 = geometry[19] * t765;
@@ -944,6 +946,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t852 = t851 - t836;
   const T t853 = t852 - t838;
   if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t854 = T(1.0) / t853;
   const T t855 = sin(t468);
   const T t856 = geometry[24] * t855;
@@ -1057,6 +1060,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t964 = t963 - t947;
   const T t965 = t964 - t949;
   if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t966 = T(1.0) / t965;
   const T t967 = t591 * t600;
   const T t968 = T(0.9659258262890682) * t967;
@@ -1196,6 +1200,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
   if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t596 * t973;
   const T t1106 = t593 * t971;
@@ -3344,6 +3349,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3248 = t3202 + t3247;
   const T t3249 = t3248 - t3214;
   if (!(t3249 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3249 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3248)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3250 = T(1.0) / t3249;
   const T t3251 = t834 * t945;
   const T t3252 = t3251 - t924;
@@ -4365,6 +4371,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4268 = t4267 - t4231;
   const T t4269 = t4268 - t4233;
   if (!(t4269 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4269 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4267)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4270 = T(1.0) / t4269;
   const T t4271 = t945 * t1076;
   const T t4272 = t4271 - t1055;
@@ -5412,6 +5419,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5314 = t5313 - t5276;
   const T t5315 = t5314 - t5278;
   if (!(t5315 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5315 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5312)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5316 = T(1.0) / t5315;
   const T t5317 = t1076 * t1104;
   const T t5318 = t1076 * t5317;
@@ -6498,6 +6506,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6399 = t6398 - t6319;
   const T t6400 = t6399 - t6362;
   if (!(t6400 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6400 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6396)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t6401 = T(1.0) / t6400;
   const T t6402 = t924 * t5317;
   const T t6403 = t945 * t5317;
@@ -7627,6 +7636,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t7527 = t7526 - t7487;
   const T t7528 = t7527 - t7489;
   if (!(t7528 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7528 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t7523)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t7529 = T(1.0) / t7528;
   const T t7530 = t10 * omega[0];
   const T t7531 = t3 * omega[1];

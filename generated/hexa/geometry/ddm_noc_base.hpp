@@ -33,7 +33,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5343, div 24, add 3568, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 5353, div 24, add 3568, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 142 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -780,6 +780,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
   if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t692 = T(1.0) / t691;
   const T t693 = t294 * t303;
   const T t694 = T(0.9659258262890682) * t693;
@@ -853,6 +854,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
   if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t764 = T(1.0) / t763;
   const T t765 = t394 * t401;
   const T t766 = T(0.70710678118654757) * t765;
@@ -944,6 +946,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t852 = t851 - t819;
   const T t853 = t852 - t838;
   if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t854 = T(1.0) / t853;
   const T t855 = t496 * t499;
   const T t856 = T(0.70710678118654757) * t855;
@@ -1057,6 +1060,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t964 = t963 - t928;
   const T t965 = t964 - t949;
   if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t966 = T(1.0) / t965;
   const T t967 = sin(t569);
   const T t968 = geometry[29] * t967;
@@ -1196,6 +1200,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
   if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t676 * t747;
   const T t1106 = t1105 - t730;
@@ -2994,6 +2999,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2898 = t2892 + t2897;
   const T t2899 = t2898 - t2811;
   if (!(t2899 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2899 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2898)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2900 = T(1.0) / t2899;
   const T t2901 = t836 * t947;
   const T t2902 = t2901 - t926;
@@ -3844,6 +3850,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3747 = t3746 - t3562;
   const T t3748 = t3747 - t3659;
   if (!(t3748 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3748 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3746)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3749 = T(1.0) / t3748;
   const T t3750 = t947 * t1078;
   const T t3751 = t3750 - t1055;
@@ -4766,6 +4773,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4668 = t4667 - t4489;
   const T t4669 = t4668 - t4584;
   if (!(t4669 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4669 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4666)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4670 = T(1.0) / t4669;
   const T t4671 = t1078 * t1104;
   const T t4672 = t1078 * t4671;
@@ -5735,6 +5743,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5636 = t5635 - t5559;
   const T t5637 = t5636 - t5561;
   if (!(t5637 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5637 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5633)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5638 = T(1.0) / t5637;
   const T t5639 = t926 * t4671;
   const T t5640 = t947 * t4671;
@@ -6865,6 +6874,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6765 = t6764 - t6672;
   const T t6766 = t6765 - t6674;
   if (!(t6766 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6766 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6761)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6767 = T(1.0) / t6766;
   const T t6768 = t16 * omega[0];
   const T t6769 = t9 * omega[1];

@@ -33,7 +33,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6226, div 24, add 4417, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 6236, div 24, add 4417, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -780,6 +780,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
   if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t692 = T(1.0) / t691;
   const T t693 = t298 * t303;
   const T t694 = t219 * t693;
@@ -853,6 +854,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
   if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t764 = T(1.0) / t763;
   const T t765 = sin(t380);
   const T t766 = geometry[19] * t765;
@@ -944,6 +946,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t852 = t851 - t836;
   const T t853 = t852 - t838;
   if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t854 = T(1.0) / t853;
   const T t855 = sin(t468);
   const T t856 = geometry[24] * t855;
@@ -1057,6 +1060,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t964 = t963 - t947;
   const T t965 = t964 - t949;
   if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t966 = T(1.0) / t965;
   const T t967 = t591 * t600;
   const T t968 = T(0.9659258262890682) * t967;
@@ -1196,6 +1200,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
   if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t676 * t747;
   const T t1106 = t1105 - t730;
@@ -3417,6 +3422,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3321 = t3315 + t3320;
   const T t3322 = t3321 - t3176;
   if (!(t3322 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3322 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3321)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3323 = T(1.0) / t3322;
   const T t3324 = t834 * t945;
   const T t3325 = t3324 - t924;
@@ -4494,6 +4500,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4397 = t4396 - t4136;
   const T t4398 = t4397 - t4251;
   if (!(t4398 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4398 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4396)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4399 = T(1.0) / t4398;
   const T t4400 = t945 * t1076;
   const T t4401 = t4400 - t1055;
@@ -5667,6 +5674,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5569 = t5568 - t5428;
   const T t5570 = t5569 - t5430;
   if (!(t5570 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5570 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5567)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5571 = T(1.0) / t5570;
   const T t5572 = t1076 * t1104;
   const T t5573 = t1076 * t5572;
@@ -6924,6 +6932,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6825 = t6824 - t6705;
   const T t6826 = t6825 - t6707;
   if (!(t6826 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6826 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6822)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t6827 = T(1.0) / t6826;
   const T t6828 = t924 * t5572;
   const T t6829 = t945 * t5572;
@@ -8341,6 +8350,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t8241 = t8240 - t8090;
   const T t8242 = t8241 - t8092;
   if (!(t8242 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8242 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t8237)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t8243 = T(1.0) / t8242;
   const T t8244 = t506 * omega[0];
   const T t8245 = t513 * omega[2];

@@ -36,7 +36,7 @@ struct idm_noc_base_dense_signature {
 //   chi_base[82]: base inertial parameters, in the order of `pkmdyn baseparams`: ZZR1_1 MXR1_1 MY1_1 ZZR2_1 MX2_1 MYR2_1 XXR3_1 XY3_1 XZ3_1 YZ3_1 ZZR3_1 MY3_1 ZZR1_2 MXR1_2 MY1_2 ZZR2_2 MX2_2 MYR2_2 XXR3_2 XY3_2 XZ3_2 YZ3_2 ZZR3_2 MY3_2 ZZR1_3 MXR1_3 MY1_3 ZZR2_3 MX2_3 MYR2_3 XXR3_3 XY3_3 XZ3_3 YZ3_3 ZZR3_3 MY3_3 ZZR1_4 MXR1_4 MY1_4 ZZR2_4 MX2_4 MYR2_4 XXR3_4 XY3_4 XZ3_4 YZ3_4 ZZR3_4 MY3_4 ZZR1_5 MXR1_5 MY1_5 ZZR2_5 MX2_5 MYR2_5 XXR3_5 XY3_5 XZ3_5 YZ3_5 ZZR3_5 MY3_5 ZZR1_6 MXR1_6 MY1_6 ZZR2_6 MX2_6 MYR2_6 XXR3_6 XY3_6 XZ3_6 YZ3_6 ZZR3_6 MY3_6 XXRP XYRP XZRP YYRP YZRP ZZRP MXRP MYRP MZRP MRP
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 12848, div 24, add 10087, cos 18, sin 18.
+// Operations: mul 12853, div 24, add 10087, cos 18, sin 18.
 // Checks first: 196 isfinite on the input elements (not counted).
 template <class T>
 int idm_noc_base_dense(const T* q, const T* qd, const T* qdd, const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* geometry, const T* chi_base, T* lambda) {
@@ -358,6 +358,7 @@ int idm_noc_base_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t275 = t272 + t274;
   const T t276 = t275 - t263;
   if (!(t276 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t277 = T(1.0) / t276;
   const T t278 = t74 * t83;
   const T t279 = T(0.9659258262890682) * t278;
@@ -440,6 +441,7 @@ int idm_noc_base_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t356 = t355 - t326;
   const T t357 = t356 - t343;
   if (!(t357 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t358 = T(1.0) / t357;
   const T t359 = t108 * t111;
   const T t360 = t359 * T(0.70710678118654757);
@@ -540,6 +542,7 @@ int idm_noc_base_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t455 = t454 - t422;
   const T t456 = t455 - t441;
   if (!(t456 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t457 = T(1.0) / t456;
   const T t458 = t136 * t139;
   const T t459 = T(0.70710678118654757) * t458;
@@ -662,6 +665,7 @@ int idm_noc_base_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t576 = t575 - t559;
   const T t577 = t576 - t561;
   if (!(t577 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t578 = T(1.0) / t577;
   const T t579 = t158 * t167;
   const T t580 = T(0.9659258262890682) * t579;
@@ -810,6 +814,7 @@ int idm_noc_base_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t723 = t722 - t705;
   const T t724 = t723 - t707;
   if (!(t724 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t725 = T(1.0) / t724;
   const T t726 = t261 * t341;
   const T t727 = t726 - t324;

@@ -36,7 +36,7 @@ struct idm_noc_full_dense_signature {
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 14969, div 24, add 12378, cos 18, sin 18.
+// Operations: mul 14974, div 24, add 12378, cos 18, sin 18.
 // Checks first: 304 isfinite on the input elements (not counted).
 template <class T>
 int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* geometry, const T* chi, T* lambda) {
@@ -358,6 +358,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t275 = t272 + t274;
   const T t276 = t275 - t263;
   if (!(t276 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t277 = T(1.0) / t276;
   const T t278 = sin(q[8]);
   const T t279 = geometry[14] * t278;
@@ -440,6 +441,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t356 = t355 - t341;
   const T t357 = t356 - t343;
   if (!(t357 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t358 = T(1.0) / t357;
   const T t359 = R[6] * geometry[17];
   const T t360 = R[7] * geometry[18];
@@ -540,6 +542,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t455 = t454 - t422;
   const T t456 = t455 - t441;
   if (!(t456 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t457 = T(1.0) / t456;
   const T t458 = R[0] * geometry[22];
   const T t459 = R[1] * geometry[23];
@@ -662,6 +665,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t576 = t575 - t540;
   const T t577 = t576 - t561;
   if (!(t577 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t578 = T(1.0) / t577;
   const T t579 = R[3] * geometry[27];
   const T t580 = R[4] * geometry[28];
@@ -810,6 +814,7 @@ int idm_noc_full_dense(const T* q, const T* qd, const T* qdd, const T* R, const 
   const T t723 = t722 - t705;
   const T t724 = t723 - t707;
   if (!(t724 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t725 = T(1.0) / t724;
   const T t726 = t261 * t520;
   const T t727 = t261 * t339;

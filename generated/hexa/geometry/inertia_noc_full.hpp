@@ -29,7 +29,7 @@ struct inertia_noc_full_signature {
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   inertia[36]: generalised inertia matrix I_M in the active joint rates, 6 x 6 row-major
-// Operations: mul 4452, div 12, add 3243, cos 18, sin 18.
+// Operations: mul 4457, div 12, add 3243, cos 18, sin 18.
 // Checks first: 250 isfinite on the input elements (not counted).
 template <class T>
 int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, const T* chi, T* inertia) {
@@ -337,6 +337,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t275 = t272 + t274;
   const T t276 = t275 - t263;
   if (!(t276 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t277 = T(1.0) / t276;
   const T t278 = sin(q[8]);
   const T t279 = geometry[14] * t278;
@@ -419,6 +420,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t356 = t355 - t326;
   const T t357 = t356 - t343;
   if (!(t357 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t358 = T(1.0) / t357;
   const T t359 = t106 * t111;
   const T t360 = R[3] * geometry[17];
@@ -519,6 +521,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t455 = t454 - t422;
   const T t456 = t455 - t441;
   if (!(t456 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t457 = T(1.0) / t456;
   const T t458 = R[0] * geometry[22];
   const T t459 = R[1] * geometry[23];
@@ -641,6 +644,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t576 = t575 - t540;
   const T t577 = t576 - t561;
   if (!(t577 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t578 = T(1.0) / t577;
   const T t579 = t158 * t167;
   const T t580 = R[3] * geometry[27];
@@ -789,6 +793,7 @@ int inertia_noc_full(const T* q, const T* R, const T* p, const T* geometry, cons
   const T t723 = t722 - t705;
   const T t724 = t723 - t707;
   if (!(t724 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t725 = T(1.0) / t724;
   const T t726 = t261 * t420;
   const T t727 = t261 * t341;

@@ -28,7 +28,7 @@ struct jm_lu_signature {
 //   geometry[30]: lengths (m), in this order: d1_1 d2_1 bx_1 by_1 tipx_1 d1_2 d2_2 bx_2 by_2 tipx_2 d1_3 d2_3 bx_3 by_3 tipx_3 d1_4 d2_4 bx_4 by_4 tipx_4 d1_5 d2_5 bx_5 by_5 tipx_5 d1_6 d2_6 bx_6 by_6 tipx_6
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 448, div 12, add 236, cos 18, sin 18.
+// Operations: mul 453, div 12, add 236, cos 18, sin 18.
 // Checks first: 60 isfinite on the input elements (not counted).
 template <class T>
 int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
@@ -334,6 +334,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t275 = t272 + t274;
   const T t276 = t275 - t263;
   if (!(t276 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t277 = T(1.0) / t276;
   const T t278 = R[6] * geometry[12];
   const T t279 = R[7] * geometry[13];
@@ -416,6 +417,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t356 = t355 - t341;
   const T t357 = t356 - t343;
   if (!(t357 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t358 = T(1.0) / t357;
   const T t359 = R[0] * geometry[17];
   const T t360 = R[1] * geometry[18];
@@ -516,6 +518,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t455 = t454 - t439;
   const T t456 = t455 - t441;
   if (!(t456 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t457 = T(1.0) / t456;
   const T t458 = t132 * t139;
   const T t459 = T(0.70710678118654757) * t458;
@@ -638,6 +641,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t576 = t575 - t559;
   const T t577 = t576 - t561;
   if (!(t577 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t578 = T(1.0) / t577;
   const T t579 = t164 * t167;
   const T t580 = T(0.9659258262890682) * t579;
@@ -786,6 +790,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t723 = t722 - t705;
   const T t724 = t723 - t707;
   if (!(t724 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t725 = T(1.0) / t724;
   jm_lu[0] = t184;
   jm_lu[1] = -t197;

@@ -35,7 +35,7 @@ struct pipeline_ki_base_signature {
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1834, div 18, add 1126, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 1839, div 18, add 1126, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 142 isfinite on the input elements (not counted).
 template <class T>
 int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* geometry, const T* chi_base, T* q, T* lambda, T* tau) {
@@ -784,6 +784,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t690 = t687 + t689;
   const T t691 = t690 - t678;
   if (!(t691 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t691 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t690)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t692 = T(1.0) / t691;
   const T t693 = t298 * t303;
   const T t694 = t219 * t693;
@@ -857,6 +858,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t762 = t761 - t732;
   const T t763 = t762 - t749;
   if (!(t763 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t763 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t761)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t764 = T(1.0) / t763;
   const T t765 = sin(t380);
   const T t766 = geometry[19] * t765;
@@ -948,6 +950,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t852 = t851 - t836;
   const T t853 = t852 - t838;
   if (!(t853 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t853 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t850)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t854 = T(1.0) / t853;
   const T t855 = sin(t468);
   const T t856 = geometry[24] * t855;
@@ -1061,6 +1064,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t964 = t963 - t947;
   const T t965 = t964 - t949;
   if (!(t965 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t965 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t961)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t966 = T(1.0) / t965;
   const T t967 = t591 * t600;
   const T t968 = T(0.9659258262890682) * t967;
@@ -1200,6 +1204,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t1102 = t1101 - t1084;
   const T t1103 = t1102 - t1086;
   if (!(t1103 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1103 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1098)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1104 = T(1.0) / t1103;
   const T t1105 = t10 * omega[0];
   const T t1106 = t3 * omega[1];

@@ -34,7 +34,7 @@ struct regressor_full_signature {
 //   geometry[30]: lengths (m), in this order: d1_1 d2_1 bx_1 by_1 tipx_1 d1_2 d2_2 bx_2 by_2 tipx_2 d1_3 d2_3 bx_3 by_3 tipx_3 d1_4 d2_4 bx_4 by_4 tipx_4 d1_5 d2_5 bx_5 by_5 tipx_5 d1_6 d2_6 bx_6 by_6 tipx_6
 // Outputs:
 //   D[1140]: regressor, 6 x 190 row-major: lambda = D chi (standard order)
-// Operations: mul 8026, div 12, add 5805, cos 18, sin 18.
+// Operations: mul 8031, div 12, add 5805, cos 18, sin 18.
 // Checks first: 108 isfinite on the input elements (not counted).
 template <class T>
 int regressor_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* geometry, T* D) {
@@ -352,6 +352,7 @@ int regressor_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t275 = t272 + t274;
   const T t276 = t275 - t263;
   if (!(t276 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t276 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t275)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t277 = T(1.0) / t276;
   const T t278 = R[3] * geometry[12];
   const T t279 = R[4] * geometry[13];
@@ -434,6 +435,7 @@ int regressor_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t356 = t355 - t326;
   const T t357 = t356 - t343;
   if (!(t357 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t357 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t355)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t358 = T(1.0) / t357;
   const T t359 = R[0] * geometry[17];
   const T t360 = R[1] * geometry[18];
@@ -534,6 +536,7 @@ int regressor_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t455 = t454 - t439;
   const T t456 = t455 - t441;
   if (!(t456 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t456 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t453)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t457 = T(1.0) / t456;
   const T t458 = R[3] * geometry[22];
   const T t459 = R[4] * geometry[23];
@@ -656,6 +659,7 @@ int regressor_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t576 = t575 - t559;
   const T t577 = t576 - t561;
   if (!(t577 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t577 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t573)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t578 = T(1.0) / t577;
   const T t579 = R[6] * geometry[27];
   const T t580 = R[7] * geometry[28];
@@ -804,6 +808,7 @@ int regressor_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p
   const T t723 = t722 - t705;
   const T t724 = t723 - t707;
   if (!(t724 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t724 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t719)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t725 = T(1.0) / t724;
   const T t726 = t5 * T(9.8100000000000005);
   const T t727 = t0 * T(9.8100000000000005);

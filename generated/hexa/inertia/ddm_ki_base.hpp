@@ -32,7 +32,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4910, div 24, add 3385, atan2 18, cos 18, sin 18, sqrt 18.
+// Operations: mul 4920, div 24, add 3385, atan2 18, cos 18, sin 18, sqrt 18.
 // Checks first: 112 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -722,6 +722,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t635 = t632 + t634;
   const T t636 = t635 - t623;
   if (!(t636 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t636 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t635)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t637 = T(1.0) / t636;
   const T t638 = t272 * t277;
   const T t639 = T(0.9659258262890682) * t638;
@@ -795,6 +796,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t707 = t706 - t692;
   const T t708 = t707 - t694;
   if (!(t708 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t708 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t706)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t709 = T(1.0) / t708;
   const T t710 = sin(t349);
   const T t711 = T(0.29999999999999999) * t342;
@@ -887,6 +889,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t798 = t797 - t782;
   const T t799 = t798 - t784;
   if (!(t799 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t799 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t796)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t800 = T(1.0) / t799;
   const T t801 = sin(t436);
   const T t802 = T(0.29999999999999999) * t444;
@@ -1001,6 +1004,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t911 = t910 - t875;
   const T t912 = t911 - t896;
   if (!(t912 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t912 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t908)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t913 = T(1.0) / t912;
   const T t914 = t537 * t544;
   const T t915 = T(0.9659258262890682) * t914;
@@ -1141,6 +1145,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1050 = t1049 - t1032;
   const T t1051 = t1050 - t1034;
   if (!(t1051 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1051 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1046)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1052 = T(1.0) / t1051;
   const T t1053 = t621 * t690;
   const T t1054 = t1053 - t675;
@@ -3089,6 +3094,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2996 = t2973 + t2995;
   const T t2997 = t2996 - t2983;
   if (!(t2997 >= guard_threshold<T>(1.0439717947142083e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2997 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2996)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2998 = T(1.0) / t2997;
   const T t2999 = t780 * t1007;
   const T t3000 = t780 * t894;
@@ -3969,6 +3975,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3875 = t3874 - t3859;
   const T t3876 = t3875 - t3861;
   if (!(t3876 >= guard_threshold<T>(7.606569758086969e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3876 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3874)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3877 = T(1.0) / t3876;
   const T t3878 = t894 * t1030;
   const T t3879 = t3878 - t1007;
@@ -4865,6 +4872,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4770 = t4769 - t4753;
   const T t4771 = t4770 - t4755;
   if (!(t4771 >= guard_threshold<T>(8.0654922802600997e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4771 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4768)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4772 = T(1.0) / t4771;
   const T t4773 = t1030 * t1052;
   const T t4774 = t932 * t4773;
@@ -5766,6 +5774,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5670 = t5669 - t5652;
   const T t5671 = t5670 - t5654;
   if (!(t5671 >= guard_threshold<T>(6.7065304908915876e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5671 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5667)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5672 = T(1.0) / t5671;
   const T t5673 = t932 * t1052;
   const T t5674 = t1007 * t1052;
@@ -6691,6 +6700,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6594 = t6593 - t6575;
   const T t6595 = t6594 - t6577;
   if (!(t6595 >= guard_threshold<T>(6.6188028244066098e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6595 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6590)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6596 = T(1.0) / t6595;
   const T t6597 = t17 * omega[0];
   const T t6598 = t2 * omega[2];

@@ -35,7 +35,7 @@ struct idm_ki_full_signature {
 //   chi[190]: standard inertial parameters, body by body (leg 1 links 1..3, leg 2, ..., platform), each [XX XY XZ YY YZ ZZ MX MY MZ M] about the body frame origin in the body frame (kg m^2, kg m, kg)
 // Outputs:
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
-// Operations: mul 1279, div 12, add 834, cos 18, sin 18.
+// Operations: mul 1284, div 12, add 834, cos 18, sin 18.
 // Checks first: 274 isfinite on the input elements (not counted).
 template <class T>
 int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* chi, T* lambda) {
@@ -350,6 +350,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t270 = t267 + t269;
   const T t271 = t270 - t258;
   if (!(t271 >= guard_threshold<T>(2.6770025490973517e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t271 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t270)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t272 = T(1.0) / t271;
   const T t273 = sin(q[8]);
   const T t274 = T(0.29999999999999999) * t273;
@@ -432,6 +433,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t351 = t350 - t321;
   const T t352 = t351 - t338;
   if (!(t352 >= guard_threshold<T>(2.677090405183302e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t352 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t350)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t353 = T(1.0) / t352;
   const T t354 = sin(q[11]);
   const T t355 = T(0.29999999999999999) * t354;
@@ -532,6 +534,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t450 = t449 - t434;
   const T t451 = t450 - t436;
   if (!(t451 >= guard_threshold<T>(2.435436915584389e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t451 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t448)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t452 = T(1.0) / t451;
   const T t453 = t136 * t139;
   const T t454 = t370 + t371;
@@ -649,6 +652,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t566 = t565 - t549;
   const T t567 = t566 - t551;
   if (!(t567 >= guard_threshold<T>(2.0932492511809877e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t567 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t563)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t568 = T(1.0) / t567;
   const T t569 = t285 - t286;
   const T t570 = sin(q[17]);
@@ -791,6 +795,7 @@ int idm_ki_full(const T* q, const T* qd, const T* qdd, const T* R, const T* p, c
   const T t707 = t706 - t668;
   const T t708 = t707 - t691;
   if (!(t708 >= guard_threshold<T>(1.8655070870933218e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t708 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t703)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t709 = T(1.0) / t708;
   const T t710 = chi[26] * qd[2];
   const T t711 = qd[0] + qd[1];

@@ -60,7 +60,7 @@ int mepam_fixed_kinematics_f(const float* R, const float* p, const float* v, con
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 299, div 9, add 178, cos 6, sin 6.
+// Operations: mul 304, div 9, add 178, cos 6, sin 6.
 // Checks first: 21 isfinite on the input elements (not counted).
 int mepam_fixed_jm_lu_d(const double* q, const double* R, const double* p, double* jm_lu);
 int mepam_fixed_jm_lu_f(const float* q, const float* R, const float* p, float* jm_lu);
@@ -231,7 +231,7 @@ int mepam_fixed_pipeline_noc_full_f(const float* R, const float* p, const float*
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1637, div 10, add 1197, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1642, div 10, add 1197, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -247,7 +247,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1770, div 10, add 1297, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1775, div 10, add 1297, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -418,7 +418,7 @@ int mepam_fixed_pipeline_noc_base_f(const float* R, const float* p, const float*
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1224, div 10, add 886, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1229, div 10, add 886, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);
@@ -434,7 +434,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1091, div 10, add 789, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1096, div 10, add 789, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, double* qdd, double* platform_acceleration);
 int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, float* qdd, float* platform_acceleration);

@@ -611,6 +611,7 @@ int mepam_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v,
   const double t574 = t451 + t573;
   const double t575 = t574 - t570;
   if (!(t575 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t575 >= 3.3720389317368296e-07 * t574)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t576 = 1.0 / t575;
   const double t577 = t91 * t171;
   const double t578 = 0.1991 * t577;
@@ -845,6 +846,7 @@ int mepam_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v,
   const double t807 = t806 - t730;
   const double t808 = t807 - t739;
   if (!(t808 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t808 >= 3.3720389317368296e-07 * t806)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t809 = 1.0 / t808;
   const double t810 = t90 * t171;
   const double t811 = t166 * t810;
@@ -1060,6 +1062,7 @@ int mepam_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v,
   const double t1021 = t1020 - t1013;
   const double t1022 = t1021 - t1015;
   if (!(t1022 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1022 >= 3.3720389317368296e-07 * t1019)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1023 = 1.0 / t1022;
   const double t1024 = t148 * t281;
   const double t1025 = t144 * t270;
@@ -1351,6 +1354,7 @@ int mepam_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v,
   const double t1311 = t1310 - t1240;
   const double t1312 = t1311 - t1242;
   if (!(t1312 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1312 >= 3.3720389317368296e-07 * t1308)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1313 = 1.0 / t1312;
   const double t1314 = t145 * t176;
   const double t1315 = t166 * t1314;
@@ -1628,6 +1632,7 @@ int mepam_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v,
   const double t1587 = t1586 - t1577;
   const double t1588 = t1587 - t1579;
   if (!(t1588 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1588 >= 3.3720389317368296e-07 * t1583)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1589 = 1.0 / t1588;
   const double t1590 = t0 * omega[1];
   const double t1591 = t4 * omega[0];
@@ -2802,6 +2807,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t574 = t451 + t573;
   const float t575 = t574 - t570;
   if (!(t575 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t575 >= 0.0330942795f * t574)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t576 = 1.0f / t575;
   const float t577 = t91 * t171;
   const float t578 = 0.199100003f * t577;
@@ -3036,6 +3042,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t807 = t806 - t730;
   const float t808 = t807 - t739;
   if (!(t808 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t808 >= 0.0330942795f * t806)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t809 = 1.0f / t808;
   const float t810 = t90 * t171;
   const float t811 = t166 * t810;
@@ -3251,6 +3258,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t1021 = t1020 - t1013;
   const float t1022 = t1021 - t1015;
   if (!(t1022 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1022 >= 0.0330942795f * t1019)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1023 = 1.0f / t1022;
   const float t1024 = t148 * t281;
   const float t1025 = t144 * t270;
@@ -3542,6 +3550,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t1311 = t1310 - t1240;
   const float t1312 = t1311 - t1242;
   if (!(t1312 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1312 >= 0.0330942795f * t1308)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1313 = 1.0f / t1312;
   const float t1314 = t145 * t176;
   const float t1315 = t166 * t1314;
@@ -3819,6 +3828,7 @@ int mepam_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, co
   const float t1587 = t1586 - t1577;
   const float t1588 = t1587 - t1579;
   if (!(t1588 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1588 >= 0.0330942795f * t1583)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1589 = 1.0f / t1588;
   const float t1590 = t0 * omega[1];
   const float t1591 = t4 * omega[0];

@@ -789,6 +789,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t752 = t574 + t751;
   const double t753 = t752 - t748;
   if (!(t753 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t753 >= 3.3720389317368296e-07 * t752)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t754 = 1.0 / t753;
   const double t755 = t91 * t171;
   const double t756 = t166 * t755;
@@ -1119,6 +1120,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t1081 = t1080 - t984;
   const double t1082 = t1081 - t993;
   if (!(t1082 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1082 >= 3.3720389317368296e-07 * t1080)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1083 = 1.0 / t1082;
   const double t1084 = t90 * t171;
   const double t1085 = t166 * t1084;
@@ -1432,6 +1434,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t1393 = t1392 - t1385;
   const double t1394 = t1393 - t1387;
   if (!(t1394 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1394 >= 3.3720389317368296e-07 * t1391)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1395 = 1.0 / t1394;
   const double t1396 = t148 * t176;
   const double t1397 = t166 * t1396;
@@ -1840,6 +1843,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t1800 = t1799 - t1699;
   const double t1801 = t1800 - t1712;
   if (!(t1801 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1801 >= 3.3720389317368296e-07 * t1797)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1802 = 1.0 / t1801;
   const double t1803 = t145 * t302;
   const double t1804 = t143 * t291;
@@ -2239,6 +2243,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t2198 = t2197 - t2188;
   const double t2199 = t2198 - t2190;
   if (!(t2199 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2199 >= 3.3720389317368296e-07 * t2194)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2200 = 1.0 / t2199;
   const double t2201 = t0 * omega[1];
   const double t2202 = t4 * omega[0];
@@ -3704,6 +3709,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t752 = t574 + t751;
   const float t753 = t752 - t748;
   if (!(t753 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t753 >= 0.0330942795f * t752)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t754 = 1.0f / t753;
   const float t755 = t91 * t171;
   const float t756 = t166 * t755;
@@ -4034,6 +4040,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1081 = t1080 - t984;
   const float t1082 = t1081 - t993;
   if (!(t1082 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1082 >= 0.0330942795f * t1080)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1083 = 1.0f / t1082;
   const float t1084 = t90 * t171;
   const float t1085 = t166 * t1084;
@@ -4347,6 +4354,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1393 = t1392 - t1385;
   const float t1394 = t1393 - t1387;
   if (!(t1394 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1394 >= 0.0330942795f * t1391)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1395 = 1.0f / t1394;
   const float t1396 = t148 * t176;
   const float t1397 = t166 * t1396;
@@ -4755,6 +4763,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1800 = t1799 - t1699;
   const float t1801 = t1800 - t1712;
   if (!(t1801 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1801 >= 0.0330942795f * t1797)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1802 = 1.0f / t1801;
   const float t1803 = t145 * t302;
   const float t1804 = t143 * t291;
@@ -5154,6 +5163,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t2198 = t2197 - t2188;
   const float t2199 = t2198 - t2190;
   if (!(t2199 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2199 >= 0.0330942795f * t2194)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2200 = 1.0f / t2199;
   const float t2201 = t0 * omega[1];
   const float t2202 = t4 * omega[0];

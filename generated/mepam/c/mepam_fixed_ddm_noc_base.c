@@ -493,6 +493,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t456 = 0.00024379700000000002 + t455;
   const double t457 = t456 - t444;
   if (!(t457 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t457 >= 3.3720389317368296e-07 * t456)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t458 = 1.0 / t457;
   const double t459 = t91 * t167;
   const double t460 = R[2] * t459;
@@ -686,6 +687,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t648 = t647 - t571;
   const double t649 = t648 - t573;
   if (!(t649 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t649 >= 3.3720389317368296e-07 * t647)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t650 = 1.0 / t649;
   const double t651 = t95 * t476;
   const double t652 = t90 * t228;
@@ -837,6 +839,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t798 = t797 - t782;
   const double t799 = t798 - t784;
   if (!(t799 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t799 >= 3.3720389317368296e-07 * t796)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t800 = 1.0 / t799;
   const double t801 = t148 * t166;
   const double t802 = R[0] * t801;
@@ -1069,6 +1072,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t1029 = t1028 - t932;
   const double t1030 = t1029 - t952;
   if (!(t1030 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1030 >= 3.3720389317368296e-07 * t1026)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1031 = 1.0 / t1030;
   const double t1032 = t145 * t166;
   const double t1033 = R[2] * t1032;
@@ -1264,6 +1268,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t1223 = t1222 - t1183;
   const double t1224 = t1223 - t1207;
   if (!(t1224 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1224 >= 3.3720389317368296e-07 * t1219)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1225 = 1.0 / t1224;
   const double t1226 = 0.13750000000000001 * t101;
   const double t1227 = t86 * t1226;
@@ -2454,6 +2459,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t456 = 0.000243796996f + t455;
   const float t457 = t456 - t444;
   if (!(t457 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t457 >= 0.0330942795f * t456)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t458 = 1.0f / t457;
   const float t459 = t91 * t167;
   const float t460 = R[2] * t459;
@@ -2647,6 +2653,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t648 = t647 - t571;
   const float t649 = t648 - t573;
   if (!(t649 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t649 >= 0.0330942795f * t647)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t650 = 1.0f / t649;
   const float t651 = t95 * t476;
   const float t652 = t90 * t228;
@@ -2798,6 +2805,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t798 = t797 - t782;
   const float t799 = t798 - t784;
   if (!(t799 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t799 >= 0.0330942795f * t796)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t800 = 1.0f / t799;
   const float t801 = t148 * t166;
   const float t802 = R[0] * t801;
@@ -3030,6 +3038,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t1029 = t1028 - t932;
   const float t1030 = t1029 - t952;
   if (!(t1030 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1030 >= 0.0330942795f * t1026)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1031 = 1.0f / t1030;
   const float t1032 = t145 * t166;
   const float t1033 = R[2] * t1032;
@@ -3225,6 +3234,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t1223 = t1222 - t1183;
   const float t1224 = t1223 - t1207;
   if (!(t1224 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1224 >= 0.0330942795f * t1219)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1225 = 1.0f / t1224;
   const float t1226 = 0.137500003f * t101;
   const float t1227 = t86 * t1226;

@@ -738,6 +738,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t701 = t695 + t700;
   const double t702 = t701 - t662;
   if (!(t702 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t702 >= 3.3720389317368296e-07 * t701)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t703 = 1.0 / t702;
   const double t704 = t91 * t167;
   const double t705 = R[1] * t704;
@@ -1099,6 +1100,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t1061 = t1060 - t900;
   const double t1062 = t1061 - t933;
   if (!(t1062 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1062 >= 3.3720389317368296e-07 * t1060)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1063 = 1.0 / t1062;
   const double t1064 = t90 * t167;
   const double t1065 = R[1] * t1064;
@@ -1409,6 +1411,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t1370 = t1369 - t1270;
   const double t1371 = t1370 - t1332;
   if (!(t1371 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1371 >= 3.3720389317368296e-07 * t1368)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1372 = 1.0 / t1371;
   const double t1373 = t148 * t166;
   const double t1374 = R[1] * t1373;
@@ -1843,6 +1846,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t1803 = t1802 - t1671;
   const double t1804 = t1803 - t1673;
   if (!(t1804 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1804 >= 3.3720389317368296e-07 * t1800)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1805 = 1.0 / t1804;
   const double t1806 = t145 * t166;
   const double t1807 = R[2] * t1806;
@@ -2232,6 +2236,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t2191 = t2190 - t2083;
   const double t2192 = t2191 - t2151;
   if (!(t2192 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2192 >= 3.3720389317368296e-07 * t2187)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2193 = 1.0 / t2192;
   const double t2194 = t32 * t43;
   const double t2195 = t0 * omega[1];
@@ -3886,6 +3891,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t701 = t695 + t700;
   const float t702 = t701 - t662;
   if (!(t702 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t702 >= 0.0330942795f * t701)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t703 = 1.0f / t702;
   const float t704 = t91 * t167;
   const float t705 = R[1] * t704;
@@ -4247,6 +4253,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1061 = t1060 - t900;
   const float t1062 = t1061 - t933;
   if (!(t1062 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1062 >= 0.0330942795f * t1060)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1063 = 1.0f / t1062;
   const float t1064 = t90 * t167;
   const float t1065 = R[1] * t1064;
@@ -4557,6 +4564,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1370 = t1369 - t1270;
   const float t1371 = t1370 - t1332;
   if (!(t1371 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1371 >= 0.0330942795f * t1368)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1372 = 1.0f / t1371;
   const float t1373 = t148 * t166;
   const float t1374 = R[1] * t1373;
@@ -4991,6 +4999,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1803 = t1802 - t1671;
   const float t1804 = t1803 - t1673;
   if (!(t1804 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1804 >= 0.0330942795f * t1800)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1805 = 1.0f / t1804;
   const float t1806 = t145 * t166;
   const float t1807 = R[2] * t1806;
@@ -5380,6 +5389,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t2191 = t2190 - t2083;
   const float t2192 = t2191 - t2151;
   if (!(t2192 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2192 >= 0.0330942795f * t2187)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2193 = 1.0f / t2192;
   const float t2194 = t32 * t43;
   const float t2195 = t0 * omega[1];

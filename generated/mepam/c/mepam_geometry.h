@@ -63,7 +63,7 @@ int mepam_geometry_kinematics_f(const float* R, const float* p, const float* v, 
 //   geometry[17]: lengths (m), in this order: b1_1 r1_1 d2_1 d3_1 bx_1 b1_2 r1_2 d2_2 d3_2 bx_2 by_2 b1_3 r1_3 d2_3 d3_3 bx_3 by_3
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 305, div 9, add 178, cos 6, sin 6.
+// Operations: mul 310, div 9, add 178, cos 6, sin 6.
 // Checks first: 38 isfinite on the input elements (not counted).
 int mepam_geometry_jm_lu_d(const double* q, const double* R, const double* p, const double* geometry, double* jm_lu);
 int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const float* geometry, float* jm_lu);
@@ -253,7 +253,7 @@ int mepam_geometry_pipeline_noc_full_f(const float* R, const float* p, const flo
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1747, div 13, add 1278, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1752, div 13, add 1278, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -271,7 +271,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1835, div 13, add 1408, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1840, div 13, add 1408, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi, double* qdd, double* platform_acceleration);
 int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi, float* qdd, float* platform_acceleration);
@@ -461,7 +461,7 @@ int mepam_geometry_pipeline_noc_base_f(const float* R, const float* p, const flo
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1258, div 13, add 901, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1263, div 13, add 901, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -479,7 +479,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1127, div 13, add 804, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1132, div 13, add 804, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* geometry, const double* chi_base, double* qdd, double* platform_acceleration);
 int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* geometry, const float* chi_base, float* qdd, float* platform_acceleration);

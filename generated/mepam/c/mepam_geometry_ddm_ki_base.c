@@ -653,6 +653,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t612 = t602 + t611;
   const double t613 = t612 - t608;
   if (!(t613 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t613 >= 3.3720389317368296e-07 * t612)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t614 = 1.0 / t613;
   const double t615 = t112 * t221;
   const double t616 = t238 - 1.1547005383792517;
@@ -888,6 +889,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t846 = t845 - t769;
   const double t847 = t846 - t778;
   if (!(t847 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t847 >= 3.3720389317368296e-07 * t845)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t848 = 1.0 / t847;
   const double t849 = t109 * t221;
   const double t850 = t103 * t616;
@@ -1105,6 +1107,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t1062 = t1061 - t1054;
   const double t1063 = t1062 - t1056;
   if (!(t1063 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1063 >= 3.3720389317368296e-07 * t1060)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1064 = 1.0 / t1063;
   const double t1065 = t176 * t247;
   const double t1066 = t173 * t244;
@@ -1397,6 +1400,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t1353 = t1352 - t1283;
   const double t1354 = t1353 - t1285;
   if (!(t1354 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1354 >= 3.3720389317368296e-07 * t1350)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1355 = 1.0 / t1354;
   const double t1356 = t172 * t294;
   const double t1357 = R[0] * t1356;
@@ -1676,6 +1680,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t1631 = t1630 - t1576;
   const double t1632 = t1631 - t1623;
   if (!(t1632 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1632 >= 3.3720389317368296e-07 * t1627)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1633 = 1.0 / t1632;
   const double t1634 = t254 * omega[0];
   const double t1635 = t292 * omega[1];
@@ -2900,6 +2905,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t612 = t602 + t611;
   const float t613 = t612 - t608;
   if (!(t613 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t613 >= 0.0330942795f * t612)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t614 = 1.0f / t613;
   const float t615 = t112 * t221;
   const float t616 = t238 - 1.15470052f;
@@ -3135,6 +3141,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t846 = t845 - t769;
   const float t847 = t846 - t778;
   if (!(t847 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t847 >= 0.0330942795f * t845)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t848 = 1.0f / t847;
   const float t849 = t109 * t221;
   const float t850 = t103 * t616;
@@ -3352,6 +3359,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1062 = t1061 - t1054;
   const float t1063 = t1062 - t1056;
   if (!(t1063 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1063 >= 0.0330942795f * t1060)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1064 = 1.0f / t1063;
   const float t1065 = t176 * t247;
   const float t1066 = t173 * t244;
@@ -3644,6 +3652,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1353 = t1352 - t1283;
   const float t1354 = t1353 - t1285;
   if (!(t1354 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1354 >= 0.0330942795f * t1350)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1355 = 1.0f / t1354;
   const float t1356 = t172 * t294;
   const float t1357 = R[0] * t1356;
@@ -3923,6 +3932,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1631 = t1630 - t1576;
   const float t1632 = t1631 - t1623;
   if (!(t1632 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1632 >= 0.0330942795f * t1627)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1633 = 1.0f / t1632;
   const float t1634 = t254 * omega[0];
   const float t1635 = t292 * omega[1];

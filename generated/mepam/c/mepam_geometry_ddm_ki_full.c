@@ -844,6 +844,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t803 = t792 + t802;
   const double t804 = t803 - t799;
   if (!(t804 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t804 >= 3.3720389317368296e-07 * t803)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t805 = 1.0 / t804;
   const double t806 = t351 - 1.1547005383792517;
   const double t807 = t109 * t806;
@@ -1191,6 +1192,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t1149 = t1148 - t1053;
   const double t1150 = t1149 - t1055;
   if (!(t1150 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1150 >= 3.3720389317368296e-07 * t1148)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1151 = 1.0 / t1150;
   const double t1152 = t103 * t246;
   const double t1153 = t280 * t1152;
@@ -1525,6 +1527,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t1482 = t1481 - t1474;
   const double t1483 = t1482 - t1476;
   if (!(t1483 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1483 >= 3.3720389317368296e-07 * t1480)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1484 = 1.0 / t1483;
   const double t1485 = t176 * t362;
   const double t1486 = t173 * t351;
@@ -1959,6 +1962,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t1915 = t1914 - t1820;
   const double t1916 = t1915 - t1822;
   if (!(t1916 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= 3.3720389317368296e-07 * t1912)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1917 = 1.0 / t1916;
   const double t1918 = t167 * t247;
   const double t1919 = t252 * t1918;
@@ -2385,6 +2389,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t2340 = t2339 - t2330;
   const double t2341 = t2340 - t2332;
   if (!(t2341 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2341 >= 3.3720389317368296e-07 * t2336)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2342 = 1.0 / t2341;
   const double t2343 = t10 * omega[0];
   const double t2344 = t0 * omega[1];
@@ -3957,6 +3962,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t803 = t792 + t802;
   const float t804 = t803 - t799;
   if (!(t804 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t804 >= 0.0330942795f * t803)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t805 = 1.0f / t804;
   const float t806 = t351 - 1.15470052f;
   const float t807 = t109 * t806;
@@ -4304,6 +4310,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1149 = t1148 - t1053;
   const float t1150 = t1149 - t1055;
   if (!(t1150 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1150 >= 0.0330942795f * t1148)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1151 = 1.0f / t1150;
   const float t1152 = t103 * t246;
   const float t1153 = t280 * t1152;
@@ -4638,6 +4645,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1482 = t1481 - t1474;
   const float t1483 = t1482 - t1476;
   if (!(t1483 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1483 >= 0.0330942795f * t1480)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1484 = 1.0f / t1483;
   const float t1485 = t176 * t362;
   const float t1486 = t173 * t351;
@@ -5072,6 +5080,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1915 = t1914 - t1820;
   const float t1916 = t1915 - t1822;
   if (!(t1916 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= 0.0330942795f * t1912)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1917 = 1.0f / t1916;
   const float t1918 = t167 * t247;
   const float t1919 = t252 * t1918;
@@ -5498,6 +5507,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t2340 = t2339 - t2330;
   const float t2341 = t2340 - t2332;
   if (!(t2341 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2341 >= 0.0330942795f * t2336)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2342 = 1.0f / t2341;
   const float t2343 = t10 * omega[0];
   const float t2344 = t0 * omega[1];

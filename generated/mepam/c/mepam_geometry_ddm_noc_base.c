@@ -534,6 +534,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t493 = chi_base[3] + t492;
   const double t494 = t493 - t481;
   if (!(t494 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t494 >= 3.3720389317368296e-07 * t493)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t495 = 1.0 / t494;
   const double t496 = t112 * t199;
   const double t497 = R[1] * t496;
@@ -730,6 +731,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t688 = t687 - t608;
   const double t689 = t688 - t610;
   if (!(t689 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t689 >= 3.3720389317368296e-07 * t687)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t109 * t199;
   const double t692 = R[0] * t691;
@@ -881,6 +883,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t838 = t837 - t822;
   const double t839 = t838 - t824;
   if (!(t839 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t839 >= 3.3720389317368296e-07 * t836)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t840 = 1.0 / t839;
   const double t841 = t173 * t198;
   const double t842 = R[2] * t841;
@@ -1116,6 +1119,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t1072 = t1071 - t990;
   const double t1073 = t1072 - t992;
   if (!(t1073 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1073 >= 3.3720389317368296e-07 * t1069)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1074 = 1.0 / t1073;
   const double t1075 = t172 * t198;
   const double t1076 = R[1] * t1075;
@@ -1311,6 +1315,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t1266 = t1265 - t1226;
   const double t1267 = t1266 - t1250;
   if (!(t1267 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1267 >= 3.3720389317368296e-07 * t1262)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1268 = 1.0 / t1267;
   const double t1269 = t37 * t49;
   const double t1270 = t6 * omega[0];
@@ -2553,6 +2558,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t493 = chi_base[3] + t492;
   const float t494 = t493 - t481;
   if (!(t494 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t494 >= 0.0330942795f * t493)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t495 = 1.0f / t494;
   const float t496 = t112 * t199;
   const float t497 = R[1] * t496;
@@ -2749,6 +2755,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t688 = t687 - t608;
   const float t689 = t688 - t610;
   if (!(t689 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t689 >= 0.0330942795f * t687)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t109 * t199;
   const float t692 = R[0] * t691;
@@ -2900,6 +2907,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t838 = t837 - t822;
   const float t839 = t838 - t824;
   if (!(t839 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t839 >= 0.0330942795f * t836)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t840 = 1.0f / t839;
   const float t841 = t173 * t198;
   const float t842 = R[2] * t841;
@@ -3135,6 +3143,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t1072 = t1071 - t990;
   const float t1073 = t1072 - t992;
   if (!(t1073 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1073 >= 0.0330942795f * t1069)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1074 = 1.0f / t1073;
   const float t1075 = t172 * t198;
   const float t1076 = R[1] * t1075;
@@ -3330,6 +3339,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t1266 = t1265 - t1226;
   const float t1267 = t1266 - t1250;
   if (!(t1267 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1267 >= 0.0330942795f * t1262)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1268 = 1.0f / t1267;
   const float t1269 = t37 * t49;
   const float t1270 = t6 * omega[0];

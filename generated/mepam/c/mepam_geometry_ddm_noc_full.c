@@ -783,6 +783,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t742 = t736 + t741;
   const double t743 = t742 - t711;
   if (!(t743 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t743 >= 3.3720389317368296e-07 * t742)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t744 = 1.0 / t743;
   const double t745 = t112 * t198;
   const double t746 = R[0] * t745;
@@ -1170,6 +1171,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t1128 = t1127 - t950;
   const double t1129 = t1128 - t980;
   if (!(t1129 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1129 >= 3.3720389317368296e-07 * t1127)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1130 = 1.0 / t1129;
   const double t1131 = t103 * t198;
   const double t1132 = R[0] * t1131;
@@ -1488,6 +1490,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t1445 = t1444 - t1410;
   const double t1446 = t1445 - t1412;
   if (!(t1446 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1446 >= 3.3720389317368296e-07 * t1443)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1447 = 1.0 / t1446;
   const double t1448 = t176 * t199;
   const double t1449 = R[0] * t1448;
@@ -1959,6 +1962,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t1915 = t1914 - t1763;
   const double t1916 = t1915 - t1765;
   if (!(t1916 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= 3.3720389317368296e-07 * t1912)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1917 = 1.0 / t1916;
   const double t1918 = t167 * t199;
   const double t1919 = R[0] * t1918;
@@ -2372,6 +2376,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t2327 = t2326 - t2290;
   const double t2328 = t2327 - t2292;
   if (!(t2328 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2328 >= 3.3720389317368296e-07 * t2323)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2329 = 1.0 / t2328;
   const double t2330 = t10 * omega[0];
   const double t2331 = t0 * omega[1];
@@ -4114,6 +4119,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t742 = t736 + t741;
   const float t743 = t742 - t711;
   if (!(t743 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t743 >= 0.0330942795f * t742)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t744 = 1.0f / t743;
   const float t745 = t112 * t198;
   const float t746 = R[0] * t745;
@@ -4501,6 +4507,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1128 = t1127 - t950;
   const float t1129 = t1128 - t980;
   if (!(t1129 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1129 >= 0.0330942795f * t1127)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1130 = 1.0f / t1129;
   const float t1131 = t103 * t198;
   const float t1132 = R[0] * t1131;
@@ -4819,6 +4826,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1445 = t1444 - t1410;
   const float t1446 = t1445 - t1412;
   if (!(t1446 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1446 >= 0.0330942795f * t1443)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1447 = 1.0f / t1446;
   const float t1448 = t176 * t199;
   const float t1449 = R[0] * t1448;
@@ -5290,6 +5298,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1915 = t1914 - t1763;
   const float t1916 = t1915 - t1765;
   if (!(t1916 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= 0.0330942795f * t1912)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1917 = 1.0f / t1916;
   const float t1918 = t167 * t199;
   const float t1919 = R[0] * t1918;
@@ -5703,6 +5712,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t2327 = t2326 - t2290;
   const float t2328 = t2327 - t2292;
   if (!(t2328 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2328 >= 0.0330942795f * t2323)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2329 = 1.0f / t2328;
   const float t2330 = t10 * omega[0];
   const float t2331 = t0 * omega[1];

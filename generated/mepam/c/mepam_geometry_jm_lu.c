@@ -133,6 +133,7 @@ int mepam_geometry_jm_lu_d(const double* q, const double* R, const double* p, co
   const double t110 = t108 + t109;
   const double t111 = t110 - t100;
   if (!(t111 >= 1.0578512396694204e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= 3.3717842608558549e-07 * t110)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t112 = 1.0 / t111;
   const double t113 = t33 * t39;
   const double t114 = t113 * 0.5;
@@ -200,6 +201,7 @@ int mepam_geometry_jm_lu_d(const double* q, const double* R, const double* p, co
   const double t176 = t175 - t147;
   const double t177 = t176 - t162;
   if (!(t177 >= 1.192454786355698e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= 3.3717842608558549e-07 * t175)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t178 = 1.0 / t177;
   const double t179 = t36 * t39;
   const double t180 = 0.5 * t179;
@@ -279,6 +281,7 @@ int mepam_geometry_jm_lu_d(const double* q, const double* R, const double* p, co
   const double t254 = t253 - t219;
   const double t255 = t254 - t239;
   if (!(t255 >= 9.9173553719008285e-11)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= 3.3717842608558549e-07 * t252)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t256 = 1.0 / t255;
   const double t257 = t52 * t59;
   const double t258 = 0.5 * t257;
@@ -389,6 +392,7 @@ int mepam_geometry_jm_lu_d(const double* q, const double* R, const double* p, co
   const double t363 = t362 - t345;
   const double t364 = t363 - t347;
   if (!(t364 >= 1.1447565949014698e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t364 >= 3.3717842608558549e-07 * t360)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t365 = 1.0 / t364;
   const double t366 = t53 * t59;
   const double t367 = 0.5 * t366;
@@ -514,6 +518,7 @@ int mepam_geometry_jm_lu_d(const double* q, const double* R, const double* p, co
   const double t487 = t486 - t468;
   const double t488 = t487 - t470;
   if (!(t488 >= 9.5206611570247899e-11)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t488 >= 3.3717842608558549e-07 * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t489 = 1.0 / t488;
   jm_lu[0] = 0.0;
   jm_lu[1] = -t60;
@@ -722,6 +727,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t110 = t108 + t109;
   const float t111 = t110 - t100;
   if (!(t111 >= 0.0516528934f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= 0.0100060655f * t110)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t112 = 1.0f / t111;
   const float t113 = t33 * t39;
   const float t114 = t113 * 0.5f;
@@ -789,6 +795,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t176 = t175 - t147;
   const float t177 = t176 - t162;
   if (!(t177 >= 0.05822533f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= 0.0100060655f * t175)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t178 = 1.0f / t177;
   const float t179 = t36 * t39;
   const float t180 = 0.5f * t179;
@@ -868,6 +875,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t254 = t253 - t219;
   const float t255 = t254 - t239;
   if (!(t255 >= 0.0484245867f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= 0.0100060655f * t252)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t256 = 1.0f / t255;
   const float t257 = t52 * t59;
   const float t258 = 0.5f * t257;
@@ -978,6 +986,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t363 = t362 - t345;
   const float t364 = t363 - t347;
   if (!(t364 >= 0.0558963194f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t364 >= 0.0100060655f * t360)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t365 = 1.0f / t364;
   const float t366 = t53 * t59;
   const float t367 = 0.5f * t366;
@@ -1103,6 +1112,7 @@ int mepam_geometry_jm_lu_f(const float* q, const float* R, const float* p, const
   const float t487 = t486 - t468;
   const float t488 = t487 - t470;
   if (!(t488 >= 0.0464876033f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t488 >= 0.0100060655f * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t489 = 1.0f / t488;
   jm_lu[0] = 0.0f;
   jm_lu[1] = -t60;

@@ -60,7 +60,7 @@ int mepam_inertia_kinematics_f(const float* R, const float* p, const float* v, c
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 299, div 9, add 178, cos 6, sin 6.
+// Operations: mul 304, div 9, add 178, cos 6, sin 6.
 // Checks first: 21 isfinite on the input elements (not counted).
 int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, double* jm_lu);
 int mepam_inertia_jm_lu_f(const float* q, const float* R, const float* p, float* jm_lu);
@@ -240,7 +240,7 @@ int mepam_inertia_pipeline_noc_full_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1717, div 10, add 1266, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1722, div 10, add 1266, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -257,7 +257,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1811, div 10, add 1396, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1816, div 10, add 1396, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi, double* qdd, double* platform_acceleration);
 int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi, float* qdd, float* platform_acceleration);
@@ -437,7 +437,7 @@ int mepam_inertia_pipeline_noc_base_f(const float* R, const float* p, const floa
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1229, div 10, add 889, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1234, div 10, add 889, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);
@@ -454,7 +454,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1099, div 10, add 793, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1104, div 10, add 793, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double* v, const double* omega, const double* lambda, const double* wrench, const double* chi_base, double* qdd, double* platform_acceleration);
 int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, const float* omega, const float* lambda, const float* wrench, const float* chi_base, float* qdd, float* platform_acceleration);

@@ -613,6 +613,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t574 = t450 + t573;
   const double t575 = t574 - t570;
   if (!(t575 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t575 >= 3.3720389317368296e-07 * t574)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t576 = 1.0 / t575;
   const double t577 = t91 * t174;
   const double t578 = t169 * t577;
@@ -847,6 +848,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t807 = t806 - t737;
   const double t808 = t807 - t739;
   if (!(t808 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t808 >= 3.3720389317368296e-07 * t806)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t809 = 1.0 / t808;
   const double t810 = t90 * t228;
   const double t811 = R[0] * t810;
@@ -1062,6 +1064,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t1021 = t1020 - t1013;
   const double t1022 = t1021 - t1015;
   if (!(t1022 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1022 >= 3.3720389317368296e-07 * t1019)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1023 = 1.0 / t1022;
   const double t1024 = t148 * t179;
   const double t1025 = t169 * t1024;
@@ -1353,6 +1356,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t1311 = t1310 - t1240;
   const double t1312 = t1311 - t1242;
   if (!(t1312 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1312 >= 3.3720389317368296e-07 * t1308)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1313 = 1.0 / t1312;
   const double t1314 = t145 * t179;
   const double t1315 = t169 * t1314;
@@ -1631,6 +1635,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t1588 = t1587 - t1578;
   const double t1589 = t1588 - t1580;
   if (!(t1589 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1589 >= 3.3720389317368296e-07 * t1584)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1590 = 1.0 / t1589;
   const double t1591 = t302 * omega[0];
   const double t1592 = t312 * omega[1];
@@ -2814,6 +2819,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t574 = t450 + t573;
   const float t575 = t574 - t570;
   if (!(t575 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t575 >= 0.0330942795f * t574)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t576 = 1.0f / t575;
   const float t577 = t91 * t174;
   const float t578 = t169 * t577;
@@ -3048,6 +3054,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t807 = t806 - t737;
   const float t808 = t807 - t739;
   if (!(t808 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t808 >= 0.0330942795f * t806)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t809 = 1.0f / t808;
   const float t810 = t90 * t228;
   const float t811 = R[0] * t810;
@@ -3263,6 +3270,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1021 = t1020 - t1013;
   const float t1022 = t1021 - t1015;
   if (!(t1022 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1022 >= 0.0330942795f * t1019)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1023 = 1.0f / t1022;
   const float t1024 = t148 * t179;
   const float t1025 = t169 * t1024;
@@ -3554,6 +3562,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1311 = t1310 - t1240;
   const float t1312 = t1311 - t1242;
   if (!(t1312 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1312 >= 0.0330942795f * t1308)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1313 = 1.0f / t1312;
   const float t1314 = t145 * t179;
   const float t1315 = t169 * t1314;
@@ -3832,6 +3841,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1588 = t1587 - t1578;
   const float t1589 = t1588 - t1580;
   if (!(t1589 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1589 >= 0.0330942795f * t1584)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1590 = 1.0f / t1589;
   const float t1591 = t302 * omega[0];
   const float t1592 = t312 * omega[1];

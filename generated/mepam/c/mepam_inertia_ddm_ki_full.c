@@ -806,6 +806,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t767 = t587 + t766;
   const double t768 = t767 - t763;
   if (!(t768 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t768 >= 3.3720389317368296e-07 * t767)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t769 = 1.0 / t768;
   const double t770 = t91 * t182;
   const double t771 = t365 * t770;
@@ -1154,6 +1155,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t1114 = t1113 - t1009;
   const double t1115 = t1114 - t1018;
   if (!(t1115 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1115 >= 3.3720389317368296e-07 * t1113)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1116 = 1.0 / t1115;
   const double t1117 = t90 * t192;
   const double t1118 = t95 * t202;
@@ -1485,6 +1487,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t1444 = t1443 - t1436;
   const double t1445 = t1444 - t1438;
   if (!(t1445 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1445 >= 3.3720389317368296e-07 * t1442)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1446 = 1.0 / t1445;
   const double t1447 = t148 * t325;
   const double t1448 = t144 * t314;
@@ -1919,6 +1922,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t1877 = t1876 - t1779;
   const double t1878 = t1877 - t1781;
   if (!(t1878 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1878 >= 3.3720389317368296e-07 * t1874)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1879 = 1.0 / t1878;
   const double t1880 = t145 * t325;
   const double t1881 = t143 * t314;
@@ -2345,6 +2349,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t2302 = t2301 - t2292;
   const double t2303 = t2302 - t2294;
   if (!(t2303 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2303 >= 3.3720389317368296e-07 * t2298)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2304 = 1.0 / t2303;
   const double t2305 = t102 * omega[0];
   const double t2306 = t106 * omega[1];
@@ -3872,6 +3877,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t767 = t587 + t766;
   const float t768 = t767 - t763;
   if (!(t768 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t768 >= 0.0330942795f * t767)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t769 = 1.0f / t768;
   const float t770 = t91 * t182;
   const float t771 = t365 * t770;
@@ -4220,6 +4226,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1114 = t1113 - t1009;
   const float t1115 = t1114 - t1018;
   if (!(t1115 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1115 >= 0.0330942795f * t1113)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1116 = 1.0f / t1115;
   const float t1117 = t90 * t192;
   const float t1118 = t95 * t202;
@@ -4551,6 +4558,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1444 = t1443 - t1436;
   const float t1445 = t1444 - t1438;
   if (!(t1445 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1445 >= 0.0330942795f * t1442)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1446 = 1.0f / t1445;
   const float t1447 = t148 * t325;
   const float t1448 = t144 * t314;
@@ -4985,6 +4993,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1877 = t1876 - t1779;
   const float t1878 = t1877 - t1781;
   if (!(t1878 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1878 >= 0.0330942795f * t1874)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1879 = 1.0f / t1878;
   const float t1880 = t145 * t325;
   const float t1881 = t143 * t314;
@@ -5411,6 +5420,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t2302 = t2301 - t2292;
   const float t2303 = t2302 - t2294;
   if (!(t2303 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2303 >= 0.0330942795f * t2298)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2304 = 1.0f / t2303;
   const float t2305 = t102 * omega[0];
   const float t2306 = t106 * omega[1];

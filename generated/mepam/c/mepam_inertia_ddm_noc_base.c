@@ -495,6 +495,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t456 = chi_base[3] + t455;
   const double t457 = t456 - t444;
   if (!(t457 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t457 >= 3.3720389317368296e-07 * t456)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t458 = 1.0 / t457;
   const double t459 = t91 * t167;
   const double t460 = R[0] * t459;
@@ -690,6 +691,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t650 = t649 - t571;
   const double t651 = t650 - t573;
   if (!(t651 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t651 >= 3.3720389317368296e-07 * t649)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t652 = 1.0 / t651;
   const double t653 = t90 * t167;
   const double t654 = R[1] * t653;
@@ -842,6 +844,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t801 = t800 - t785;
   const double t802 = t801 - t787;
   if (!(t802 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t802 >= 3.3720389317368296e-07 * t799)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t803 = 1.0 / t802;
   const double t804 = t148 * t166;
   const double t805 = R[0] * t804;
@@ -1076,6 +1079,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t1034 = t1033 - t953;
   const double t1035 = t1034 - t955;
   if (!(t1035 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1035 >= 3.3720389317368296e-07 * t1031)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1036 = 1.0 / t1035;
   const double t1037 = t145 * t166;
   const double t1038 = R[0] * t1037;
@@ -1271,6 +1275,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t1228 = t1227 - t1210;
   const double t1229 = t1228 - t1212;
   if (!(t1229 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1229 >= 3.3720389317368296e-07 * t1224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1230 = 1.0 / t1229;
   const double t1231 = t102 * omega[0];
   const double t1232 = t106 * omega[1];
@@ -2470,6 +2475,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t456 = chi_base[3] + t455;
   const float t457 = t456 - t444;
   if (!(t457 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t457 >= 0.0330942795f * t456)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t458 = 1.0f / t457;
   const float t459 = t91 * t167;
   const float t460 = R[0] * t459;
@@ -2665,6 +2671,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t650 = t649 - t571;
   const float t651 = t650 - t573;
   if (!(t651 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t651 >= 0.0330942795f * t649)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t652 = 1.0f / t651;
   const float t653 = t90 * t167;
   const float t654 = R[1] * t653;
@@ -2817,6 +2824,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t801 = t800 - t785;
   const float t802 = t801 - t787;
   if (!(t802 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t802 >= 0.0330942795f * t799)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t803 = 1.0f / t802;
   const float t804 = t148 * t166;
   const float t805 = R[0] * t804;
@@ -3051,6 +3059,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1034 = t1033 - t953;
   const float t1035 = t1034 - t955;
   if (!(t1035 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1035 >= 0.0330942795f * t1031)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1036 = 1.0f / t1035;
   const float t1037 = t145 * t166;
   const float t1038 = R[0] * t1037;
@@ -3246,6 +3255,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1228 = t1227 - t1210;
   const float t1229 = t1228 - t1212;
   if (!(t1229 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1229 >= 0.0330942795f * t1224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1230 = 1.0f / t1229;
   const float t1231 = t102 * omega[0];
   const float t1232 = t106 * omega[1];

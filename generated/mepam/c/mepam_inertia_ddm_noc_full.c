@@ -744,6 +744,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t705 = t699 + t704;
   const double t706 = t705 - t674;
   if (!(t706 >= 1.0804505967480974e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t706 >= 3.3720389317368296e-07 * t705)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t707 = 1.0 / t706;
   const double t708 = t91 * t167;
   const double t709 = R[0] * t708;
@@ -1131,6 +1132,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t1091 = t1090 - t941;
   const double t1092 = t1091 - t943;
   if (!(t1092 >= 3.4208161365648659e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1092 >= 3.3720389317368296e-07 * t1090)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1093 = 1.0 / t1092;
   const double t1094 = t90 * t167;
   const double t1095 = R[0] * t1094;
@@ -1449,6 +1451,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t1408 = t1407 - t1373;
   const double t1409 = t1408 - t1375;
   if (!(t1409 >= 1.0722515999409257e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1409 >= 3.3720389317368296e-07 * t1406)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1410 = 1.0 / t1409;
   const double t1411 = t148 * t166;
   const double t1412 = R[0] * t1411;
@@ -1920,6 +1923,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t1878 = t1877 - t1691;
   const double t1879 = t1878 - t1728;
   if (!(t1879 >= 3.2415790058297226e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1879 >= 3.3720389317368296e-07 * t1875)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1880 = 1.0 / t1879;
   const double t1881 = t145 * t166;
   const double t1882 = R[0] * t1881;
@@ -2333,6 +2337,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t2290 = t2289 - t2253;
   const double t2291 = t2290 - t2255;
   if (!(t2291 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2291 >= 3.3720389317368296e-07 * t2286)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2292 = 1.0 / t2291;
   const double t2293 = R[3] * chi[96];
   const double t2294 = R[4] * chi[97];
@@ -4034,6 +4039,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t705 = t699 + t704;
   const float t706 = t705 - t674;
   if (!(t706 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t706 >= 0.0330942795f * t705)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t707 = 1.0f / t706;
   const float t708 = t91 * t167;
   const float t709 = R[0] * t708;
@@ -4421,6 +4427,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1091 = t1090 - t941;
   const float t1092 = t1091 - t943;
   if (!(t1092 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1092 >= 0.0330942795f * t1090)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1093 = 1.0f / t1092;
   const float t1094 = t90 * t167;
   const float t1095 = R[0] * t1094;
@@ -4739,6 +4746,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1408 = t1407 - t1373;
   const float t1409 = t1408 - t1375;
   if (!(t1409 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1409 >= 0.0330942795f * t1406)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1410 = 1.0f / t1409;
   const float t1411 = t148 * t166;
   const float t1412 = R[0] * t1411;
@@ -5210,6 +5218,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1878 = t1877 - t1691;
   const float t1879 = t1878 - t1728;
   if (!(t1879 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1879 >= 0.0330942795f * t1875)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1880 = 1.0f / t1879;
   const float t1881 = t145 * t166;
   const float t1882 = R[0] * t1881;
@@ -5623,6 +5632,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t2290 = t2289 - t2253;
   const float t2291 = t2290 - t2255;
   if (!(t2291 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2291 >= 0.0330942795f * t2286)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2292 = 1.0f / t2291;
   const float t2293 = R[3] * chi[96];
   const float t2294 = R[4] * chi[97];

@@ -131,6 +131,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t110 = t108 + t109;
   const double t111 = t110 - t100;
   if (!(t111 >= 1.0578512396694204e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= 3.3717842608558549e-07 * t110)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t112 = 1.0 / t111;
   const double t113 = t33 * t39;
   const double t114 = t113 * 0.5;
@@ -198,6 +199,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t176 = t175 - t147;
   const double t177 = t176 - t162;
   if (!(t177 >= 1.192454786355698e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= 3.3717842608558549e-07 * t175)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t178 = 1.0 / t177;
   const double t179 = t36 * t39;
   const double t180 = 0.5 * t179;
@@ -277,6 +279,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t254 = t253 - t237;
   const double t255 = t254 - t239;
   if (!(t255 >= 9.9173553719008285e-11)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= 3.3717842608558549e-07 * t252)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t256 = 1.0 / t255;
   const double t257 = t53 * t59;
   const double t258 = 0.5 * t257;
@@ -381,6 +384,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t357 = t356 - t320;
   const double t358 = t357 - t341;
   if (!(t358 >= 1.1447565949014698e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t358 >= 3.3717842608558549e-07 * t354)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t359 = 1.0 / t358;
   const double t360 = t56 * t59;
   const double t361 = 0.5 * t360;
@@ -506,6 +510,7 @@ int mepam_inertia_jm_lu_d(const double* q, const double* R, const double* p, dou
   const double t481 = t480 - t462;
   const double t482 = t481 - t464;
   if (!(t482 >= 9.5206611570247899e-11)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t482 >= 3.3717842608558549e-07 * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t483 = 1.0 / t482;
   jm_lu[0] = 0.0;
   jm_lu[1] = -t66;
@@ -712,6 +717,7 @@ int mepam_inertia_jm_lu_f(const float* q, const float* R, const float* p, float*
   const float t110 = t108 + t109;
   const float t111 = t110 - t100;
   if (!(t111 >= 0.0516528934f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= 0.0100060655f * t110)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t112 = 1.0f / t111;
   const float t113 = t33 * t39;
   const float t114 = t113 * 0.5f;
@@ -779,6 +785,7 @@ int mepam_inertia_jm_lu_f(const float* q, const float* R, const float* p, float*
   const float t176 = t175 - t147;
   const float t177 = t176 - t162;
   if (!(t177 >= 0.05822533f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= 0.0100060655f * t175)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t178 = 1.0f / t177;
   const float t179 = t36 * t39;
   const float t180 = 0.5f * t179;
@@ -858,6 +865,7 @@ int mepam_inertia_jm_lu_f(const float* q, const float* R, const float* p, float*
   const float t254 = t253 - t237;
   const float t255 = t254 - t239;
   if (!(t255 >= 0.0484245867f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= 0.0100060655f * t252)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t256 = 1.0f / t255;
   const float t257 = t53 * t59;
   const float t258 = 0.5f * t257;
@@ -962,6 +970,7 @@ int mepam_inertia_jm_lu_f(const float* q, const float* R, const float* p, float*
   const float t357 = t356 - t320;
   const float t358 = t357 - t341;
   if (!(t358 >= 0.0558963194f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t358 >= 0.0100060655f * t354)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t359 = 1.0f / t358;
   const float t360 = t56 * t59;
   const float t361 = 0.5f * t360;
@@ -1087,6 +1096,7 @@ int mepam_inertia_jm_lu_f(const float* q, const float* R, const float* p, float*
   const float t481 = t480 - t462;
   const float t482 = t481 - t464;
   if (!(t482 >= 0.0464876033f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t482 >= 0.0100060655f * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t483 = 1.0f / t482;
   jm_lu[0] = 0.0f;
   jm_lu[1] = -t66;

@@ -31,7 +31,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1637, div 10, add 1197, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1642, div 10, add 1197, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -825,6 +825,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t752 = t574 + t751;
   const T t753 = t752 - t748;
   if (!(t753 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t753 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t752)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t754 = T(1.0) / t753;
   const T t755 = t91 * t171;
   const T t756 = t166 * t755;
@@ -1155,6 +1156,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1081 = t1080 - t984;
   const T t1082 = t1081 - t993;
   if (!(t1082 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1082 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1080)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1083 = T(1.0) / t1082;
   const T t1084 = t90 * t171;
   const T t1085 = t166 * t1084;
@@ -1468,6 +1470,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1393 = t1392 - t1385;
   const T t1394 = t1393 - t1387;
   if (!(t1394 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1394 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1391)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1395 = T(1.0) / t1394;
   const T t1396 = t148 * t176;
   const T t1397 = t166 * t1396;
@@ -1876,6 +1879,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1800 = t1799 - t1699;
   const T t1801 = t1800 - t1712;
   if (!(t1801 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1801 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1797)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1802 = T(1.0) / t1801;
   const T t1803 = t145 * t302;
   const T t1804 = t143 * t291;
@@ -2275,6 +2279,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2198 = t2197 - t2188;
   const T t2199 = t2198 - t2190;
   if (!(t2199 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2199 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2194)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2200 = T(1.0) / t2199;
   const T t2201 = t0 * omega[1];
   const T t2202 = t4 * omega[0];

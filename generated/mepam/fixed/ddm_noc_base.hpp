@@ -31,7 +31,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1091, div 10, add 789, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1096, div 10, add 789, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -529,6 +529,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t456 = T(0.00024379700000000002) + t455;
   const T t457 = t456 - t444;
   if (!(t457 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t457 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t456)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t458 = T(1.0) / t457;
   const T t459 = t91 * t167;
   const T t460 = R[2] * t459;
@@ -722,6 +723,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t648 = t647 - t571;
   const T t649 = t648 - t573;
   if (!(t649 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t649 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t647)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t650 = T(1.0) / t649;
   const T t651 = t95 * t476;
   const T t652 = t90 * t228;
@@ -873,6 +875,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t798 = t797 - t782;
   const T t799 = t798 - t784;
   if (!(t799 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t799 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t796)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t800 = T(1.0) / t799;
   const T t801 = t148 * t166;
   const T t802 = R[0] * t801;
@@ -1105,6 +1108,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1029 = t1028 - t932;
   const T t1030 = t1029 - t952;
   if (!(t1030 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1030 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1026)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1031 = T(1.0) / t1030;
   const T t1032 = t145 * t166;
   const T t1033 = R[2] * t1032;
@@ -1300,6 +1304,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1223 = t1222 - t1183;
   const T t1224 = t1223 - t1207;
   if (!(t1224 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1224 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1219)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1225 = T(1.0) / t1224;
   const T t1226 = T(0.13750000000000001) * t101;
   const T t1227 = t86 * t1226;

@@ -31,7 +31,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1770, div 10, add 1297, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1775, div 10, add 1297, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -774,6 +774,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t701 = t695 + t700;
   const T t702 = t701 - t662;
   if (!(t702 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t702 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t701)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t703 = T(1.0) / t702;
   const T t704 = t91 * t167;
   const T t705 = R[1] * t704;
@@ -1135,6 +1136,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1061 = t1060 - t900;
   const T t1062 = t1061 - t933;
   if (!(t1062 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1062 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1060)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1063 = T(1.0) / t1062;
   const T t1064 = t90 * t167;
   const T t1065 = R[1] * t1064;
@@ -1445,6 +1447,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1370 = t1369 - t1270;
   const T t1371 = t1370 - t1332;
   if (!(t1371 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1371 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1368)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1372 = T(1.0) / t1371;
   const T t1373 = t148 * t166;
   const T t1374 = R[1] * t1373;
@@ -1879,6 +1882,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1803 = t1802 - t1671;
   const T t1804 = t1803 - t1673;
   if (!(t1804 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1804 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1800)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1805 = T(1.0) / t1804;
   const T t1806 = t145 * t166;
   const T t1807 = R[2] * t1806;
@@ -2268,6 +2272,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2191 = t2190 - t2083;
   const T t2192 = t2191 - t2151;
   if (!(t2192 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2192 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2187)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2193 = T(1.0) / t2192;
   const T t2194 = t32 * t43;
   const T t2195 = t0 * omega[1];

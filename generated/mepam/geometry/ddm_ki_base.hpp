@@ -33,7 +33,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1258, div 13, add 901, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1263, div 13, add 901, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -691,6 +691,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t612 = t602 + t611;
   const T t613 = t612 - t608;
   if (!(t613 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t613 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t612)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t614 = T(1.0) / t613;
   const T t615 = t112 * t221;
   const T t616 = t238 - T(1.1547005383792517);
@@ -926,6 +927,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t846 = t845 - t769;
   const T t847 = t846 - t778;
   if (!(t847 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t847 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t845)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t848 = T(1.0) / t847;
   const T t849 = t109 * t221;
   const T t850 = t103 * t616;
@@ -1143,6 +1145,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1062 = t1061 - t1054;
   const T t1063 = t1062 - t1056;
   if (!(t1063 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1063 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1060)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1064 = T(1.0) / t1063;
   const T t1065 = t176 * t247;
   const T t1066 = t173 * t244;
@@ -1435,6 +1438,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1353 = t1352 - t1283;
   const T t1354 = t1353 - t1285;
   if (!(t1354 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1354 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1350)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1355 = T(1.0) / t1354;
   const T t1356 = t172 * t294;
   const T t1357 = R[0] * t1356;
@@ -1714,6 +1718,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1631 = t1630 - t1576;
   const T t1632 = t1631 - t1623;
   if (!(t1632 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1632 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1627)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1633 = T(1.0) / t1632;
   const T t1634 = t254 * omega[0];
   const T t1635 = t292 * omega[1];

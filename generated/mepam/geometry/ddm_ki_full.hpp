@@ -33,7 +33,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1747, div 13, add 1278, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1752, div 13, add 1278, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -882,6 +882,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t803 = t792 + t802;
   const T t804 = t803 - t799;
   if (!(t804 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t804 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t803)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t805 = T(1.0) / t804;
   const T t806 = t351 - T(1.1547005383792517);
   const T t807 = t109 * t806;
@@ -1229,6 +1230,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1149 = t1148 - t1053;
   const T t1150 = t1149 - t1055;
   if (!(t1150 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1150 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1148)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1151 = T(1.0) / t1150;
   const T t1152 = t103 * t246;
   const T t1153 = t280 * t1152;
@@ -1563,6 +1565,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1482 = t1481 - t1474;
   const T t1483 = t1482 - t1476;
   if (!(t1483 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1483 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1480)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1484 = T(1.0) / t1483;
   const T t1485 = t176 * t362;
   const T t1486 = t173 * t351;
@@ -1997,6 +2000,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1915 = t1914 - t1820;
   const T t1916 = t1915 - t1822;
   if (!(t1916 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1912)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1917 = T(1.0) / t1916;
   const T t1918 = t167 * t247;
   const T t1919 = t252 * t1918;
@@ -2423,6 +2427,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2340 = t2339 - t2330;
   const T t2341 = t2340 - t2332;
   if (!(t2341 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2341 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2336)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2342 = T(1.0) / t2341;
   const T t2343 = t10 * omega[0];
   const T t2344 = t0 * omega[1];

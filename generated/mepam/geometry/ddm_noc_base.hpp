@@ -33,7 +33,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1127, div 13, add 804, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1132, div 13, add 804, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -572,6 +572,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t493 = chi_base[3] + t492;
   const T t494 = t493 - t481;
   if (!(t494 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t494 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t493)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t495 = T(1.0) / t494;
   const T t496 = t112 * t199;
   const T t497 = R[1] * t496;
@@ -768,6 +769,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t688 = t687 - t608;
   const T t689 = t688 - t610;
   if (!(t689 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t689 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t687)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t690 = T(1.0) / t689;
   const T t691 = t109 * t199;
   const T t692 = R[0] * t691;
@@ -919,6 +921,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t838 = t837 - t822;
   const T t839 = t838 - t824;
   if (!(t839 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t839 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t836)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t840 = T(1.0) / t839;
   const T t841 = t173 * t198;
   const T t842 = R[2] * t841;
@@ -1154,6 +1157,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1072 = t1071 - t990;
   const T t1073 = t1072 - t992;
   if (!(t1073 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1073 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1069)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1074 = T(1.0) / t1073;
   const T t1075 = t172 * t198;
   const T t1076 = R[1] * t1075;
@@ -1349,6 +1353,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1266 = t1265 - t1226;
   const T t1267 = t1266 - t1250;
   if (!(t1267 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1267 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1262)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1268 = T(1.0) / t1267;
   const T t1269 = t37 * t49;
   const T t1270 = t6 * omega[0];

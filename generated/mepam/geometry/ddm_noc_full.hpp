@@ -33,7 +33,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1835, div 13, add 1408, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1840, div 13, add 1408, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -821,6 +821,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t742 = t736 + t741;
   const T t743 = t742 - t711;
   if (!(t743 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t743 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t742)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t744 = T(1.0) / t743;
   const T t745 = t112 * t198;
   const T t746 = R[0] * t745;
@@ -1208,6 +1209,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1128 = t1127 - t950;
   const T t1129 = t1128 - t980;
   if (!(t1129 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1129 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1127)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1130 = T(1.0) / t1129;
   const T t1131 = t103 * t198;
   const T t1132 = R[0] * t1131;
@@ -1526,6 +1528,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1445 = t1444 - t1410;
   const T t1446 = t1445 - t1412;
   if (!(t1446 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1446 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1443)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1447 = T(1.0) / t1446;
   const T t1448 = t176 * t199;
   const T t1449 = R[0] * t1448;
@@ -1997,6 +2000,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1915 = t1914 - t1763;
   const T t1916 = t1915 - t1765;
   if (!(t1916 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1916 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1912)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1917 = T(1.0) / t1916;
   const T t1918 = t167 * t199;
   const T t1919 = R[0] * t1918;
@@ -2410,6 +2414,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2327 = t2326 - t2290;
   const T t2328 = t2327 - t2292;
   if (!(t2328 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2328 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2323)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2329 = T(1.0) / t2328;
   const T t2330 = t10 * omega[0];
   const T t2331 = t0 * omega[1];

@@ -28,7 +28,7 @@ struct jm_lu_signature {
 //   geometry[17]: lengths (m), in this order: b1_1 r1_1 d2_1 d3_1 bx_1 b1_2 r1_2 d2_2 d3_2 bx_2 by_2 b1_3 r1_3 d2_3 d3_3 bx_3 by_3
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 305, div 9, add 178, cos 6, sin 6.
+// Operations: mul 310, div 9, add 178, cos 6, sin 6.
 // Checks first: 38 isfinite on the input elements (not counted).
 template <class T>
 int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
@@ -166,6 +166,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t110 = t108 + t109;
   const T t111 = t110 - t100;
   if (!(t111 >= guard_threshold<T>(1.0578512396694204e-10, 0.0516528934f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t110)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t112 = T(1.0) / t111;
   const T t113 = t33 * t39;
   const T t114 = t113 * T(0.5);
@@ -233,6 +234,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t176 = t175 - t147;
   const T t177 = t176 - t162;
   if (!(t177 >= guard_threshold<T>(1.192454786355698e-10, 0.05822533f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t175)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t178 = T(1.0) / t177;
   const T t179 = t36 * t39;
   const T t180 = T(0.5) * t179;
@@ -312,6 +314,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t254 = t253 - t219;
   const T t255 = t254 - t239;
   if (!(t255 >= guard_threshold<T>(9.9173553719008285e-11, 0.0484245867f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t252)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t256 = T(1.0) / t255;
   const T t257 = t52 * t59;
   const T t258 = T(0.5) * t257;
@@ -422,6 +425,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t363 = t362 - t345;
   const T t364 = t363 - t347;
   if (!(t364 >= guard_threshold<T>(1.1447565949014698e-10, 0.0558963194f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t364 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t360)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t365 = T(1.0) / t364;
   const T t366 = t53 * t59;
   const T t367 = T(0.5) * t366;
@@ -547,6 +551,7 @@ int jm_lu(const T* q, const T* R, const T* p, const T* geometry, T* jm_lu) {
   const T t487 = t486 - t468;
   const T t488 = t487 - t470;
   if (!(t488 >= guard_threshold<T>(9.5206611570247899e-11, 0.0464876033f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t488 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t483)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t489 = T(1.0) / t488;
   jm_lu[0] = T(0.0);
   jm_lu[1] = -t60;

@@ -32,7 +32,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1229, div 10, add 889, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1234, div 10, add 889, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -650,6 +650,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t574 = t450 + t573;
   const T t575 = t574 - t570;
   if (!(t575 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t575 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t574)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t576 = T(1.0) / t575;
   const T t577 = t91 * t174;
   const T t578 = t169 * t577;
@@ -884,6 +885,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t807 = t806 - t737;
   const T t808 = t807 - t739;
   if (!(t808 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t808 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t806)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t809 = T(1.0) / t808;
   const T t810 = t90 * t228;
   const T t811 = R[0] * t810;
@@ -1099,6 +1101,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1021 = t1020 - t1013;
   const T t1022 = t1021 - t1015;
   if (!(t1022 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1022 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1019)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1023 = T(1.0) / t1022;
   const T t1024 = t148 * t179;
   const T t1025 = t169 * t1024;
@@ -1390,6 +1393,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1311 = t1310 - t1240;
   const T t1312 = t1311 - t1242;
   if (!(t1312 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1312 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1308)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1313 = T(1.0) / t1312;
   const T t1314 = t145 * t179;
   const T t1315 = t169 * t1314;
@@ -1668,6 +1672,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1588 = t1587 - t1578;
   const T t1589 = t1588 - t1580;
   if (!(t1589 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1589 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1584)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1590 = T(1.0) / t1589;
   const T t1591 = t302 * omega[0];
   const T t1592 = t312 * omega[1];

@@ -32,7 +32,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1717, div 10, add 1266, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1722, div 10, add 1266, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi, T* qdd, T* platform_acceleration) {
@@ -843,6 +843,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t767 = t587 + t766;
   const T t768 = t767 - t763;
   if (!(t768 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t768 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t767)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t769 = T(1.0) / t768;
   const T t770 = t91 * t182;
   const T t771 = t365 * t770;
@@ -1191,6 +1192,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1114 = t1113 - t1009;
   const T t1115 = t1114 - t1018;
   if (!(t1115 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1115 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1113)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1116 = T(1.0) / t1115;
   const T t1117 = t90 * t192;
   const T t1118 = t95 * t202;
@@ -1522,6 +1524,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1444 = t1443 - t1436;
   const T t1445 = t1444 - t1438;
   if (!(t1445 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1445 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1442)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1446 = T(1.0) / t1445;
   const T t1447 = t148 * t325;
   const T t1448 = t144 * t314;
@@ -1956,6 +1959,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1877 = t1876 - t1779;
   const T t1878 = t1877 - t1781;
   if (!(t1878 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1878 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1874)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1879 = T(1.0) / t1878;
   const T t1880 = t145 * t325;
   const T t1881 = t143 * t314;
@@ -2382,6 +2386,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2302 = t2301 - t2292;
   const T t2303 = t2302 - t2294;
   if (!(t2303 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2303 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2298)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2304 = T(1.0) / t2303;
   const T t2305 = t102 * omega[0];
   const T t2306 = t106 * omega[1];

@@ -32,7 +32,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1099, div 10, add 793, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1104, div 10, add 793, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -532,6 +532,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t456 = chi_base[3] + t455;
   const T t457 = t456 - t444;
   if (!(t457 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t457 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t456)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t458 = T(1.0) / t457;
   const T t459 = t91 * t167;
   const T t460 = R[0] * t459;
@@ -727,6 +728,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t650 = t649 - t571;
   const T t651 = t650 - t573;
   if (!(t651 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t651 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t649)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t652 = T(1.0) / t651;
   const T t653 = t90 * t167;
   const T t654 = R[1] * t653;
@@ -879,6 +881,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t801 = t800 - t785;
   const T t802 = t801 - t787;
   if (!(t802 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t802 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t799)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t803 = T(1.0) / t802;
   const T t804 = t148 * t166;
   const T t805 = R[0] * t804;
@@ -1113,6 +1116,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1034 = t1033 - t953;
   const T t1035 = t1034 - t955;
   if (!(t1035 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1035 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1031)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1036 = T(1.0) / t1035;
   const T t1037 = t145 * t166;
   const T t1038 = R[0] * t1037;
@@ -1308,6 +1312,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1228 = t1227 - t1210;
   const T t1229 = t1228 - t1212;
   if (!(t1229 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1229 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1230 = T(1.0) / t1229;
   const T t1231 = t102 * omega[0];
   const T t1232 = t106 * omega[1];

@@ -32,7 +32,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1811, div 10, add 1396, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
+// Operations: mul 1816, div 10, add 1396, acos 3, atan2 6, cos 6, sin 6, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi, T* qdd, T* platform_acceleration) {
@@ -781,6 +781,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t705 = t699 + t704;
   const T t706 = t705 - t674;
   if (!(t706 >= guard_threshold<T>(1.0804505967480974e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t706 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t705)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t707 = T(1.0) / t706;
   const T t708 = t91 * t167;
   const T t709 = R[0] * t708;
@@ -1168,6 +1169,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1091 = t1090 - t941;
   const T t1092 = t1091 - t943;
   if (!(t1092 >= guard_threshold<T>(3.4208161365648659e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1092 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1090)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1093 = T(1.0) / t1092;
   const T t1094 = t90 * t167;
   const T t1095 = R[0] * t1094;
@@ -1486,6 +1488,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1408 = t1407 - t1373;
   const T t1409 = t1408 - t1375;
   if (!(t1409 >= guard_threshold<T>(1.0722515999409257e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1409 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1406)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1410 = T(1.0) / t1409;
   const T t1411 = t148 * t166;
   const T t1412 = R[0] * t1411;
@@ -1957,6 +1960,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1878 = t1877 - t1691;
   const T t1879 = t1878 - t1728;
   if (!(t1879 >= guard_threshold<T>(3.2415790058297226e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1879 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1875)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1880 = T(1.0) / t1879;
   const T t1881 = t145 * t166;
   const T t1882 = R[0] * t1881;
@@ -2370,6 +2374,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2290 = t2289 - t2253;
   const T t2291 = t2290 - t2255;
   if (!(t2291 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2291 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2286)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2292 = T(1.0) / t2291;
   const T t2293 = R[3] * chi[96];
   const T t2294 = R[4] * chi[97];

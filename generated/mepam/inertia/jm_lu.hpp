@@ -27,7 +27,7 @@ struct jm_lu_signature {
 //   p[3]: origin of P in B (m)
 // Outputs:
 //   jm_lu[78]: J_M^-1 (36, row-major), the LDL^T factor L of J_M^-1 J_M^-T (36, strictly lower part), then the 6 inverse pivots 1/d_k
-// Operations: mul 299, div 9, add 178, cos 6, sin 6.
+// Operations: mul 304, div 9, add 178, cos 6, sin 6.
 // Checks first: 21 isfinite on the input elements (not counted).
 template <class T>
 int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
@@ -163,6 +163,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t110 = t108 + t109;
   const T t111 = t110 - t100;
   if (!(t111 >= guard_threshold<T>(1.0578512396694204e-10, 0.0516528934f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t111 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t110)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t112 = T(1.0) / t111;
   const T t113 = t33 * t39;
   const T t114 = t113 * T(0.5);
@@ -230,6 +231,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t176 = t175 - t147;
   const T t177 = t176 - t162;
   if (!(t177 >= guard_threshold<T>(1.192454786355698e-10, 0.05822533f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t177 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t175)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t178 = T(1.0) / t177;
   const T t179 = t36 * t39;
   const T t180 = T(0.5) * t179;
@@ -309,6 +311,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t254 = t253 - t237;
   const T t255 = t254 - t239;
   if (!(t255 >= guard_threshold<T>(9.9173553719008285e-11, 0.0484245867f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t255 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t252)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t256 = T(1.0) / t255;
   const T t257 = t53 * t59;
   const T t258 = T(0.5) * t257;
@@ -413,6 +416,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t357 = t356 - t320;
   const T t358 = t357 - t341;
   if (!(t358 >= guard_threshold<T>(1.1447565949014698e-10, 0.0558963194f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t358 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t354)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t359 = T(1.0) / t358;
   const T t360 = t56 * t59;
   const T t361 = T(0.5) * t360;
@@ -538,6 +542,7 @@ int jm_lu(const T* q, const T* R, const T* p, T* jm_lu) {
   const T t481 = t480 - t462;
   const T t482 = t481 - t464;
   if (!(t482 >= guard_threshold<T>(9.5206611570247899e-11, 0.0464876033f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t482 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t477)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t483 = T(1.0) / t482;
   jm_lu[0] = T(0.0);
   jm_lu[1] = -t66;

@@ -3,6 +3,7 @@
 // pruned to what the outputs and guards need, counted, evaluated and printed.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
@@ -36,13 +37,6 @@ struct ir_array {
   std::size_t size = 0;
 };
 
-// A relative guard's threshold in a precision is never below the value at
-// which the guarded quantity's rounding error is 1/guard_margin of it, the
-// error being at most eps * home * (guard_rounding + amplification * home / |value|)
-// (docs/conventions.md; tests/precision_thresholds_test.cpp measures both terms).
-inline constexpr double guard_margin = 64.0;
-inline constexpr double guard_rounding = 64.0;
-
 struct ir_guard {
   int node = -1;
   bool at_least = true;
@@ -53,12 +47,19 @@ struct ir_guard {
   int protects = -1;  // node the check guards; the check is dropped with it
   double home = 0.0;  // |home value| of a relative criterion; 0: a fixed limit
   double amplification = 0.0;  // guard_threshold::amplification
+  double rounding = guard_rounding;  // guard_threshold::rounding
+  // With a node, the code compares with threshold_in(epsilon) times its value
+  // (slp_guard::scale); the check comes after both nodes (checked_at).
+  ir_ref scale{};
 
   // The threshold the code in a precision of machine epsilon `epsilon`
   // compares with: max(threshold, home * r) where r solves
-  // r = guard_margin * epsilon * (guard_rounding + amplification / r), i.e.
-  // about max(guard_margin guard_rounding epsilon, sqrt(guard_margin amplification epsilon)).
+  // r = guard_margin * epsilon * (rounding + amplification / r), i.e.
+  // about max(guard_margin rounding epsilon, sqrt(guard_margin amplification epsilon));
+  // with a scale, the factor of the scale's value.
   double threshold_in(double epsilon) const;
+  // The node after which the check runs: the later of `node` and the scale's.
+  int checked_at() const { return std::max(node, scale.node); }
 };
 
 struct op_counts {

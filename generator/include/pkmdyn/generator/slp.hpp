@@ -34,24 +34,39 @@ struct slp_output {
   std::vector<ex> values;
 };
 
+// A relative guard's threshold in a precision is never below the value at
+// which the guarded quantity's rounding error is 1/guard_margin of it, the
+// error being at most eps * home * (rounding + amplification * home / |value|),
+// rounding guard_rounding unless the guard says otherwise (docs/conventions.md;
+// tests/precision_thresholds_test.cpp measures both terms).
+inline constexpr double guard_margin = 64.0;
+inline constexpr double guard_rounding = 64.0;
+
 // The limit of a check. `value`: the criterion's threshold (a fraction of the
 // guarded quantity's home value, or a fixed limit). `home`: that home value's
 // magnitude, for a relative criterion (0 for a fixed limit such as |cos| <= 1
 // or a range): each precision raises the threshold to at least a multiple of
 // its epsilon times `home` (ir_guard::threshold_in). `amplification`: how
 // much more rounding error the quantity carries close to zero (epsilons of
-// `home` times home / |value|), 0 where it stays bounded.
+// `home` times home / |value|), 0 where it stays bounded. `rounding`: the
+// epsilons of `home` it carries where it stays bounded. A guard with a
+// `scale` (slp_guard) compares with a multiple of that value of the program
+// instead: home 1, `value` the criterion as a fraction of the scale.
 struct guard_threshold {
   double value = 0.0;
   double home = 0.0;
   double amplification = 0.0;
+  double rounding = guard_rounding;
   // Implicit from a number: a fixed limit.
-  guard_threshold(double v = 0.0, double h = 0.0, double a = 0.0) : value(v), home(h), amplification(a) {}
+  guard_threshold(double v = 0.0, double h = 0.0, double a = 0.0, double r = guard_rounding)
+      : value(v), home(h), amplification(a), rounding(r) {}
 };
 
 // A runtime check the generated code performs before it goes on: returns
 // `status` unless |value| >= threshold (at_least) or |value| <= threshold
-// (at most); without `absolute`, the signed value is compared.
+// (at most); without `absolute`, the signed value is compared. With a nonzero
+// `scale`, the threshold is threshold times the value of `scale` (e.g. an LDL^T
+// pivot against its matrix's diagonal entry).
 struct slp_guard {
   ex value;
   bool at_least = true;
@@ -62,6 +77,7 @@ struct slp_guard {
   // The value the check keeps from going wrong (e.g. 1/det): when nothing
   // needs it, the check goes with it. Zero: always checked.
   ex protects = 0;
+  ex scale = 0;
 };
 
 // Status codes of every generated function (interfaces.md section 4): the
@@ -92,7 +108,7 @@ class program {
 
   void output(const std::string& name, std::vector<ex> values, const std::string& doc);
   void guard(const ex& value, bool at_least, guard_threshold threshold, int status, const std::string& reason,
-             bool absolute = true, const ex& protects = 0);
+             bool absolute = true, const ex& protects = 0, const ex& scale = 0);
 
   // Time derivative of e along the motion: d/dt of every symbol it holds.
   // Inputs get their derivative from set_derivative; undeclared ones throw.
