@@ -523,6 +523,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -594,6 +595,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -685,6 +687,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -798,6 +801,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -935,6 +939,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = t387 * t395;
   const double t893 = t467 * t694;
@@ -2630,6 +2635,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t2582 = t2580 * t2581;
   const double t2583 = t2568 - t2582;
   if (!(t2583 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2583 >= 3.3720389317368296e-07 * t2568)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2584 = 1.0 / t2583;
   const double t2585 = t625 * t732;
   const double t2586 = t2585 - t711;
@@ -3333,6 +3339,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t3284 = t3259 - t3278;
   const double t3285 = t3284 - t3283;
   if (!(t3285 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3285 >= 3.3720389317368296e-07 * t3259)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3286 = 1.0 / t3285;
   const double t3287 = t732 * t755;
   const double t3288 = t732 * t871;
@@ -4036,6 +4043,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t3986 = t3985 - t3982;
   const double t3987 = t3986 - t3984;
   if (!(t3987 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3987 >= 3.3720389317368296e-07 * t3945)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t3988 = 1.0 / t3987;
   const double t3989 = t871 * t891;
   const double t3990 = t871 * t3989;
@@ -4748,6 +4756,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t4697 = t4696 - t4692;
   const double t4698 = t4697 - t4694;
   if (!(t4698 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4698 >= 3.3720389317368296e-07 * t4642)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t4699 = 1.0 / t4698;
   const double t4700 = t657 * t3989;
   const double t4701 = t732 * t3989;
@@ -5459,6 +5468,7 @@ int gough_stewart_fixed_ddm_ki_base_d(const double* R, const double* p, const do
   const double t5407 = t5406 - t5401;
   const double t5408 = t5407 - t5403;
   if (!(t5408 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5408 >= 3.3720389317368296e-07 * t5333)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5409 = 1.0 / t5408;
   const double t5410 = t16 * omega[1];
   const double t5411 = t8 * omega[2];
@@ -7557,6 +7567,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -7628,6 +7639,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -7719,6 +7731,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -7832,6 +7845,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -7969,6 +7983,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = t387 * t395;
   const float t893 = t467 * t694;
@@ -9664,6 +9679,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t2582 = t2580 * t2581;
   const float t2583 = t2568 - t2582;
   if (!(t2583 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2583 >= 0.0330942795f * t2568)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2584 = 1.0f / t2583;
   const float t2585 = t625 * t732;
   const float t2586 = t2585 - t711;
@@ -10367,6 +10383,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t3284 = t3259 - t3278;
   const float t3285 = t3284 - t3283;
   if (!(t3285 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3285 >= 0.0330942795f * t3259)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3286 = 1.0f / t3285;
   const float t3287 = t732 * t755;
   const float t3288 = t732 * t871;
@@ -11070,6 +11087,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t3986 = t3985 - t3982;
   const float t3987 = t3986 - t3984;
   if (!(t3987 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3987 >= 0.0330942795f * t3945)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t3988 = 1.0f / t3987;
   const float t3989 = t871 * t891;
   const float t3990 = t871 * t3989;
@@ -11782,6 +11800,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t4697 = t4696 - t4692;
   const float t4698 = t4697 - t4694;
   if (!(t4698 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4698 >= 0.0330942795f * t4642)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t4699 = 1.0f / t4698;
   const float t4700 = t657 * t3989;
   const float t4701 = t732 * t3989;
@@ -12493,6 +12512,7 @@ int gough_stewart_fixed_ddm_ki_base_f(const float* R, const float* p, const floa
   const float t5407 = t5406 - t5401;
   const float t5408 = t5407 - t5403;
   if (!(t5408 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5408 >= 0.0330942795f * t5333)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5409 = 1.0f / t5408;
   const float t5410 = t16 * omega[1];
   const float t5411 = t8 * omega[2];

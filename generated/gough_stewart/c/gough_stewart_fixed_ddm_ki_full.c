@@ -523,6 +523,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -594,6 +595,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -685,6 +687,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -798,6 +801,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -935,6 +939,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = t467 * t694;
   const double t893 = t467 * t604;
@@ -2727,6 +2732,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t2679 = t2652 + t2678;
   const double t2680 = t2679 - t2666;
   if (!(t2680 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2680 >= 3.3720389317368296e-07 * t2679)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2681 = 1.0 / t2680;
   const double t2682 = t625 * t732;
   const double t2683 = t2682 - t711;
@@ -3505,6 +3511,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t3456 = t3455 - t3440;
   const double t3457 = t3456 - t3442;
   if (!(t3457 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3457 >= 3.3720389317368296e-07 * t3455)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3458 = 1.0 / t3457;
   const double t3459 = t732 * t871;
   const double t3460 = t3459 - t842;
@@ -4299,6 +4306,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t4249 = t4248 - t4214;
   const double t4250 = t4249 - t4234;
   if (!(t4250 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4250 >= 3.3720389317368296e-07 * t4247)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4251 = 1.0 / t4250;
   const double t4252 = t871 * t891;
   const double t4253 = t871 * t4252;
@@ -5116,6 +5124,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t5065 = t5064 - t5046;
   const double t5066 = t5065 - t5048;
   if (!(t5066 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5066 >= 3.3720389317368296e-07 * t5062)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5067 = 1.0 / t5066;
   const double t5068 = t769 * t891;
   const double t5069 = t664 * t4252;
@@ -5942,6 +5951,7 @@ int gough_stewart_fixed_ddm_ki_full_d(const double* R, const double* p, const do
   const double t5890 = t5889 - t5870;
   const double t5891 = t5890 - t5872;
   if (!(t5891 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5891 >= 3.3720389317368296e-07 * t5886)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5892 = 1.0 / t5891;
   const double t5893 = t347 * omega[1];
   const double t5894 = t337 * omega[2];
@@ -8126,6 +8136,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -8197,6 +8208,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -8288,6 +8300,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -8401,6 +8414,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -8538,6 +8552,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = t467 * t694;
   const float t893 = t467 * t604;
@@ -10330,6 +10345,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t2679 = t2652 + t2678;
   const float t2680 = t2679 - t2666;
   if (!(t2680 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2680 >= 0.0330942795f * t2679)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2681 = 1.0f / t2680;
   const float t2682 = t625 * t732;
   const float t2683 = t2682 - t711;
@@ -11108,6 +11124,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t3456 = t3455 - t3440;
   const float t3457 = t3456 - t3442;
   if (!(t3457 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3457 >= 0.0330942795f * t3455)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3458 = 1.0f / t3457;
   const float t3459 = t732 * t871;
   const float t3460 = t3459 - t842;
@@ -11902,6 +11919,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t4249 = t4248 - t4214;
   const float t4250 = t4249 - t4234;
   if (!(t4250 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4250 >= 0.0330942795f * t4247)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4251 = 1.0f / t4250;
   const float t4252 = t871 * t891;
   const float t4253 = t871 * t4252;
@@ -12719,6 +12737,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t5065 = t5064 - t5046;
   const float t5066 = t5065 - t5048;
   if (!(t5066 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5066 >= 0.0330942795f * t5062)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5067 = 1.0f / t5066;
   const float t5068 = t769 * t891;
   const float t5069 = t664 * t4252;
@@ -13545,6 +13564,7 @@ int gough_stewart_fixed_ddm_ki_full_f(const float* R, const float* p, const floa
   const float t5890 = t5889 - t5870;
   const float t5891 = t5890 - t5872;
   if (!(t5891 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5891 >= 0.0330942795f * t5886)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5892 = 1.0f / t5891;
   const float t5893 = t347 * omega[1];
   const float t5894 = t337 * omega[2];

@@ -523,6 +523,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -594,6 +595,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -685,6 +687,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -798,6 +801,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -935,6 +939,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = t467 * t694;
   const double t893 = t467 * t604;
@@ -2968,6 +2973,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t2920 = t2914 + t2919;
   const double t2921 = t2920 - t2817;
   if (!(t2921 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2921 >= 3.3720389317368296e-07 * t2920)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2922 = 1.0 / t2921;
   const double t2923 = t625 * t732;
   const double t2924 = t2923 - t711;
@@ -3850,6 +3856,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t3801 = t3800 - t3575;
   const double t3802 = t3801 - t3697;
   if (!(t3802 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3802 >= 3.3720389317368296e-07 * t3800)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3803 = 1.0 / t3802;
   const double t3804 = t732 * t755;
   const double t3805 = t732 * t871;
@@ -4827,6 +4834,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t4777 = t4776 - t4557;
   const double t4778 = t4777 - t4672;
   if (!(t4778 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4778 >= 3.3720389317368296e-07 * t4775)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4779 = 1.0 / t4778;
   const double t4780 = t871 * t891;
   const double t4781 = t871 * t4780;
@@ -5905,6 +5913,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t5854 = t5853 - t5635;
   const double t5855 = t5854 - t5748;
   if (!(t5855 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5855 >= 3.3720389317368296e-07 * t5851)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5856 = 1.0 / t5855;
   const double t5857 = t657 * t4780;
   const double t5858 = t732 * t4780;
@@ -7076,6 +7085,7 @@ int gough_stewart_fixed_ddm_noc_base_d(const double* R, const double* p, const d
   const double t7024 = t7023 - t6915;
   const double t7025 = t7024 - t6917;
   if (!(t7025 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7025 >= 3.3720389317368296e-07 * t7020)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7026 = 1.0 / t7025;
   const double t7027 = t8 * omega[0];
   const double t7028 = t2 * omega[1];
@@ -10102,6 +10112,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -10173,6 +10184,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -10264,6 +10276,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -10377,6 +10390,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -10514,6 +10528,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = t467 * t694;
   const float t893 = t467 * t604;
@@ -12547,6 +12562,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t2920 = t2914 + t2919;
   const float t2921 = t2920 - t2817;
   if (!(t2921 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2921 >= 0.0330942795f * t2920)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2922 = 1.0f / t2921;
   const float t2923 = t625 * t732;
   const float t2924 = t2923 - t711;
@@ -13429,6 +13445,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t3801 = t3800 - t3575;
   const float t3802 = t3801 - t3697;
   if (!(t3802 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3802 >= 0.0330942795f * t3800)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3803 = 1.0f / t3802;
   const float t3804 = t732 * t755;
   const float t3805 = t732 * t871;
@@ -14406,6 +14423,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t4777 = t4776 - t4557;
   const float t4778 = t4777 - t4672;
   if (!(t4778 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4778 >= 0.0330942795f * t4775)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4779 = 1.0f / t4778;
   const float t4780 = t871 * t891;
   const float t4781 = t871 * t4780;
@@ -15484,6 +15502,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t5854 = t5853 - t5635;
   const float t5855 = t5854 - t5748;
   if (!(t5855 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5855 >= 0.0330942795f * t5851)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5856 = 1.0f / t5855;
   const float t5857 = t657 * t4780;
   const float t5858 = t732 * t4780;
@@ -16655,6 +16674,7 @@ int gough_stewart_fixed_ddm_noc_base_f(const float* R, const float* p, const flo
   const float t7024 = t7023 - t6915;
   const float t7025 = t7024 - t6917;
   if (!(t7025 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7025 >= 0.0330942795f * t7020)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7026 = 1.0f / t7025;
   const float t7027 = t8 * omega[0];
   const float t7028 = t2 * omega[1];

@@ -523,6 +523,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -594,6 +595,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -685,6 +687,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -798,6 +801,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -935,6 +939,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = t467 * t694;
   const double t893 = t467 * t604;
@@ -3255,6 +3260,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t3207 = t3201 + t3206;
   const double t3208 = t3207 - t3058;
   if (!(t3208 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3208 >= 3.3720389317368296e-07 * t3207)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3209 = 1.0 / t3208;
   const double t3210 = t625 * t732;
   const double t3211 = t3210 - t711;
@@ -4316,6 +4322,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t4267 = t4266 - t3972;
   const double t4268 = t4267 - t4117;
   if (!(t4268 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4268 >= 3.3720389317368296e-07 * t4266)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4269 = 1.0 / t4268;
   const double t4270 = t732 * t755;
   const double t4271 = t732 * t871;
@@ -5496,6 +5503,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t5446 = t5445 - t5293;
   const double t5447 = t5446 - t5295;
   if (!(t5447 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5447 >= 3.3720389317368296e-07 * t5444)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5448 = 1.0 / t5447;
   const double t5449 = t871 * t891;
   const double t5450 = t871 * t5449;
@@ -6802,6 +6810,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t6751 = t6750 - t6466;
   const double t6752 = t6751 - t6599;
   if (!(t6752 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6752 >= 3.3720389317368296e-07 * t6748)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6753 = 1.0 / t6752;
   const double t6754 = t657 * t5449;
   const double t6755 = t732 * t5449;
@@ -8229,6 +8238,7 @@ int gough_stewart_fixed_ddm_noc_full_d(const double* R, const double* p, const d
   const double t8177 = t8176 - t8022;
   const double t8178 = t8177 - t8024;
   if (!(t8178 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8178 >= 3.3720389317368296e-07 * t8173)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t8179 = 1.0 / t8178;
   const double t8180 = t337 * omega[0];
   const double t8181 = t333 * omega[1];
@@ -11402,6 +11412,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -11473,6 +11484,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -11564,6 +11576,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -11677,6 +11690,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -11814,6 +11828,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = t467 * t694;
   const float t893 = t467 * t604;
@@ -14134,6 +14149,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t3207 = t3201 + t3206;
   const float t3208 = t3207 - t3058;
   if (!(t3208 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3208 >= 0.0330942795f * t3207)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3209 = 1.0f / t3208;
   const float t3210 = t625 * t732;
   const float t3211 = t3210 - t711;
@@ -15195,6 +15211,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t4267 = t4266 - t3972;
   const float t4268 = t4267 - t4117;
   if (!(t4268 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4268 >= 0.0330942795f * t4266)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4269 = 1.0f / t4268;
   const float t4270 = t732 * t755;
   const float t4271 = t732 * t871;
@@ -16375,6 +16392,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t5446 = t5445 - t5293;
   const float t5447 = t5446 - t5295;
   if (!(t5447 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5447 >= 0.0330942795f * t5444)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5448 = 1.0f / t5447;
   const float t5449 = t871 * t891;
   const float t5450 = t871 * t5449;
@@ -17681,6 +17699,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t6751 = t6750 - t6466;
   const float t6752 = t6751 - t6599;
   if (!(t6752 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6752 >= 0.0330942795f * t6748)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6753 = 1.0f / t6752;
   const float t6754 = t657 * t5449;
   const float t6755 = t732 * t5449;
@@ -19108,6 +19127,7 @@ int gough_stewart_fixed_ddm_noc_full_f(const float* R, const float* p, const flo
   const float t8177 = t8176 - t8022;
   const float t8178 = t8177 - t8024;
   if (!(t8178 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8178 >= 0.0330942795f * t8173)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t8179 = 1.0f / t8178;
   const float t8180 = t337 * omega[0];
   const float t8181 = t333 * omega[1];

@@ -525,6 +525,7 @@ int gough_stewart_fixed_pipeline_noc_base_d(const double* R, const double* p, co
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -596,6 +597,7 @@ int gough_stewart_fixed_pipeline_noc_base_d(const double* R, const double* p, co
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -687,6 +689,7 @@ int gough_stewart_fixed_pipeline_noc_base_d(const double* R, const double* p, co
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -800,6 +803,7 @@ int gough_stewart_fixed_pipeline_noc_base_d(const double* R, const double* p, co
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -937,6 +941,7 @@ int gough_stewart_fixed_pipeline_noc_base_d(const double* R, const double* p, co
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = atan2(t23, t27);
   const double t893 = -t12;
@@ -4364,6 +4369,7 @@ int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, cons
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -4435,6 +4441,7 @@ int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, cons
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -4526,6 +4533,7 @@ int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, cons
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -4639,6 +4647,7 @@ int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, cons
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -4776,6 +4785,7 @@ int gough_stewart_fixed_pipeline_noc_base_f(const float* R, const float* p, cons
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = atan2f(t23, t27);
   const float t893 = -t12;

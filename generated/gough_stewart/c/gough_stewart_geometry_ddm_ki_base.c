@@ -581,6 +581,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t535 = t532 + t534;
   const double t536 = t535 - t523;
   if (!(t536 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 3.3717842608558549e-07 * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t537 = 1.0 / t536;
   const double t538 = t199 * t210;
   const double t539 = t224 * t538;
@@ -652,6 +653,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t605 = t604 - t590;
   const double t606 = t605 - t592;
   if (!(t606 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 3.3717842608558549e-07 * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t607 = 1.0 / t606;
   const double t608 = t274 * t289;
   const double t609 = t282 * t294;
@@ -743,6 +745,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t695 = t694 - t662;
   const double t696 = t695 - t681;
   if (!(t696 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 3.3717842608558549e-07 * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t697 = 1.0 / t696;
   const double t698 = t349 * t368;
   const double t699 = t357 * t364;
@@ -856,6 +859,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t807 = t806 - t790;
   const double t808 = t807 - t792;
   if (!(t808 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 3.3717842608558549e-07 * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t809 = 1.0 / t808;
   const double t810 = t424 * t439;
   const double t811 = t433 * t443;
@@ -993,6 +997,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t943 = t942 - t925;
   const double t944 = t943 - t927;
   if (!(t944 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 3.3717842608558549e-07 * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t945 = 1.0 / t944;
   const double t946 = t48 * t49;
   const double t947 = t57 * t58;
@@ -3167,6 +3172,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t3115 = t3100 - t3114;
   const double t3116 = t3115 - t3111;
   if (!(t3116 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3116 >= 3.3720389317368296e-07 * t3115)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3117 = 1.0 / t3116;
   const double t3118 = t679 * t697;
   const double t3119 = t679 * t786;
@@ -4113,6 +4119,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t4060 = t4059 - t4053;
   const double t4061 = t4060 - t4055;
   if (!(t4061 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4061 >= 3.3720389317368296e-07 * t4059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4062 = 1.0 / t4061;
   const double t4063 = t786 * t919;
   const double t4064 = t4063 - t896;
@@ -5088,6 +5095,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t5034 = t5033 - t5026;
   const double t5035 = t5034 - t5028;
   if (!(t5035 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5035 >= 3.3720389317368296e-07 * t5032)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5036 = 1.0 / t5035;
   const double t5037 = t919 * t945;
   const double t5038 = t845 * t5037;
@@ -6049,6 +6057,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t5994 = t5993 - t5985;
   const double t5995 = t5994 - t5987;
   if (!(t5995 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5995 >= 3.3720389317368296e-07 * t5991)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5996 = 1.0 / t5995;
   const double t5997 = t786 * t5037;
   const double t5998 = t896 * t945;
@@ -7023,6 +7032,7 @@ int gough_stewart_geometry_ddm_ki_base_d(const double* R, const double* p, const
   const double t6967 = t6966 - t6957;
   const double t6968 = t6967 - t6959;
   if (!(t6968 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6968 >= 3.3720389317368296e-07 * t6963)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6969 = 1.0 / t6968;
   const double t6970 = t397 * omega[0];
   const double t6971 = t379 * omega[2];
@@ -9646,6 +9656,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t535 = t532 + t534;
   const float t536 = t535 - t523;
   if (!(t536 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 0.0100060655f * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t537 = 1.0f / t536;
   const float t538 = t199 * t210;
   const float t539 = t224 * t538;
@@ -9717,6 +9728,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t605 = t604 - t590;
   const float t606 = t605 - t592;
   if (!(t606 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 0.0100060655f * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t607 = 1.0f / t606;
   const float t608 = t274 * t289;
   const float t609 = t282 * t294;
@@ -9808,6 +9820,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t695 = t694 - t662;
   const float t696 = t695 - t681;
   if (!(t696 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 0.0100060655f * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t697 = 1.0f / t696;
   const float t698 = t349 * t368;
   const float t699 = t357 * t364;
@@ -9921,6 +9934,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t807 = t806 - t790;
   const float t808 = t807 - t792;
   if (!(t808 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 0.0100060655f * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t809 = 1.0f / t808;
   const float t810 = t424 * t439;
   const float t811 = t433 * t443;
@@ -10058,6 +10072,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t943 = t942 - t925;
   const float t944 = t943 - t927;
   if (!(t944 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 0.0100060655f * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t945 = 1.0f / t944;
   const float t946 = t48 * t49;
   const float t947 = t57 * t58;
@@ -12232,6 +12247,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t3115 = t3100 - t3114;
   const float t3116 = t3115 - t3111;
   if (!(t3116 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3116 >= 0.0330942795f * t3115)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3117 = 1.0f / t3116;
   const float t3118 = t679 * t697;
   const float t3119 = t679 * t786;
@@ -13178,6 +13194,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t4060 = t4059 - t4053;
   const float t4061 = t4060 - t4055;
   if (!(t4061 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4061 >= 0.0330942795f * t4059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4062 = 1.0f / t4061;
   const float t4063 = t786 * t919;
   const float t4064 = t4063 - t896;
@@ -14153,6 +14170,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t5034 = t5033 - t5026;
   const float t5035 = t5034 - t5028;
   if (!(t5035 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5035 >= 0.0330942795f * t5032)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5036 = 1.0f / t5035;
   const float t5037 = t919 * t945;
   const float t5038 = t845 * t5037;
@@ -15114,6 +15132,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t5994 = t5993 - t5985;
   const float t5995 = t5994 - t5987;
   if (!(t5995 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5995 >= 0.0330942795f * t5991)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5996 = 1.0f / t5995;
   const float t5997 = t786 * t5037;
   const float t5998 = t896 * t945;
@@ -16088,6 +16107,7 @@ int gough_stewart_geometry_ddm_ki_base_f(const float* R, const float* p, const f
   const float t6967 = t6966 - t6957;
   const float t6968 = t6967 - t6959;
   if (!(t6968 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6968 >= 0.0330942795f * t6963)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6969 = 1.0f / t6968;
   const float t6970 = t397 * omega[0];
   const float t6971 = t379 * omega[2];

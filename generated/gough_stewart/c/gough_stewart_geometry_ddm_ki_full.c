@@ -581,6 +581,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t535 = t532 + t534;
   const double t536 = t535 - t523;
   if (!(t536 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 3.3717842608558549e-07 * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t537 = 1.0 / t536;
   const double t538 = t208 * t210;
   const double t539 = t224 * t538;
@@ -652,6 +653,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t605 = t604 - t575;
   const double t606 = t605 - t592;
   if (!(t606 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 3.3717842608558549e-07 * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t607 = 1.0 / t606;
   const double t608 = t283 * t289;
   const double t609 = t280 * t294;
@@ -743,6 +745,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t695 = t694 - t679;
   const double t696 = t695 - t681;
   if (!(t696 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 3.3717842608558549e-07 * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t697 = 1.0 / t696;
   const double t698 = t349 * t360;
   const double t699 = t374 * t698;
@@ -856,6 +859,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t807 = t806 - t790;
   const double t808 = t807 - t792;
   if (!(t808 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 3.3717842608558549e-07 * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t809 = 1.0 / t808;
   const double t810 = t437 * t439;
   const double t811 = t449 * t810;
@@ -993,6 +997,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t943 = t942 - t925;
   const double t944 = t943 - t927;
   if (!(t944 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 3.3717842608558549e-07 * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t945 = 1.0 / t944;
   const double t946 = t49 * t62;
   const double t947 = t74 * t946;
@@ -3462,6 +3467,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t3410 = t3386 + t3409;
   const double t3411 = t3410 - t3404;
   if (!(t3411 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3411 >= 3.3720389317368296e-07 * t3410)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3412 = 1.0 / t3411;
   const double t3413 = t675 * t784;
   const double t3414 = t3413 - t767;
@@ -4575,6 +4581,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t4522 = t4521 - t4513;
   const double t4523 = t4522 - t4515;
   if (!(t4523 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4523 >= 3.3720389317368296e-07 * t4521)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4524 = 1.0 / t4523;
   const double t4525 = t784 * t809;
   const double t4526 = t784 * t921;
@@ -5678,6 +5685,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t5624 = t5623 - t5614;
   const double t5625 = t5624 - t5616;
   if (!(t5625 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5625 >= 3.3720389317368296e-07 * t5622)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5626 = 1.0 / t5625;
   const double t5627 = t921 * t945;
   const double t5628 = t921 * t5627;
@@ -6793,6 +6801,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t6738 = t6737 - t6727;
   const double t6739 = t6738 - t6729;
   if (!(t6739 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6739 >= 3.3720389317368296e-07 * t6735)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6740 = 1.0 / t6739;
   const double t6741 = t784 * t5627;
   const double t6742 = t898 * t945;
@@ -7923,6 +7932,7 @@ int gough_stewart_geometry_ddm_ki_full_d(const double* R, const double* p, const
   const double t7867 = t7866 - t7855;
   const double t7868 = t7867 - t7857;
   if (!(t7868 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7868 >= 3.3720389317368296e-07 * t7863)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7869 = 1.0 / t7868;
   const double t7870 = t22 * omega[0];
   const double t7871 = t4 * omega[2];
@@ -10893,6 +10903,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t535 = t532 + t534;
   const float t536 = t535 - t523;
   if (!(t536 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 0.0100060655f * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t537 = 1.0f / t536;
   const float t538 = t208 * t210;
   const float t539 = t224 * t538;
@@ -10964,6 +10975,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t605 = t604 - t575;
   const float t606 = t605 - t592;
   if (!(t606 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 0.0100060655f * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t607 = 1.0f / t606;
   const float t608 = t283 * t289;
   const float t609 = t280 * t294;
@@ -11055,6 +11067,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t695 = t694 - t679;
   const float t696 = t695 - t681;
   if (!(t696 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 0.0100060655f * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t697 = 1.0f / t696;
   const float t698 = t349 * t360;
   const float t699 = t374 * t698;
@@ -11168,6 +11181,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t807 = t806 - t790;
   const float t808 = t807 - t792;
   if (!(t808 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 0.0100060655f * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t809 = 1.0f / t808;
   const float t810 = t437 * t439;
   const float t811 = t449 * t810;
@@ -11305,6 +11319,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t943 = t942 - t925;
   const float t944 = t943 - t927;
   if (!(t944 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 0.0100060655f * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t945 = 1.0f / t944;
   const float t946 = t49 * t62;
   const float t947 = t74 * t946;
@@ -13774,6 +13789,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t3410 = t3386 + t3409;
   const float t3411 = t3410 - t3404;
   if (!(t3411 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3411 >= 0.0330942795f * t3410)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3412 = 1.0f / t3411;
   const float t3413 = t675 * t784;
   const float t3414 = t3413 - t767;
@@ -14887,6 +14903,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t4522 = t4521 - t4513;
   const float t4523 = t4522 - t4515;
   if (!(t4523 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4523 >= 0.0330942795f * t4521)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4524 = 1.0f / t4523;
   const float t4525 = t784 * t809;
   const float t4526 = t784 * t921;
@@ -15990,6 +16007,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t5624 = t5623 - t5614;
   const float t5625 = t5624 - t5616;
   if (!(t5625 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5625 >= 0.0330942795f * t5622)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5626 = 1.0f / t5625;
   const float t5627 = t921 * t945;
   const float t5628 = t921 * t5627;
@@ -17105,6 +17123,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t6738 = t6737 - t6727;
   const float t6739 = t6738 - t6729;
   if (!(t6739 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6739 >= 0.0330942795f * t6735)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6740 = 1.0f / t6739;
   const float t6741 = t784 * t5627;
   const float t6742 = t898 * t945;
@@ -18235,6 +18254,7 @@ int gough_stewart_geometry_ddm_ki_full_f(const float* R, const float* p, const f
   const float t7867 = t7866 - t7855;
   const float t7868 = t7867 - t7857;
   if (!(t7868 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7868 >= 0.0330942795f * t7863)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7869 = 1.0f / t7868;
   const float t7870 = t22 * omega[0];
   const float t7871 = t4 * omega[2];

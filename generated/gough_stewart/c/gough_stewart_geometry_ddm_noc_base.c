@@ -581,6 +581,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t535 = t532 + t534;
   const double t536 = t535 - t523;
   if (!(t536 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 3.3717842608558549e-07 * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t537 = 1.0 / t536;
   const double t538 = t199 * t210;
   const double t539 = t224 * t538;
@@ -652,6 +653,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t605 = t604 - t590;
   const double t606 = t605 - t592;
   if (!(t606 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 3.3717842608558549e-07 * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t607 = 1.0 / t606;
   const double t608 = t274 * t289;
   const double t609 = t282 * t294;
@@ -743,6 +745,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t695 = t694 - t662;
   const double t696 = t695 - t681;
   if (!(t696 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 3.3717842608558549e-07 * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t697 = 1.0 / t696;
   const double t698 = t349 * t368;
   const double t699 = t357 * t364;
@@ -856,6 +859,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t807 = t806 - t790;
   const double t808 = t807 - t792;
   if (!(t808 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 3.3717842608558549e-07 * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t809 = 1.0 / t808;
   const double t810 = t424 * t439;
   const double t811 = t433 * t443;
@@ -993,6 +997,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t943 = t942 - t925;
   const double t944 = t943 - t927;
   if (!(t944 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 3.3717842608558549e-07 * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t945 = 1.0 / t944;
   const double t946 = t521 * t588;
   const double t947 = t946 - t573;
@@ -3591,6 +3596,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t3539 = t3533 + t3538;
   const double t3540 = t3539 - t3408;
   if (!(t3540 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3540 >= 3.3720389317368296e-07 * t3539)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3541 = 1.0 / t3540;
   const double t3542 = t679 * t697;
   const double t3543 = t679 * t786;
@@ -4777,6 +4783,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t4724 = t4723 - t4590;
   const double t4725 = t4724 - t4592;
   if (!(t4725 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4725 >= 3.3720389317368296e-07 * t4723)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4726 = 1.0 / t4725;
   const double t4727 = t786 * t919;
   const double t4728 = t4727 - t896;
@@ -6118,6 +6125,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t6064 = t6063 - t5793;
   const double t6065 = t6064 - t5931;
   if (!(t6065 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6065 >= 3.3720389317368296e-07 * t6062)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t6066 = 1.0 / t6065;
   const double t6067 = t919 * t945;
   const double t6068 = t845 * t6067;
@@ -7573,6 +7581,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t7518 = t7517 - t7244;
   const double t7519 = t7518 - t7384;
   if (!(t7519 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7519 >= 3.3720389317368296e-07 * t7515)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t7520 = 1.0 / t7519;
   const double t7521 = t718 * t6067;
   const double t7522 = t786 * t6067;
@@ -9168,6 +9177,7 @@ int gough_stewart_geometry_ddm_noc_base_d(const double* R, const double* p, cons
   const double t9112 = t9111 - t8975;
   const double t9113 = t9112 - t8977;
   if (!(t9113 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9113 >= 3.3720389317368296e-07 * t9108)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t9114 = 1.0 / t9113;
   const double t9115 = t397 * omega[0];
   const double t9116 = t379 * omega[2];
@@ -12746,6 +12756,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t535 = t532 + t534;
   const float t536 = t535 - t523;
   if (!(t536 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 0.0100060655f * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t537 = 1.0f / t536;
   const float t538 = t199 * t210;
   const float t539 = t224 * t538;
@@ -12817,6 +12828,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t605 = t604 - t590;
   const float t606 = t605 - t592;
   if (!(t606 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 0.0100060655f * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t607 = 1.0f / t606;
   const float t608 = t274 * t289;
   const float t609 = t282 * t294;
@@ -12908,6 +12920,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t695 = t694 - t662;
   const float t696 = t695 - t681;
   if (!(t696 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 0.0100060655f * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t697 = 1.0f / t696;
   const float t698 = t349 * t368;
   const float t699 = t357 * t364;
@@ -13021,6 +13034,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t807 = t806 - t790;
   const float t808 = t807 - t792;
   if (!(t808 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 0.0100060655f * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t809 = 1.0f / t808;
   const float t810 = t424 * t439;
   const float t811 = t433 * t443;
@@ -13158,6 +13172,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t943 = t942 - t925;
   const float t944 = t943 - t927;
   if (!(t944 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 0.0100060655f * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t945 = 1.0f / t944;
   const float t946 = t521 * t588;
   const float t947 = t946 - t573;
@@ -15756,6 +15771,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t3539 = t3533 + t3538;
   const float t3540 = t3539 - t3408;
   if (!(t3540 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3540 >= 0.0330942795f * t3539)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3541 = 1.0f / t3540;
   const float t3542 = t679 * t697;
   const float t3543 = t679 * t786;
@@ -16942,6 +16958,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t4724 = t4723 - t4590;
   const float t4725 = t4724 - t4592;
   if (!(t4725 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4725 >= 0.0330942795f * t4723)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4726 = 1.0f / t4725;
   const float t4727 = t786 * t919;
   const float t4728 = t4727 - t896;
@@ -18283,6 +18300,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t6064 = t6063 - t5793;
   const float t6065 = t6064 - t5931;
   if (!(t6065 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6065 >= 0.0330942795f * t6062)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t6066 = 1.0f / t6065;
   const float t6067 = t919 * t945;
   const float t6068 = t845 * t6067;
@@ -19738,6 +19756,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t7518 = t7517 - t7244;
   const float t7519 = t7518 - t7384;
   if (!(t7519 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7519 >= 0.0330942795f * t7515)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t7520 = 1.0f / t7519;
   const float t7521 = t718 * t6067;
   const float t7522 = t786 * t6067;
@@ -21333,6 +21352,7 @@ int gough_stewart_geometry_ddm_noc_base_f(const float* R, const float* p, const 
   const float t9112 = t9111 - t8975;
   const float t9113 = t9112 - t8977;
   if (!(t9113 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9113 >= 0.0330942795f * t9108)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t9114 = 1.0f / t9113;
   const float t9115 = t397 * omega[0];
   const float t9116 = t379 * omega[2];

@@ -581,6 +581,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t535 = t532 + t534;
   const double t536 = t535 - t523;
   if (!(t536 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 3.3717842608558549e-07 * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t537 = 1.0 / t536;
   const double t538 = t208 * t210;
   const double t539 = t224 * t538;
@@ -652,6 +653,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t605 = t604 - t575;
   const double t606 = t605 - t592;
   if (!(t606 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 3.3717842608558549e-07 * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t607 = 1.0 / t606;
   const double t608 = t283 * t289;
   const double t609 = t280 * t294;
@@ -743,6 +745,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t695 = t694 - t679;
   const double t696 = t695 - t681;
   if (!(t696 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 3.3717842608558549e-07 * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t697 = 1.0 / t696;
   const double t698 = t349 * t360;
   const double t699 = t374 * t698;
@@ -856,6 +859,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t807 = t806 - t790;
   const double t808 = t807 - t792;
   if (!(t808 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 3.3717842608558549e-07 * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t809 = 1.0 / t808;
   const double t810 = t437 * t439;
   const double t811 = t449 * t810;
@@ -993,6 +997,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t943 = t942 - t925;
   const double t944 = t943 - t927;
   if (!(t944 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 3.3717842608558549e-07 * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t945 = 1.0 / t944;
   const double t946 = t521 * t590;
   const double t947 = t946 - t573;
@@ -3894,6 +3899,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t3842 = t3836 + t3841;
   const double t3843 = t3842 - t3711;
   if (!(t3843 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3843 >= 3.3720389317368296e-07 * t3842)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3844 = 1.0 / t3843;
   const double t3845 = t675 * t784;
   const double t3846 = t3845 - t767;
@@ -5244,6 +5250,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t5191 = t5190 - t4923;
   const double t5192 = t5191 - t5059;
   if (!(t5192 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5192 >= 3.3720389317368296e-07 * t5190)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t5193 = 1.0 / t5192;
   const double t5194 = t784 * t809;
   const double t5195 = t784 * t921;
@@ -6718,6 +6725,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t6664 = t6663 - t6529;
   const double t6665 = t6664 - t6531;
   if (!(t6665 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6665 >= 3.3720389317368296e-07 * t6662)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t6666 = 1.0 / t6665;
   const double t6667 = t921 * t945;
   const double t6668 = t921 * t6667;
@@ -8329,6 +8337,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t8274 = t8273 - t8000;
   const double t8275 = t8274 - t8140;
   if (!(t8275 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8275 >= 3.3720389317368296e-07 * t8271)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t8276 = 1.0 / t8275;
   const double t8277 = t718 * t6667;
   const double t8278 = t784 * t6667;
@@ -10080,6 +10089,7 @@ int gough_stewart_geometry_ddm_noc_full_d(const double* R, const double* p, cons
   const double t10024 = t10023 - t9747;
   const double t10025 = t10024 - t9889;
   if (!(t10025 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t10025 >= 3.3720389317368296e-07 * t10020)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t10026 = 1.0 / t10025;
   const double t10027 = t22 * omega[0];
   const double t10028 = t4 * omega[2];
@@ -14014,6 +14024,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t535 = t532 + t534;
   const float t536 = t535 - t523;
   if (!(t536 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 0.0100060655f * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t537 = 1.0f / t536;
   const float t538 = t208 * t210;
   const float t539 = t224 * t538;
@@ -14085,6 +14096,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t605 = t604 - t575;
   const float t606 = t605 - t592;
   if (!(t606 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 0.0100060655f * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t607 = 1.0f / t606;
   const float t608 = t283 * t289;
   const float t609 = t280 * t294;
@@ -14176,6 +14188,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t695 = t694 - t679;
   const float t696 = t695 - t681;
   if (!(t696 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 0.0100060655f * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t697 = 1.0f / t696;
   const float t698 = t349 * t360;
   const float t699 = t374 * t698;
@@ -14289,6 +14302,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t807 = t806 - t790;
   const float t808 = t807 - t792;
   if (!(t808 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 0.0100060655f * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t809 = 1.0f / t808;
   const float t810 = t437 * t439;
   const float t811 = t449 * t810;
@@ -14426,6 +14440,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t943 = t942 - t925;
   const float t944 = t943 - t927;
   if (!(t944 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 0.0100060655f * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t945 = 1.0f / t944;
   const float t946 = t521 * t590;
   const float t947 = t946 - t573;
@@ -17327,6 +17342,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t3842 = t3836 + t3841;
   const float t3843 = t3842 - t3711;
   if (!(t3843 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3843 >= 0.0330942795f * t3842)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3844 = 1.0f / t3843;
   const float t3845 = t675 * t784;
   const float t3846 = t3845 - t767;
@@ -18677,6 +18693,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t5191 = t5190 - t4923;
   const float t5192 = t5191 - t5059;
   if (!(t5192 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5192 >= 0.0330942795f * t5190)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t5193 = 1.0f / t5192;
   const float t5194 = t784 * t809;
   const float t5195 = t784 * t921;
@@ -20151,6 +20168,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t6664 = t6663 - t6529;
   const float t6665 = t6664 - t6531;
   if (!(t6665 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6665 >= 0.0330942795f * t6662)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t6666 = 1.0f / t6665;
   const float t6667 = t921 * t945;
   const float t6668 = t921 * t6667;
@@ -21762,6 +21780,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t8274 = t8273 - t8000;
   const float t8275 = t8274 - t8140;
   if (!(t8275 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8275 >= 0.0330942795f * t8271)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t8276 = 1.0f / t8275;
   const float t8277 = t718 * t6667;
   const float t8278 = t784 * t6667;
@@ -23513,6 +23532,7 @@ int gough_stewart_geometry_ddm_noc_full_f(const float* R, const float* p, const 
   const float t10024 = t10023 - t9747;
   const float t10025 = t10024 - t9889;
   if (!(t10025 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t10025 >= 0.0330942795f * t10020)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t10026 = 1.0f / t10025;
   const float t10027 = t22 * omega[0];
   const float t10028 = t4 * omega[2];

@@ -583,6 +583,7 @@ int gough_stewart_geometry_pipeline_noc_full_d(const double* R, const double* p,
   const double t535 = t532 + t534;
   const double t536 = t535 - t523;
   if (!(t536 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 3.3717842608558549e-07 * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t537 = 1.0 / t536;
   const double t538 = t199 * t210;
   const double t539 = t224 * t538;
@@ -654,6 +655,7 @@ int gough_stewart_geometry_pipeline_noc_full_d(const double* R, const double* p,
   const double t605 = t604 - t590;
   const double t606 = t605 - t592;
   if (!(t606 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 3.3717842608558549e-07 * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t607 = 1.0 / t606;
   const double t608 = t275 * t285;
   const double t609 = t299 * t608;
@@ -745,6 +747,7 @@ int gough_stewart_geometry_pipeline_noc_full_d(const double* R, const double* p,
   const double t695 = t694 - t679;
   const double t696 = t695 - t681;
   if (!(t696 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 3.3717842608558549e-07 * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t697 = 1.0 / t696;
   const double t698 = t349 * t353;
   const double t699 = t362 * t369;
@@ -858,6 +861,7 @@ int gough_stewart_geometry_pipeline_noc_full_d(const double* R, const double* p,
   const double t807 = t806 - t790;
   const double t808 = t807 - t792;
   if (!(t808 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 3.3717842608558549e-07 * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t809 = 1.0 / t808;
   const double t810 = t437 * t439;
   const double t811 = t449 * t810;
@@ -995,6 +999,7 @@ int gough_stewart_geometry_pipeline_noc_full_d(const double* R, const double* p,
   const double t943 = t942 - t925;
   const double t944 = t943 - t927;
   if (!(t944 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 3.3717842608558549e-07 * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t945 = 1.0 / t944;
   const double t946 = atan2(t33, t29);
   const double t947 = -t18;
@@ -5339,6 +5344,7 @@ int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, c
   const float t535 = t532 + t534;
   const float t536 = t535 - t523;
   if (!(t536 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= 0.0100060655f * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t537 = 1.0f / t536;
   const float t538 = t199 * t210;
   const float t539 = t224 * t538;
@@ -5410,6 +5416,7 @@ int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, c
   const float t605 = t604 - t590;
   const float t606 = t605 - t592;
   if (!(t606 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= 0.0100060655f * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t607 = 1.0f / t606;
   const float t608 = t275 * t285;
   const float t609 = t299 * t608;
@@ -5501,6 +5508,7 @@ int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, c
   const float t695 = t694 - t679;
   const float t696 = t695 - t681;
   if (!(t696 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= 0.0100060655f * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t697 = 1.0f / t696;
   const float t698 = t349 * t353;
   const float t699 = t362 * t369;
@@ -5614,6 +5622,7 @@ int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, c
   const float t807 = t806 - t790;
   const float t808 = t807 - t792;
   if (!(t808 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= 0.0100060655f * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t809 = 1.0f / t808;
   const float t810 = t437 * t439;
   const float t811 = t449 * t810;
@@ -5751,6 +5760,7 @@ int gough_stewart_geometry_pipeline_noc_full_f(const float* R, const float* p, c
   const float t943 = t942 - t925;
   const float t944 = t943 - t927;
   if (!(t944 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= 0.0100060655f * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t945 = 1.0f / t944;
   const float t946 = atan2f(t33, t29);
   const float t947 = -t18;

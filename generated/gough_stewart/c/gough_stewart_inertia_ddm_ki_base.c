@@ -525,6 +525,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -596,6 +597,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -687,6 +689,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -800,6 +803,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -937,6 +941,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = t387 * t395;
   const double t893 = t467 * t694;
@@ -3114,6 +3119,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t3064 = t3045 - t3063;
   const double t3065 = t3064 - t3060;
   if (!(t3065 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3065 >= 3.3720389317368296e-07 * t3064)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3066 = 1.0 / t3065;
   const double t3067 = t625 * t732;
   const double t3068 = t3067 - t711;
@@ -4070,6 +4076,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t4019 = t4018 - t4005;
   const double t4020 = t4019 - t4014;
   if (!(t4020 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4020 >= 3.3720389317368296e-07 * t4018)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4021 = 1.0 / t4020;
   const double t4022 = t732 * t755;
   const double t4023 = t732 * t871;
@@ -5030,6 +5037,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t4978 = t4977 - t4970;
   const double t4979 = t4978 - t4972;
   if (!(t4979 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4979 >= 3.3720389317368296e-07 * t4976)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4980 = 1.0 / t4979;
   const double t4981 = t871 * t891;
   const double t4982 = t871 * t4981;
@@ -6007,6 +6015,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t5954 = t5953 - t5945;
   const double t5955 = t5954 - t5947;
   if (!(t5955 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5955 >= 3.3720389317368296e-07 * t5951)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5956 = 1.0 / t5955;
   const double t5957 = t657 * t4981;
   const double t5958 = t732 * t4981;
@@ -6981,6 +6990,7 @@ int gough_stewart_inertia_ddm_ki_base_d(const double* R, const double* p, const 
   const double t6927 = t6926 - t6917;
   const double t6928 = t6927 - t6919;
   if (!(t6928 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6928 >= 3.3720389317368296e-07 * t6923)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6929 = 1.0 / t6928;
   const double t6930 = t347 * omega[0];
   const double t6931 = t333 * omega[2];
@@ -9540,6 +9550,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -9611,6 +9622,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -9702,6 +9714,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -9815,6 +9828,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -9952,6 +9966,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = t387 * t395;
   const float t893 = t467 * t694;
@@ -12129,6 +12144,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t3064 = t3045 - t3063;
   const float t3065 = t3064 - t3060;
   if (!(t3065 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3065 >= 0.0330942795f * t3064)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3066 = 1.0f / t3065;
   const float t3067 = t625 * t732;
   const float t3068 = t3067 - t711;
@@ -13085,6 +13101,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t4019 = t4018 - t4005;
   const float t4020 = t4019 - t4014;
   if (!(t4020 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4020 >= 0.0330942795f * t4018)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4021 = 1.0f / t4020;
   const float t4022 = t732 * t755;
   const float t4023 = t732 * t871;
@@ -14045,6 +14062,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t4978 = t4977 - t4970;
   const float t4979 = t4978 - t4972;
   if (!(t4979 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4979 >= 0.0330942795f * t4976)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4980 = 1.0f / t4979;
   const float t4981 = t871 * t891;
   const float t4982 = t871 * t4981;
@@ -15022,6 +15040,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t5954 = t5953 - t5945;
   const float t5955 = t5954 - t5947;
   if (!(t5955 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5955 >= 0.0330942795f * t5951)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5956 = 1.0f / t5955;
   const float t5957 = t657 * t4981;
   const float t5958 = t732 * t4981;
@@ -15996,6 +16015,7 @@ int gough_stewart_inertia_ddm_ki_base_f(const float* R, const float* p, const fl
   const float t6927 = t6926 - t6917;
   const float t6928 = t6927 - t6919;
   if (!(t6928 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6928 >= 0.0330942795f * t6923)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6929 = 1.0f / t6928;
   const float t6930 = t347 * omega[0];
   const float t6931 = t333 * omega[2];

@@ -525,6 +525,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -596,6 +597,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -687,6 +689,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -800,6 +803,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -937,6 +941,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = t387 * t395;
   const double t893 = t467 * t694;
@@ -3408,6 +3413,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t3358 = t3337 + t3357;
   const double t3359 = t3358 - t3352;
   if (!(t3359 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3359 >= 3.3720389317368296e-07 * t3358)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3360 = 1.0 / t3359;
   const double t3361 = t625 * t732;
   const double t3362 = t3361 - t711;
@@ -4517,6 +4523,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t4466 = t4465 - t4457;
   const double t4467 = t4466 - t4459;
   if (!(t4467 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4467 >= 3.3720389317368296e-07 * t4465)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4468 = 1.0 / t4467;
   const double t4469 = t732 * t755;
   const double t4470 = t732 * t871;
@@ -5629,6 +5636,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t5577 = t5576 - t5567;
   const double t5578 = t5577 - t5569;
   if (!(t5578 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5578 >= 3.3720389317368296e-07 * t5575)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5579 = 1.0 / t5578;
   const double t5580 = t871 * t891;
   const double t5581 = t871 * t5580;
@@ -6760,6 +6768,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t6707 = t6706 - t6696;
   const double t6708 = t6707 - t6698;
   if (!(t6708 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6708 >= 3.3720389317368296e-07 * t6704)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6709 = 1.0 / t6708;
   const double t6710 = t657 * t5580;
   const double t6711 = t732 * t5580;
@@ -7890,6 +7899,7 @@ int gough_stewart_inertia_ddm_ki_full_d(const double* R, const double* p, const 
   const double t7836 = t7835 - t7824;
   const double t7837 = t7836 - t7826;
   if (!(t7837 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7837 >= 3.3720389317368296e-07 * t7832)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7838 = 1.0 / t7837;
   const double t7839 = chi[156] * 9.8100000000000005;
   const double t7840 = t361 * t7839;
@@ -10805,6 +10815,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -10876,6 +10887,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -10967,6 +10979,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -11080,6 +11093,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -11217,6 +11231,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = t387 * t395;
   const float t893 = t467 * t694;
@@ -13688,6 +13703,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t3358 = t3337 + t3357;
   const float t3359 = t3358 - t3352;
   if (!(t3359 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3359 >= 0.0330942795f * t3358)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3360 = 1.0f / t3359;
   const float t3361 = t625 * t732;
   const float t3362 = t3361 - t711;
@@ -14797,6 +14813,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t4466 = t4465 - t4457;
   const float t4467 = t4466 - t4459;
   if (!(t4467 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4467 >= 0.0330942795f * t4465)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4468 = 1.0f / t4467;
   const float t4469 = t732 * t755;
   const float t4470 = t732 * t871;
@@ -15909,6 +15926,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t5577 = t5576 - t5567;
   const float t5578 = t5577 - t5569;
   if (!(t5578 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5578 >= 0.0330942795f * t5575)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5579 = 1.0f / t5578;
   const float t5580 = t871 * t891;
   const float t5581 = t871 * t5580;
@@ -17040,6 +17058,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t6707 = t6706 - t6696;
   const float t6708 = t6707 - t6698;
   if (!(t6708 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6708 >= 0.0330942795f * t6704)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6709 = 1.0f / t6708;
   const float t6710 = t657 * t5580;
   const float t6711 = t732 * t5580;
@@ -18170,6 +18189,7 @@ int gough_stewart_inertia_ddm_ki_full_f(const float* R, const float* p, const fl
   const float t7836 = t7835 - t7824;
   const float t7837 = t7836 - t7826;
   if (!(t7837 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7837 >= 0.0330942795f * t7832)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7838 = 1.0f / t7837;
   const float t7839 = chi[156] * 9.81000042f;
   const float t7840 = t361 * t7839;

@@ -525,6 +525,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -596,6 +597,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -687,6 +689,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -800,6 +803,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -937,6 +941,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = t467 * t694;
   const double t893 = t467 * t604;
@@ -3522,6 +3527,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t3472 = t3466 + t3471;
   const double t3473 = t3472 - t3341;
   if (!(t3473 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3473 >= 3.3720389317368296e-07 * t3472)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3474 = 1.0 / t3473;
   const double t3475 = t625 * t732;
   const double t3476 = t3475 - t711;
@@ -4714,6 +4720,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t4663 = t4662 - t4529;
   const double t4664 = t4663 - t4531;
   if (!(t4664 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4664 >= 3.3720389317368296e-07 * t4662)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4665 = 1.0 / t4664;
   const double t4666 = t732 * t755;
   const double t4667 = t732 * t871;
@@ -6038,6 +6045,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t5986 = t5985 - t5715;
   const double t5987 = t5986 - t5853;
   if (!(t5987 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5987 >= 3.3720389317368296e-07 * t5984)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5988 = 1.0 / t5987;
   const double t5989 = t871 * t891;
   const double t5990 = t871 * t5989;
@@ -7500,6 +7508,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t7447 = t7446 - t7311;
   const double t7448 = t7447 - t7313;
   if (!(t7448 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7448 >= 3.3720389317368296e-07 * t7444)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t7449 = 1.0 / t7448;
   const double t7450 = t657 * t5989;
   const double t7451 = t732 * t5989;
@@ -9095,6 +9104,7 @@ int gough_stewart_inertia_ddm_noc_base_d(const double* R, const double* p, const
   const double t9041 = t9040 - t8904;
   const double t9042 = t9041 - t8906;
   if (!(t9042 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9042 >= 3.3720389317368296e-07 * t9037)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t9043 = 1.0 / t9042;
   const double t9044 = t347 * omega[1];
   const double t9045 = t337 * omega[2];
@@ -12634,6 +12644,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -12705,6 +12716,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -12796,6 +12808,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -12909,6 +12922,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -13046,6 +13060,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = t467 * t694;
   const float t893 = t467 * t604;
@@ -15631,6 +15646,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t3472 = t3466 + t3471;
   const float t3473 = t3472 - t3341;
   if (!(t3473 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3473 >= 0.0330942795f * t3472)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3474 = 1.0f / t3473;
   const float t3475 = t625 * t732;
   const float t3476 = t3475 - t711;
@@ -16823,6 +16839,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t4663 = t4662 - t4529;
   const float t4664 = t4663 - t4531;
   if (!(t4664 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4664 >= 0.0330942795f * t4662)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4665 = 1.0f / t4664;
   const float t4666 = t732 * t755;
   const float t4667 = t732 * t871;
@@ -18147,6 +18164,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t5986 = t5985 - t5715;
   const float t5987 = t5986 - t5853;
   if (!(t5987 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5987 >= 0.0330942795f * t5984)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5988 = 1.0f / t5987;
   const float t5989 = t871 * t891;
   const float t5990 = t871 * t5989;
@@ -19609,6 +19627,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t7447 = t7446 - t7311;
   const float t7448 = t7447 - t7313;
   if (!(t7448 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t7448 >= 0.0330942795f * t7444)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t7449 = 1.0f / t7448;
   const float t7450 = t657 * t5989;
   const float t7451 = t732 * t5989;
@@ -21204,6 +21223,7 @@ int gough_stewart_inertia_ddm_noc_base_f(const float* R, const float* p, const f
   const float t9041 = t9040 - t8904;
   const float t9042 = t9041 - t8906;
   if (!(t9042 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9042 >= 0.0330942795f * t9037)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t9043 = 1.0f / t9042;
   const float t9044 = t347 * omega[1];
   const float t9045 = t337 * omega[2];

@@ -525,6 +525,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t481 = t478 + t480;
   const double t482 = t481 - t469;
   if (!(t482 >= 1.7440029701018207e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 3.3717842608558549e-07 * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t483 = 1.0 / t482;
   const double t484 = t180 * t190;
   const double t485 = t200 * t484;
@@ -596,6 +597,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t551 = t550 - t536;
   const double t552 = t551 - t538;
   if (!(t552 >= 1.1910896588006362e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 3.3717842608558549e-07 * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t553 = 1.0 / t552;
   const double t554 = t245 * t255;
   const double t555 = t269 * t554;
@@ -687,6 +689,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t641 = t640 - t608;
   const double t642 = t641 - t627;
   if (!(t642 >= 1.7312431487420524e-12)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 3.3717842608558549e-07 * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t643 = 1.0 / t642;
   const double t644 = t307 * t311;
   const double t645 = t320 * t326;
@@ -800,6 +803,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t753 = t752 - t736;
   const double t754 = t753 - t738;
   if (!(t754 >= 9.6392622319913628e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 3.3717842608558549e-07 * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t755 = 1.0 / t754;
   const double t756 = t382 * t389;
   const double t757 = t370 * t374;
@@ -937,6 +941,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t889 = t888 - t850;
   const double t890 = t889 - t873;
   if (!(t890 >= 9.4342188531869455e-13)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 3.3717842608558549e-07 * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t891 = 1.0 / t890;
   const double t892 = t467 * t694;
   const double t893 = t467 * t604;
@@ -3833,6 +3838,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t3783 = t3777 + t3782;
   const double t3784 = t3783 - t3652;
   if (!(t3784 >= 7.4211592601337467e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3784 >= 3.3720389317368296e-07 * t3783)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3785 = 1.0 / t3784;
   const double t3786 = t625 * t732;
   const double t3787 = t3786 - t711;
@@ -5182,6 +5188,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t5131 = t5130 - t4863;
   const double t5132 = t5131 - t4999;
   if (!(t5132 >= 3.0481019984427241e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5132 >= 3.3720389317368296e-07 * t5130)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t5133 = 1.0 / t5132;
   const double t5134 = t732 * t755;
   const double t5135 = t732 * t871;
@@ -6662,6 +6669,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t6610 = t6609 - t6339;
   const double t6611 = t6610 - t6477;
   if (!(t6611 >= 5.6466606067196413e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6611 >= 3.3720389317368296e-07 * t6608)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t6612 = 1.0 / t6611;
   const double t6613 = t871 * t891;
   const double t6614 = t871 * t6613;
@@ -8280,6 +8288,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t8227 = t8226 - t8091;
   const double t8228 = t8227 - t8093;
   if (!(t8228 >= 2.8110446850194828e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8228 >= 3.3720389317368296e-07 * t8224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t8229 = 1.0 / t8228;
   const double t8230 = t657 * t6613;
   const double t8231 = t732 * t6613;
@@ -10031,6 +10040,7 @@ int gough_stewart_inertia_ddm_noc_full_d(const double* R, const double* p, const
   const double t9977 = t9976 - t9840;
   const double t9978 = t9977 - t9842;
   if (!(t9978 >= 2.7516330141162166e-12)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9978 >= 3.3720389317368296e-07 * t9973)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t9979 = 1.0 / t9978;
   const double t9980 = t347 * omega[1];
   const double t9981 = t337 * omega[2];
@@ -13920,6 +13930,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t481 = t478 + t480;
   const float t482 = t481 - t469;
   if (!(t482 >= 0.000851563935f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= 0.0100060655f * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t483 = 1.0f / t482;
   const float t484 = t180 * t190;
   const float t485 = t200 * t484;
@@ -13991,6 +14002,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t551 = t550 - t536;
   const float t552 = t551 - t538;
   if (!(t552 >= 0.000581586733f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= 0.0100060655f * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t553 = 1.0f / t552;
   const float t554 = t245 * t255;
   const float t555 = t269 * t554;
@@ -14082,6 +14094,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t641 = t640 - t608;
   const float t642 = t641 - t627;
   if (!(t642 >= 0.000845333561f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= 0.0100060655f * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t643 = 1.0f / t642;
   const float t644 = t307 * t311;
   const float t645 = t320 * t326;
@@ -14195,6 +14208,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t753 = t752 - t736;
   const float t754 = t753 - t738;
   if (!(t754 >= 0.000470667088f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= 0.0100060655f * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t755 = 1.0f / t754;
   const float t756 = t382 * t389;
   const float t757 = t370 * t374;
@@ -14332,6 +14346,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t889 = t888 - t850;
   const float t890 = t889 - t873;
   if (!(t890 >= 0.000460655225f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= 0.0100060655f * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t891 = 1.0f / t890;
   const float t892 = t467 * t694;
   const float t893 = t467 * t604;
@@ -17228,6 +17243,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t3783 = t3777 + t3782;
   const float t3784 = t3783 - t3652;
   if (!(t3784 >= 0.00362361292f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3784 >= 0.0330942795f * t3783)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3785 = 1.0f / t3784;
   const float t3786 = t625 * t732;
   const float t3787 = t3786 - t711;
@@ -18577,6 +18593,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t5131 = t5130 - t4863;
   const float t5132 = t5131 - t4999;
   if (!(t5132 >= 0.00148833101f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5132 >= 0.0330942795f * t5130)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t5133 = 1.0f / t5132;
   const float t5134 = t732 * t755;
   const float t5135 = t732 * t871;
@@ -20057,6 +20074,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t6610 = t6609 - t6339;
   const float t6611 = t6610 - t6477;
   if (!(t6611 >= 0.0027571586f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6611 >= 0.0330942795f * t6608)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t6612 = 1.0f / t6611;
   const float t6613 = t871 * t891;
   const float t6614 = t871 * t6613;
@@ -21675,6 +21693,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t8227 = t8226 - t8091;
   const float t8228 = t8227 - t8093;
   if (!(t8228 >= 0.00137258042f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8228 >= 0.0330942795f * t8224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t8229 = 1.0f / t8228;
   const float t8230 = t657 * t6613;
   const float t8231 = t732 * t6613;
@@ -23426,6 +23445,7 @@ int gough_stewart_inertia_ddm_noc_full_f(const float* R, const float* p, const f
   const float t9977 = t9976 - t9840;
   const float t9978 = t9977 - t9842;
   if (!(t9978 >= 0.00134357077f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9978 >= 0.0330942795f * t9973)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t9979 = 1.0f / t9978;
   const float t9980 = t347 * omega[1];
   const float t9981 = t337 * omega[2];

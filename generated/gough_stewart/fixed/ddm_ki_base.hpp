@@ -31,7 +31,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4126, div 30, add 2808, sqrt 12.
+// Operations: mul 4136, div 30, add 2808, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -559,6 +559,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t481 = t478 + t480;
   const T t482 = t481 - t469;
   if (!(t482 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t483 = T(1.0) / t482;
   const T t484 = t180 * t190;
   const T t485 = t200 * t484;
@@ -630,6 +631,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t551 = t550 - t536;
   const T t552 = t551 - t538;
   if (!(t552 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t553 = T(1.0) / t552;
   const T t554 = t245 * t255;
   const T t555 = t269 * t554;
@@ -721,6 +723,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t641 = t640 - t608;
   const T t642 = t641 - t627;
   if (!(t642 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t643 = T(1.0) / t642;
   const T t644 = t307 * t311;
   const T t645 = t320 * t326;
@@ -834,6 +837,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t753 = t752 - t736;
   const T t754 = t753 - t738;
   if (!(t754 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t755 = T(1.0) / t754;
   const T t756 = t382 * t389;
   const T t757 = t370 * t374;
@@ -971,6 +975,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t889 = t888 - t850;
   const T t890 = t889 - t873;
   if (!(t890 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t891 = T(1.0) / t890;
   const T t892 = t387 * t395;
   const T t893 = t467 * t694;
@@ -2666,6 +2671,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2582 = t2580 * t2581;
   const T t2583 = t2568 - t2582;
   if (!(t2583 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2583 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2568)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2584 = T(1.0) / t2583;
   const T t2585 = t625 * t732;
   const T t2586 = t2585 - t711;
@@ -3369,6 +3375,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3284 = t3259 - t3278;
   const T t3285 = t3284 - t3283;
   if (!(t3285 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3285 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3259)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3286 = T(1.0) / t3285;
   const T t3287 = t732 * t755;
   const T t3288 = t732 * t871;
@@ -4072,6 +4079,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3986 = t3985 - t3982;
   const T t3987 = t3986 - t3984;
   if (!(t3987 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3987 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3945)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t3988 = T(1.0) / t3987;
   const T t3989 = t871 * t891;
   const T t3990 = t871 * t3989;
@@ -4784,6 +4792,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4697 = t4696 - t4692;
   const T t4698 = t4697 - t4694;
   if (!(t4698 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4698 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4642)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t4699 = T(1.0) / t4698;
   const T t4700 = t657 * t3989;
   const T t4701 = t732 * t3989;
@@ -5495,6 +5504,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5407 = t5406 - t5401;
   const T t5408 = t5407 - t5403;
   if (!(t5408 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5408 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5333)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t5409 = T(1.0) / t5408;
   const T t5410 = t16 * omega[1];
   const T t5411 = t8 * omega[2];

@@ -31,7 +31,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4454, div 30, add 3049, sqrt 12.
+// Operations: mul 4464, div 30, add 3049, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -559,6 +559,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t481 = t478 + t480;
   const T t482 = t481 - t469;
   if (!(t482 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t483 = T(1.0) / t482;
   const T t484 = t180 * t190;
   const T t485 = t200 * t484;
@@ -630,6 +631,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t551 = t550 - t536;
   const T t552 = t551 - t538;
   if (!(t552 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t553 = T(1.0) / t552;
   const T t554 = t245 * t255;
   const T t555 = t269 * t554;
@@ -721,6 +723,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t641 = t640 - t608;
   const T t642 = t641 - t627;
   if (!(t642 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t643 = T(1.0) / t642;
   const T t644 = t307 * t311;
   const T t645 = t320 * t326;
@@ -834,6 +837,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t753 = t752 - t736;
   const T t754 = t753 - t738;
   if (!(t754 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t755 = T(1.0) / t754;
   const T t756 = t382 * t389;
   const T t757 = t370 * t374;
@@ -971,6 +975,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t889 = t888 - t850;
   const T t890 = t889 - t873;
   if (!(t890 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t891 = T(1.0) / t890;
   const T t892 = t467 * t694;
   const T t893 = t467 * t604;
@@ -2763,6 +2768,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2679 = t2652 + t2678;
   const T t2680 = t2679 - t2666;
   if (!(t2680 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2680 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2679)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2681 = T(1.0) / t2680;
   const T t2682 = t625 * t732;
   const T t2683 = t2682 - t711;
@@ -3541,6 +3547,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3456 = t3455 - t3440;
   const T t3457 = t3456 - t3442;
   if (!(t3457 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3457 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3455)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3458 = T(1.0) / t3457;
   const T t3459 = t732 * t871;
   const T t3460 = t3459 - t842;
@@ -4335,6 +4342,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4249 = t4248 - t4214;
   const T t4250 = t4249 - t4234;
   if (!(t4250 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4250 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4247)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4251 = T(1.0) / t4250;
   const T t4252 = t871 * t891;
   const T t4253 = t871 * t4252;
@@ -5152,6 +5160,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5065 = t5064 - t5046;
   const T t5066 = t5065 - t5048;
   if (!(t5066 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5066 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5062)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5067 = T(1.0) / t5066;
   const T t5068 = t769 * t891;
   const T t5069 = t664 * t4252;
@@ -5978,6 +5987,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5890 = t5889 - t5870;
   const T t5891 = t5890 - t5872;
   if (!(t5891 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5891 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5886)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t5892 = T(1.0) / t5891;
   const T t5893 = t347 * omega[1];
   const T t5894 = t337 * omega[2];

@@ -31,7 +31,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6563, div 30, add 4216, sqrt 12.
+// Operations: mul 6573, div 30, add 4216, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -559,6 +559,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t481 = t478 + t480;
   const T t482 = t481 - t469;
   if (!(t482 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t483 = T(1.0) / t482;
   const T t484 = t180 * t190;
   const T t485 = t200 * t484;
@@ -630,6 +631,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t551 = t550 - t536;
   const T t552 = t551 - t538;
   if (!(t552 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t553 = T(1.0) / t552;
   const T t554 = t245 * t255;
   const T t555 = t269 * t554;
@@ -721,6 +723,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t641 = t640 - t608;
   const T t642 = t641 - t627;
   if (!(t642 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t643 = T(1.0) / t642;
   const T t644 = t307 * t311;
   const T t645 = t320 * t326;
@@ -834,6 +837,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t753 = t752 - t736;
   const T t754 = t753 - t738;
   if (!(t754 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t755 = T(1.0) / t754;
   const T t756 = t382 * t389;
   const T t757 = t370 * t374;
@@ -971,6 +975,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t889 = t888 - t850;
   const T t890 = t889 - t873;
   if (!(t890 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t891 = T(1.0) / t890;
   const T t892 = t467 * t694;
   const T t893 = t467 * t604;
@@ -3291,6 +3296,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3207 = t3201 + t3206;
   const T t3208 = t3207 - t3058;
   if (!(t3208 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3208 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3207)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3209 = T(1.0) / t3208;
   const T t3210 = t625 * t732;
   const T t3211 = t3210 - t711;
@@ -4352,6 +4358,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4267 = t4266 - t3972;
   const T t4268 = t4267 - t4117;
   if (!(t4268 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4268 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4266)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4269 = T(1.0) / t4268;
   const T t4270 = t732 * t755;
   const T t4271 = t732 * t871;
@@ -5532,6 +5539,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5446 = t5445 - t5293;
   const T t5447 = t5446 - t5295;
   if (!(t5447 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5447 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5444)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5448 = T(1.0) / t5447;
   const T t5449 = t871 * t891;
   const T t5450 = t871 * t5449;
@@ -6838,6 +6846,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6751 = t6750 - t6466;
   const T t6752 = t6751 - t6599;
   if (!(t6752 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6752 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6748)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t6753 = T(1.0) / t6752;
   const T t6754 = t657 * t5449;
   const T t6755 = t732 * t5449;
@@ -8265,6 +8274,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t8177 = t8176 - t8022;
   const T t8178 = t8177 - t8024;
   if (!(t8178 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8178 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t8173)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t8179 = T(1.0) / t8178;
   const T t8180 = t337 * omega[0];
   const T t8181 = t333 * omega[1];

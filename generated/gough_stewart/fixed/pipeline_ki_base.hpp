@@ -33,7 +33,7 @@ struct pipeline_ki_base_signature {
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1570, div 24, add 984, atan2 12, sqrt 12.
+// Operations: mul 1575, div 24, add 984, atan2 12, sqrt 12.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, T* q, T* lambda, T* tau) {
@@ -563,6 +563,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t481 = t478 + t480;
   const T t482 = t481 - t469;
   if (!(t482 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t483 = T(1.0) / t482;
   const T t484 = t180 * t190;
   const T t485 = t200 * t484;
@@ -634,6 +635,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t551 = t550 - t536;
   const T t552 = t551 - t538;
   if (!(t552 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t553 = T(1.0) / t552;
   const T t554 = t245 * t255;
   const T t555 = t269 * t554;
@@ -725,6 +727,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t641 = t640 - t608;
   const T t642 = t641 - t627;
   if (!(t642 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t643 = T(1.0) / t642;
   const T t644 = t307 * t311;
   const T t645 = t320 * t326;
@@ -838,6 +841,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t753 = t752 - t736;
   const T t754 = t753 - t738;
   if (!(t754 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t755 = T(1.0) / t754;
   const T t756 = t382 * t389;
   const T t757 = t370 * t374;
@@ -975,6 +979,7 @@ int pipeline_ki_base(const T* R, const T* p, const T* v, const T* omega, const T
   const T t889 = t888 - t850;
   const T t890 = t889 - t873;
   if (!(t890 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t891 = T(1.0) / t890;
   const T t892 = atan2(t23, t27);
   const T t893 = -t12;

@@ -33,7 +33,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5229, div 30, add 3732, sqrt 12.
+// Operations: mul 5239, div 30, add 3732, sqrt 12.
 // Checks first: 142 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -619,6 +619,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t535 = t532 + t534;
   const T t536 = t535 - t523;
   if (!(t536 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t537 = T(1.0) / t536;
   const T t538 = t199 * t210;
   const T t539 = t224 * t538;
@@ -690,6 +691,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t605 = t604 - t590;
   const T t606 = t605 - t592;
   if (!(t606 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t607 = T(1.0) / t606;
   const T t608 = t274 * t289;
   const T t609 = t282 * t294;
@@ -781,6 +783,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t695 = t694 - t662;
   const T t696 = t695 - t681;
   if (!(t696 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t697 = T(1.0) / t696;
   const T t698 = t349 * t368;
   const T t699 = t357 * t364;
@@ -894,6 +897,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t807 = t806 - t790;
   const T t808 = t807 - t792;
   if (!(t808 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t809 = T(1.0) / t808;
   const T t810 = t424 * t439;
   const T t811 = t433 * t443;
@@ -1031,6 +1035,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t943 = t942 - t925;
   const T t944 = t943 - t927;
   if (!(t944 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t945 = T(1.0) / t944;
   const T t946 = t48 * t49;
   const T t947 = t57 * t58;
@@ -3205,6 +3210,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3115 = t3100 - t3114;
   const T t3116 = t3115 - t3111;
   if (!(t3116 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3116 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3115)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3117 = T(1.0) / t3116;
   const T t3118 = t679 * t697;
   const T t3119 = t679 * t786;
@@ -4151,6 +4157,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4060 = t4059 - t4053;
   const T t4061 = t4060 - t4055;
   if (!(t4061 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4061 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4062 = T(1.0) / t4061;
   const T t4063 = t786 * t919;
   const T t4064 = t4063 - t896;
@@ -5126,6 +5133,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5034 = t5033 - t5026;
   const T t5035 = t5034 - t5028;
   if (!(t5035 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5035 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5032)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5036 = T(1.0) / t5035;
   const T t5037 = t919 * t945;
   const T t5038 = t845 * t5037;
@@ -6087,6 +6095,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5994 = t5993 - t5985;
   const T t5995 = t5994 - t5987;
   if (!(t5995 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5995 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5991)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5996 = T(1.0) / t5995;
   const T t5997 = t786 * t5037;
   const T t5998 = t896 * t945;
@@ -7061,6 +7070,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6967 = t6966 - t6957;
   const T t6968 = t6967 - t6959;
   if (!(t6968 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6968 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6963)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6969 = T(1.0) / t6968;
   const T t6970 = t397 * omega[0];
   const T t6971 = t379 * omega[2];

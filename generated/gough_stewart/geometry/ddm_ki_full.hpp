@@ -33,7 +33,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5855, div 30, add 4353, sqrt 12.
+// Operations: mul 5865, div 30, add 4353, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -619,6 +619,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t535 = t532 + t534;
   const T t536 = t535 - t523;
   if (!(t536 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t537 = T(1.0) / t536;
   const T t538 = t208 * t210;
   const T t539 = t224 * t538;
@@ -690,6 +691,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t605 = t604 - t575;
   const T t606 = t605 - t592;
   if (!(t606 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t607 = T(1.0) / t606;
   const T t608 = t283 * t289;
   const T t609 = t280 * t294;
@@ -781,6 +783,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t695 = t694 - t679;
   const T t696 = t695 - t681;
   if (!(t696 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t697 = T(1.0) / t696;
   const T t698 = t349 * t360;
   const T t699 = t374 * t698;
@@ -894,6 +897,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t807 = t806 - t790;
   const T t808 = t807 - t792;
   if (!(t808 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t809 = T(1.0) / t808;
   const T t810 = t437 * t439;
   const T t811 = t449 * t810;
@@ -1031,6 +1035,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t943 = t942 - t925;
   const T t944 = t943 - t927;
   if (!(t944 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t945 = T(1.0) / t944;
   const T t946 = t49 * t62;
   const T t947 = t74 * t946;
@@ -3500,6 +3505,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3410 = t3386 + t3409;
   const T t3411 = t3410 - t3404;
   if (!(t3411 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3411 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3410)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3412 = T(1.0) / t3411;
   const T t3413 = t675 * t784;
   const T t3414 = t3413 - t767;
@@ -4613,6 +4619,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4522 = t4521 - t4513;
   const T t4523 = t4522 - t4515;
   if (!(t4523 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4523 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4521)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4524 = T(1.0) / t4523;
   const T t4525 = t784 * t809;
   const T t4526 = t784 * t921;
@@ -5716,6 +5723,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5624 = t5623 - t5614;
   const T t5625 = t5624 - t5616;
   if (!(t5625 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5625 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5622)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5626 = T(1.0) / t5625;
   const T t5627 = t921 * t945;
   const T t5628 = t921 * t5627;
@@ -6831,6 +6839,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6738 = t6737 - t6727;
   const T t6739 = t6738 - t6729;
   if (!(t6739 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6739 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6735)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t6740 = T(1.0) / t6739;
   const T t6741 = t784 * t5627;
   const T t6742 = t898 * t945;
@@ -7961,6 +7970,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t7867 = t7866 - t7855;
   const T t7868 = t7867 - t7857;
   if (!(t7868 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7868 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t7863)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t7869 = T(1.0) / t7868;
   const T t7870 = t22 * omega[0];
   const T t7871 = t4 * omega[2];

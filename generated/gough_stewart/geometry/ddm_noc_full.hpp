@@ -33,7 +33,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7791, div 30, add 5538, sqrt 12.
+// Operations: mul 7801, div 30, add 5538, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -619,6 +619,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t535 = t532 + t534;
   const T t536 = t535 - t523;
   if (!(t536 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t537 = T(1.0) / t536;
   const T t538 = t208 * t210;
   const T t539 = t224 * t538;
@@ -690,6 +691,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t605 = t604 - t575;
   const T t606 = t605 - t592;
   if (!(t606 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t607 = T(1.0) / t606;
   const T t608 = t283 * t289;
   const T t609 = t280 * t294;
@@ -781,6 +783,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t695 = t694 - t679;
   const T t696 = t695 - t681;
   if (!(t696 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t697 = T(1.0) / t696;
   const T t698 = t349 * t360;
   const T t699 = t374 * t698;
@@ -894,6 +897,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t807 = t806 - t790;
   const T t808 = t807 - t792;
   if (!(t808 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t809 = T(1.0) / t808;
   const T t810 = t437 * t439;
   const T t811 = t449 * t810;
@@ -1031,6 +1035,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t943 = t942 - t925;
   const T t944 = t943 - t927;
   if (!(t944 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t945 = T(1.0) / t944;
   const T t946 = t521 * t590;
   const T t947 = t946 - t573;
@@ -3932,6 +3937,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3842 = t3836 + t3841;
   const T t3843 = t3842 - t3711;
   if (!(t3843 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3843 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3842)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3844 = T(1.0) / t3843;
   const T t3845 = t675 * t784;
   const T t3846 = t3845 - t767;
@@ -5282,6 +5288,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5191 = t5190 - t4923;
   const T t5192 = t5191 - t5059;
   if (!(t5192 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5192 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5190)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t5193 = T(1.0) / t5192;
   const T t5194 = t784 * t809;
   const T t5195 = t784 * t921;
@@ -6756,6 +6763,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6664 = t6663 - t6529;
   const T t6665 = t6664 - t6531;
   if (!(t6665 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6665 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6662)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t6666 = T(1.0) / t6665;
   const T t6667 = t921 * t945;
   const T t6668 = t921 * t6667;
@@ -8367,6 +8375,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t8274 = t8273 - t8000;
   const T t8275 = t8274 - t8140;
   if (!(t8275 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8275 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t8271)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t8276 = T(1.0) / t8275;
   const T t8277 = t718 * t6667;
   const T t8278 = t784 * t6667;
@@ -10118,6 +10127,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t10024 = t10023 - t9747;
   const T t10025 = t10024 - t9889;
   if (!(t10025 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t10025 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t10020)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t10026 = T(1.0) / t10025;
   const T t10027 = t22 * omega[0];
   const T t10028 = t4 * omega[2];

@@ -35,7 +35,7 @@ struct pipeline_noc_full_signature {
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 2882, div 24, add 1750, atan2 12, sqrt 12.
+// Operations: mul 2887, div 24, add 1750, atan2 12, sqrt 12.
 // Checks first: 244 isfinite on the input elements (not counted).
 template <class T>
 int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* geometry, const T* chi, T* q, T* lambda, T* tau) {
@@ -623,6 +623,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t535 = t532 + t534;
   const T t536 = t535 - t523;
   if (!(t536 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t536 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t535)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t537 = T(1.0) / t536;
   const T t538 = t199 * t210;
   const T t539 = t224 * t538;
@@ -694,6 +695,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t605 = t604 - t590;
   const T t606 = t605 - t592;
   if (!(t606 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t606 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t604)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t607 = T(1.0) / t606;
   const T t608 = t275 * t285;
   const T t609 = t299 * t608;
@@ -785,6 +787,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t695 = t694 - t679;
   const T t696 = t695 - t681;
   if (!(t696 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t696 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t693)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t697 = T(1.0) / t696;
   const T t698 = t349 * t353;
   const T t699 = t362 * t369;
@@ -898,6 +901,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t807 = t806 - t790;
   const T t808 = t807 - t792;
   if (!(t808 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t808 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t804)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t809 = T(1.0) / t808;
   const T t810 = t437 * t439;
   const T t811 = t449 * t810;
@@ -1035,6 +1039,7 @@ int pipeline_noc_full(const T* R, const T* p, const T* v, const T* omega, const 
   const T t943 = t942 - t925;
   const T t944 = t943 - t927;
   if (!(t944 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t944 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t939)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t945 = T(1.0) / t944;
   const T t946 = atan2(t33, t29);
   const T t947 = -t18;

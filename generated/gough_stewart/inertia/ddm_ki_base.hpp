@@ -32,7 +32,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5193, div 30, add 3720, sqrt 12.
+// Operations: mul 5203, div 30, add 3720, sqrt 12.
 // Checks first: 118 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -562,6 +562,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t481 = t478 + t480;
   const T t482 = t481 - t469;
   if (!(t482 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t483 = T(1.0) / t482;
   const T t484 = t180 * t190;
   const T t485 = t200 * t484;
@@ -633,6 +634,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t551 = t550 - t536;
   const T t552 = t551 - t538;
   if (!(t552 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t553 = T(1.0) / t552;
   const T t554 = t245 * t255;
   const T t555 = t269 * t554;
@@ -724,6 +726,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t641 = t640 - t608;
   const T t642 = t641 - t627;
   if (!(t642 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t643 = T(1.0) / t642;
   const T t644 = t307 * t311;
   const T t645 = t320 * t326;
@@ -837,6 +840,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t753 = t752 - t736;
   const T t754 = t753 - t738;
   if (!(t754 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t755 = T(1.0) / t754;
   const T t756 = t382 * t389;
   const T t757 = t370 * t374;
@@ -974,6 +978,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t889 = t888 - t850;
   const T t890 = t889 - t873;
   if (!(t890 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t891 = T(1.0) / t890;
   const T t892 = t387 * t395;
   const T t893 = t467 * t694;
@@ -3151,6 +3156,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3064 = t3045 - t3063;
   const T t3065 = t3064 - t3060;
   if (!(t3065 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3065 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3064)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3066 = T(1.0) / t3065;
   const T t3067 = t625 * t732;
   const T t3068 = t3067 - t711;
@@ -4107,6 +4113,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4019 = t4018 - t4005;
   const T t4020 = t4019 - t4014;
   if (!(t4020 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4020 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4018)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4021 = T(1.0) / t4020;
   const T t4022 = t732 * t755;
   const T t4023 = t732 * t871;
@@ -5067,6 +5074,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4978 = t4977 - t4970;
   const T t4979 = t4978 - t4972;
   if (!(t4979 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4979 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4976)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4980 = T(1.0) / t4979;
   const T t4981 = t871 * t891;
   const T t4982 = t871 * t4981;
@@ -6044,6 +6052,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5954 = t5953 - t5945;
   const T t5955 = t5954 - t5947;
   if (!(t5955 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5955 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5951)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5956 = T(1.0) / t5955;
   const T t5957 = t657 * t4981;
   const T t5958 = t732 * t4981;
@@ -7018,6 +7027,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6927 = t6926 - t6917;
   const T t6928 = t6927 - t6919;
   if (!(t6928 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6928 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6923)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6929 = T(1.0) / t6928;
   const T t6930 = t347 * omega[0];
   const T t6931 = t333 * omega[2];

@@ -32,7 +32,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5837, div 30, add 4341, sqrt 12.
+// Operations: mul 5847, div 30, add 4341, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi, T* qdd, T* platform_acceleration) {
@@ -562,6 +562,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t481 = t478 + t480;
   const T t482 = t481 - t469;
   if (!(t482 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t483 = T(1.0) / t482;
   const T t484 = t180 * t190;
   const T t485 = t200 * t484;
@@ -633,6 +634,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t551 = t550 - t536;
   const T t552 = t551 - t538;
   if (!(t552 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t553 = T(1.0) / t552;
   const T t554 = t245 * t255;
   const T t555 = t269 * t554;
@@ -724,6 +726,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t641 = t640 - t608;
   const T t642 = t641 - t627;
   if (!(t642 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t643 = T(1.0) / t642;
   const T t644 = t307 * t311;
   const T t645 = t320 * t326;
@@ -837,6 +840,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t753 = t752 - t736;
   const T t754 = t753 - t738;
   if (!(t754 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t755 = T(1.0) / t754;
   const T t756 = t382 * t389;
   const T t757 = t370 * t374;
@@ -974,6 +978,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t889 = t888 - t850;
   const T t890 = t889 - t873;
   if (!(t890 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t891 = T(1.0) / t890;
   const T t892 = t387 * t395;
   const T t893 = t467 * t694;
@@ -3445,6 +3450,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3358 = t3337 + t3357;
   const T t3359 = t3358 - t3352;
   if (!(t3359 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3359 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3358)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3360 = T(1.0) / t3359;
   const T t3361 = t625 * t732;
   const T t3362 = t3361 - t711;
@@ -4554,6 +4560,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4466 = t4465 - t4457;
   const T t4467 = t4466 - t4459;
   if (!(t4467 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4467 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4465)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4468 = T(1.0) / t4467;
   const T t4469 = t732 * t755;
   const T t4470 = t732 * t871;
@@ -5666,6 +5673,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5577 = t5576 - t5567;
   const T t5578 = t5577 - t5569;
   if (!(t5578 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5578 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5575)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5579 = T(1.0) / t5578;
   const T t5580 = t871 * t891;
   const T t5581 = t871 * t5580;
@@ -6797,6 +6805,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6707 = t6706 - t6696;
   const T t6708 = t6707 - t6698;
   if (!(t6708 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6708 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6704)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t6709 = T(1.0) / t6708;
   const T t6710 = t657 * t5580;
   const T t6711 = t732 * t5580;
@@ -7927,6 +7936,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t7836 = t7835 - t7824;
   const T t7837 = t7836 - t7826;
   if (!(t7837 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7837 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t7832)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t7838 = T(1.0) / t7837;
   const T t7839 = chi[156] * T(9.8100000000000005);
   const T t7840 = t361 * t7839;

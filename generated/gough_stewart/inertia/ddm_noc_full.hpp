@@ -32,7 +32,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 7776, div 30, add 5517, sqrt 12.
+// Operations: mul 7786, div 30, add 5517, sqrt 12.
 // Checks first: 220 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi, T* qdd, T* platform_acceleration) {
@@ -562,6 +562,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t481 = t478 + t480;
   const T t482 = t481 - t469;
   if (!(t482 >= guard_threshold<T>(1.7440029701018207e-12, 0.000851563935f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t482 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t481)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t483 = T(1.0) / t482;
   const T t484 = t180 * t190;
   const T t485 = t200 * t484;
@@ -633,6 +634,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t551 = t550 - t536;
   const T t552 = t551 - t538;
   if (!(t552 >= guard_threshold<T>(1.1910896588006362e-12, 0.000581586733f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t552 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t550)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t553 = T(1.0) / t552;
   const T t554 = t245 * t255;
   const T t555 = t269 * t554;
@@ -724,6 +726,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t641 = t640 - t608;
   const T t642 = t641 - t627;
   if (!(t642 >= guard_threshold<T>(1.7312431487420524e-12, 0.000845333561f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t642 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t639)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t643 = T(1.0) / t642;
   const T t644 = t307 * t311;
   const T t645 = t320 * t326;
@@ -837,6 +840,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t753 = t752 - t736;
   const T t754 = t753 - t738;
   if (!(t754 >= guard_threshold<T>(9.6392622319913628e-13, 0.000470667088f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t754 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t750)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t755 = T(1.0) / t754;
   const T t756 = t382 * t389;
   const T t757 = t370 * t374;
@@ -974,6 +978,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t889 = t888 - t850;
   const T t890 = t889 - t873;
   if (!(t890 >= guard_threshold<T>(9.4342188531869455e-13, 0.000460655225f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t890 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t885)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t891 = T(1.0) / t890;
   const T t892 = t467 * t694;
   const T t893 = t467 * t604;
@@ -3870,6 +3875,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3783 = t3777 + t3782;
   const T t3784 = t3783 - t3652;
   if (!(t3784 >= guard_threshold<T>(7.4211592601337467e-12, 0.00362361292f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3784 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3783)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3785 = T(1.0) / t3784;
   const T t3786 = t625 * t732;
   const T t3787 = t3786 - t711;
@@ -5219,6 +5225,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5131 = t5130 - t4863;
   const T t5132 = t5131 - t4999;
   if (!(t5132 >= guard_threshold<T>(3.0481019984427241e-12, 0.00148833101f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t5132 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5130)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t5133 = T(1.0) / t5132;
   const T t5134 = t732 * t755;
   const T t5135 = t732 * t871;
@@ -6699,6 +6706,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6610 = t6609 - t6339;
   const T t6611 = t6610 - t6477;
   if (!(t6611 >= guard_threshold<T>(5.6466606067196413e-12, 0.0027571586f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t6611 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6608)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t6612 = T(1.0) / t6611;
   const T t6613 = t871 * t891;
   const T t6614 = t871 * t6613;
@@ -8317,6 +8325,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t8227 = t8226 - t8091;
   const T t8228 = t8227 - t8093;
   if (!(t8228 >= guard_threshold<T>(2.8110446850194828e-12, 0.00137258042f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t8228 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t8224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t8229 = T(1.0) / t8228;
   const T t8230 = t657 * t6613;
   const T t8231 = t732 * t6613;
@@ -10068,6 +10077,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t9977 = t9976 - t9840;
   const T t9978 = t9977 - t9842;
   if (!(t9978 >= guard_threshold<T>(2.7516330141162166e-12, 0.00134357077f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t9978 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t9973)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t9979 = T(1.0) / t9978;
   const T t9980 = t347 * omega[1];
   const T t9981 = t337 * omega[2];

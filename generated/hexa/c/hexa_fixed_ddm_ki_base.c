@@ -664,6 +664,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -737,6 +738,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -829,6 +831,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -943,6 +946,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1083,6 +1087,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t602 * t671;
   const double t1035 = t1034 - t656;
@@ -2662,6 +2667,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t2608 = t2588 + t2607;
   const double t2609 = t2608 - t2605;
   if (!(t2609 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2609 >= 3.3720389317368296e-07 * t2608)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2610 = 1.0 / t2609;
   const double t2611 = t761 * t781;
   const double t2612 = t761 * t871;
@@ -3336,6 +3342,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t3281 = t3280 - t3269;
   const double t3282 = t3281 - t3277;
   if (!(t3282 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3282 >= 3.3720389317368296e-07 * t3280)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3283 = 1.0 / t3282;
   const double t3284 = t871 * t1011;
   const double t3285 = t3284 - t984;
@@ -4016,6 +4023,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t3960 = t3959 - t3953;
   const double t3961 = t3960 - t3955;
   if (!(t3961 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3961 >= 3.3720389317368296e-07 * t3958)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t3962 = 1.0 / t3961;
   const double t3963 = t1011 * t1033;
   const double t3964 = t1011 * t3963;
@@ -4701,6 +4709,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t4644 = t4643 - t4636;
   const double t4645 = t4644 - t4638;
   if (!(t4645 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4645 >= 3.3720389317368296e-07 * t4641)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t4646 = 1.0 / t4645;
   const double t4647 = t965 * t1033;
   const double t4648 = t871 * t3963;
@@ -5397,6 +5406,7 @@ int hexa_fixed_ddm_ki_base_d(const double* R, const double* p, const double* v, 
   const double t5339 = t5338 - t5330;
   const double t5340 = t5339 - t5332;
   if (!(t5340 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5340 >= 3.3720389317368296e-07 * t5335)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5341 = 1.0 / t5340;
   const double t5342 = 0.25881904510252074 * t528;
   const double t5343 = 0.9659258262890682 * t47;
@@ -7352,6 +7362,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -7425,6 +7436,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -7517,6 +7529,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -7631,6 +7644,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -7771,6 +7785,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t602 * t671;
   const float t1035 = t1034 - t656;
@@ -9350,6 +9365,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t2608 = t2588 + t2607;
   const float t2609 = t2608 - t2605;
   if (!(t2609 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2609 >= 0.0330942795f * t2608)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2610 = 1.0f / t2609;
   const float t2611 = t761 * t781;
   const float t2612 = t761 * t871;
@@ -10024,6 +10040,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t3281 = t3280 - t3269;
   const float t3282 = t3281 - t3277;
   if (!(t3282 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3282 >= 0.0330942795f * t3280)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3283 = 1.0f / t3282;
   const float t3284 = t871 * t1011;
   const float t3285 = t3284 - t984;
@@ -10704,6 +10721,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t3960 = t3959 - t3953;
   const float t3961 = t3960 - t3955;
   if (!(t3961 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3961 >= 0.0330942795f * t3958)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t3962 = 1.0f / t3961;
   const float t3963 = t1011 * t1033;
   const float t3964 = t1011 * t3963;
@@ -11389,6 +11407,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t4644 = t4643 - t4636;
   const float t4645 = t4644 - t4638;
   if (!(t4645 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4645 >= 0.0330942795f * t4641)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t4646 = 1.0f / t4645;
   const float t4647 = t965 * t1033;
   const float t4648 = t871 * t3963;
@@ -12085,6 +12104,7 @@ int hexa_fixed_ddm_ki_base_f(const float* R, const float* p, const float* v, con
   const float t5339 = t5338 - t5330;
   const float t5340 = t5339 - t5332;
   if (!(t5340 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5340 >= 0.0330942795f * t5335)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5341 = 1.0f / t5340;
   const float t5342 = 0.258819044f * t528;
   const float t5343 = 0.965925813f * t47;

@@ -664,6 +664,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -737,6 +738,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -829,6 +831,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -943,6 +946,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1083,6 +1087,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t602 * t671;
   const double t1035 = t1034 - t656;
@@ -2774,6 +2779,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t2720 = t2688 + t2719;
   const double t2721 = t2720 - t2701;
   if (!(t2721 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2721 >= 3.3720389317368296e-07 * t2720)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2722 = 1.0 / t2721;
   const double t2723 = t761 * t781;
   const double t2724 = t761 * t871;
@@ -3535,6 +3541,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t3480 = t3479 - t3436;
   const double t3481 = t3480 - t3460;
   if (!(t3481 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3481 >= 3.3720389317368296e-07 * t3479)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3482 = 1.0 / t3481;
   const double t3483 = t871 * t1011;
   const double t3484 = t3483 - t984;
@@ -4313,6 +4320,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t4257 = t4256 - t4234;
   const double t4258 = t4257 - t4236;
   if (!(t4258 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4258 >= 3.3720389317368296e-07 * t4255)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4259 = 1.0 / t4258;
   const double t4260 = t1011 * t1033;
   const double t4261 = t1011 * t4260;
@@ -5109,6 +5117,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t5052 = t5051 - t5028;
   const double t5053 = t5052 - t5030;
   if (!(t5053 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5053 >= 3.3720389317368296e-07 * t5049)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5054 = 1.0 / t5053;
   const double t5055 = t965 * t1033;
   const double t5056 = t871 * t4260;
@@ -5933,6 +5942,7 @@ int hexa_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v, 
   const double t5875 = t5874 - t5850;
   const double t5876 = t5875 - t5852;
   if (!(t5876 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5876 >= 3.3720389317368296e-07 * t5871)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5877 = 1.0 / t5876;
   const double t5878 = 0.25881904510252074 * t528;
   const double t5879 = 0.9659258262890682 * t47;
@@ -8097,6 +8107,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -8170,6 +8181,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -8262,6 +8274,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -8376,6 +8389,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -8516,6 +8530,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t602 * t671;
   const float t1035 = t1034 - t656;
@@ -10207,6 +10222,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t2720 = t2688 + t2719;
   const float t2721 = t2720 - t2701;
   if (!(t2721 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2721 >= 0.0330942795f * t2720)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2722 = 1.0f / t2721;
   const float t2723 = t761 * t781;
   const float t2724 = t761 * t871;
@@ -10968,6 +10984,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t3480 = t3479 - t3436;
   const float t3481 = t3480 - t3460;
   if (!(t3481 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3481 >= 0.0330942795f * t3479)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3482 = 1.0f / t3481;
   const float t3483 = t871 * t1011;
   const float t3484 = t3483 - t984;
@@ -11746,6 +11763,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t4257 = t4256 - t4234;
   const float t4258 = t4257 - t4236;
   if (!(t4258 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4258 >= 0.0330942795f * t4255)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4259 = 1.0f / t4258;
   const float t4260 = t1011 * t1033;
   const float t4261 = t1011 * t4260;
@@ -12542,6 +12560,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t5052 = t5051 - t5028;
   const float t5053 = t5052 - t5030;
   if (!(t5053 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5053 >= 0.0330942795f * t5049)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5054 = 1.0f / t5053;
   const float t5055 = t965 * t1033;
   const float t5056 = t871 * t4260;
@@ -13366,6 +13385,7 @@ int hexa_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, con
   const float t5875 = t5874 - t5850;
   const float t5876 = t5875 - t5852;
   if (!(t5876 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5876 >= 0.0330942795f * t5871)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5877 = 1.0f / t5876;
   const float t5878 = 0.258819044f * t528;
   const float t5879 = 0.965925813f * t47;

@@ -664,6 +664,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -737,6 +738,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -829,6 +831,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -943,6 +946,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1083,6 +1087,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t602 * t671;
   const double t1035 = t1034 - t656;
@@ -2415,6 +2420,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t2361 = t2355 + t2360;
   const double t2362 = t2361 - t2293;
   if (!(t2362 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2362 >= 3.3720389317368296e-07 * t2361)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2363 = 1.0 / t2362;
   const double t2364 = t761 * t871;
   const double t2365 = t2364 - t850;
@@ -2994,6 +3000,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t2939 = t2938 - t2868;
   const double t2940 = t2939 - t2870;
   if (!(t2940 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t2940 >= 3.3720389317368296e-07 * t2938)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t2941 = 1.0 / t2940;
   const double t2942 = t871 * t1011;
   const double t2943 = t2942 - t984;
@@ -3620,6 +3627,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t3564 = t3563 - t3492;
   const double t3565 = t3564 - t3494;
   if (!(t3565 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3565 >= 3.3720389317368296e-07 * t3562)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t3566 = 1.0 / t3565;
   const double t3567 = t1011 * t1033;
   const double t3568 = t911 * t3567;
@@ -4298,6 +4306,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t4241 = t4240 - t4168;
   const double t4242 = t4241 - t4170;
   if (!(t4242 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4242 >= 3.3720389317368296e-07 * t4238)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t4243 = 1.0 / t4242;
   const double t4244 = t911 * t1033;
   const double t4245 = t965 * t1033;
@@ -5034,6 +5043,7 @@ int hexa_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v,
   const double t4976 = t4975 - t4902;
   const double t4977 = t4976 - t4904;
   if (!(t4977 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t4977 >= 3.3720389317368296e-07 * t4972)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t4978 = 1.0 / t4977;
   const double t4979 = t445 * omega[0];
   const double t4980 = t441 * omega[1];
@@ -7431,6 +7441,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -7504,6 +7515,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -7596,6 +7608,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -7710,6 +7723,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -7850,6 +7864,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t602 * t671;
   const float t1035 = t1034 - t656;
@@ -9182,6 +9197,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t2361 = t2355 + t2360;
   const float t2362 = t2361 - t2293;
   if (!(t2362 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2362 >= 0.0330942795f * t2361)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2363 = 1.0f / t2362;
   const float t2364 = t761 * t871;
   const float t2365 = t2364 - t850;
@@ -9761,6 +9777,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t2939 = t2938 - t2868;
   const float t2940 = t2939 - t2870;
   if (!(t2940 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t2940 >= 0.0330942795f * t2938)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t2941 = 1.0f / t2940;
   const float t2942 = t871 * t1011;
   const float t2943 = t2942 - t984;
@@ -10387,6 +10404,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t3564 = t3563 - t3492;
   const float t3565 = t3564 - t3494;
   if (!(t3565 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3565 >= 0.0330942795f * t3562)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t3566 = 1.0f / t3565;
   const float t3567 = t1011 * t1033;
   const float t3568 = t911 * t3567;
@@ -11065,6 +11083,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t4241 = t4240 - t4168;
   const float t4242 = t4241 - t4170;
   if (!(t4242 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4242 >= 0.0330942795f * t4238)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t4243 = 1.0f / t4242;
   const float t4244 = t911 * t1033;
   const float t4245 = t965 * t1033;
@@ -11801,6 +11820,7 @@ int hexa_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, co
   const float t4976 = t4975 - t4902;
   const float t4977 = t4976 - t4904;
   if (!(t4977 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t4977 >= 0.0330942795f * t4972)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t4978 = 1.0f / t4977;
   const float t4979 = t445 * omega[0];
   const float t4980 = t441 * omega[1];

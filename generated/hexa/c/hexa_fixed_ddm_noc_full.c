@@ -664,6 +664,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -737,6 +738,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -829,6 +831,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -943,6 +946,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1083,6 +1087,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t602 * t671;
   const double t1035 = t1034 - t656;
@@ -2578,6 +2583,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t2524 = t2518 + t2523;
   const double t2525 = t2524 - t2424;
   if (!(t2525 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2525 >= 3.3720389317368296e-07 * t2524)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2526 = 1.0 / t2525;
   const double t2527 = t761 * t871;
   const double t2528 = t2527 - t850;
@@ -3228,6 +3234,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t3173 = t3172 - t3070;
   const double t3174 = t3173 - t3072;
   if (!(t3174 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3174 >= 3.3720389317368296e-07 * t3172)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3175 = 1.0 / t3174;
   const double t3176 = t871 * t1011;
   const double t3177 = t3176 - t984;
@@ -3919,6 +3926,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t3863 = t3862 - t3766;
   const double t3864 = t3863 - t3768;
   if (!(t3864 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3864 >= 3.3720389317368296e-07 * t3861)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t3865 = 1.0 / t3864;
   const double t3866 = t1011 * t1033;
   const double t3867 = t911 * t3866;
@@ -4658,6 +4666,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t4601 = t4600 - t4508;
   const double t4602 = t4601 - t4510;
   if (!(t4602 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4602 >= 3.3720389317368296e-07 * t4598)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t4603 = 1.0 / t4602;
   const double t4604 = t911 * t1033;
   const double t4605 = t965 * t1033;
@@ -5477,6 +5486,7 @@ int hexa_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v,
   const double t5419 = t5418 - t5313;
   const double t5420 = t5419 - t5315;
   if (!(t5420 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5420 >= 3.3720389317368296e-07 * t5415)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t5421 = 1.0 / t5420;
   const double t5422 = t452 * omega[0];
   const double t5423 = t441 * omega[2];
@@ -8080,6 +8090,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -8153,6 +8164,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -8245,6 +8257,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -8359,6 +8372,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -8499,6 +8513,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t602 * t671;
   const float t1035 = t1034 - t656;
@@ -9994,6 +10009,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t2524 = t2518 + t2523;
   const float t2525 = t2524 - t2424;
   if (!(t2525 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2525 >= 0.0330942795f * t2524)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2526 = 1.0f / t2525;
   const float t2527 = t761 * t871;
   const float t2528 = t2527 - t850;
@@ -10644,6 +10660,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t3173 = t3172 - t3070;
   const float t3174 = t3173 - t3072;
   if (!(t3174 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3174 >= 0.0330942795f * t3172)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3175 = 1.0f / t3174;
   const float t3176 = t871 * t1011;
   const float t3177 = t3176 - t984;
@@ -11335,6 +11352,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t3863 = t3862 - t3766;
   const float t3864 = t3863 - t3768;
   if (!(t3864 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3864 >= 0.0330942795f * t3861)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t3865 = 1.0f / t3864;
   const float t3866 = t1011 * t1033;
   const float t3867 = t911 * t3866;
@@ -12074,6 +12092,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t4601 = t4600 - t4508;
   const float t4602 = t4601 - t4510;
   if (!(t4602 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4602 >= 0.0330942795f * t4598)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t4603 = 1.0f / t4602;
   const float t4604 = t911 * t1033;
   const float t4605 = t965 * t1033;
@@ -12893,6 +12912,7 @@ int hexa_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, co
   const float t5419 = t5418 - t5313;
   const float t5420 = t5419 - t5315;
   if (!(t5420 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5420 >= 0.0330942795f * t5415)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t5421 = 1.0f / t5420;
   const float t5422 = t452 * omega[0];
   const float t5423 = t441 * omega[2];

@@ -666,6 +666,7 @@ int hexa_fixed_pipeline_ki_full_d(const double* R, const double* p, const double
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -739,6 +740,7 @@ int hexa_fixed_pipeline_ki_full_d(const double* R, const double* p, const double
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -831,6 +833,7 @@ int hexa_fixed_pipeline_ki_full_d(const double* R, const double* p, const double
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -945,6 +948,7 @@ int hexa_fixed_pipeline_ki_full_d(const double* R, const double* p, const double
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1085,6 +1089,7 @@ int hexa_fixed_pipeline_ki_full_d(const double* R, const double* p, const double
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t51 * 0.29999999999999999;
   const double t1035 = t56 * 0.29999999999999999;
@@ -3406,6 +3411,7 @@ int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -3479,6 +3485,7 @@ int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -3571,6 +3578,7 @@ int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -3685,6 +3693,7 @@ int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -3825,6 +3834,7 @@ int hexa_fixed_pipeline_ki_full_f(const float* R, const float* p, const float* v
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t51 * 0.300000012f;
   const float t1035 = t56 * 0.300000012f;

@@ -747,6 +747,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t695 = t692 + t694;
   const double t696 = t695 - t683;
   if (!(t696 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t696 >= 3.3717842608558549e-07 * t695)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t697 = 1.0 / t696;
   const double t698 = t274 * t277;
   const double t699 = t233 * t698;
@@ -821,6 +822,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t768 = t767 - t753;
   const double t769 = t768 - t755;
   if (!(t769 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t769 >= 3.3717842608558549e-07 * t767)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t770 = 1.0 / t769;
   const double t771 = t396 * t403;
   const double t772 = 0.70710678118654757 * t771;
@@ -913,6 +915,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t859 = t858 - t843;
   const double t860 = t859 - t845;
   if (!(t860 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t860 >= 3.3717842608558549e-07 * t857)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t861 = 1.0 / t860;
   const double t862 = t435 * t470;
   const double t863 = t480 * t862;
@@ -1027,6 +1030,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t972 = t971 - t936;
   const double t973 = t972 - t957;
   if (!(t973 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t973 >= 3.3717842608558549e-07 * t969)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t974 = 1.0 / t973;
   const double t975 = t596 * t603;
   const double t976 = t512 * t975;
@@ -1167,6 +1171,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t1111 = t1110 - t1093;
   const double t1112 = t1111 - t1095;
   if (!(t1112 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1112 >= 3.3717842608558549e-07 * t1107)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1113 = 1.0 / t1112;
   const double t1114 = t85 * t91;
   const double t1115 = t83 * t98;
@@ -3113,6 +3118,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t3055 = t3029 + t3054;
   const double t3056 = t3055 - t3042;
   if (!(t3056 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3056 >= 3.3720389317368296e-07 * t3055)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3057 = 1.0 / t3056;
   const double t3058 = t841 * t955;
   const double t3059 = t3058 - t934;
@@ -3982,6 +3988,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t3923 = t3922 - t3891;
   const double t3924 = t3923 - t3909;
   if (!(t3924 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3924 >= 3.3720389317368296e-07 * t3922)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3925 = 1.0 / t3924;
   const double t3926 = t955 * t1087;
   const double t3927 = t3926 - t1069;
@@ -4866,6 +4873,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t4806 = t4805 - t4771;
   const double t4807 = t4806 - t4791;
   if (!(t4807 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4807 >= 3.3720389317368296e-07 * t4804)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4808 = 1.0 / t4807;
   const double t4809 = t1087 * t1113;
   const double t4810 = t1087 * t4809;
@@ -5777,6 +5785,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t5716 = t5715 - t5698;
   const double t5717 = t5716 - t5700;
   if (!(t5717 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5717 >= 3.3720389317368296e-07 * t5713)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5718 = 1.0 / t5717;
   const double t5719 = t1045 * t1113;
   const double t5720 = t955 * t4809;
@@ -6702,6 +6711,7 @@ int hexa_geometry_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t6640 = t6639 - t6621;
   const double t6641 = t6640 - t6623;
   if (!(t6641 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6641 >= 3.3720389317368296e-07 * t6636)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6642 = 1.0 / t6641;
   const double t6643 = t505 * omega[0];
   const double t6644 = t512 * omega[1];
@@ -9251,6 +9261,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t695 = t692 + t694;
   const float t696 = t695 - t683;
   if (!(t696 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t696 >= 0.0100060655f * t695)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t697 = 1.0f / t696;
   const float t698 = t274 * t277;
   const float t699 = t233 * t698;
@@ -9325,6 +9336,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t768 = t767 - t753;
   const float t769 = t768 - t755;
   if (!(t769 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t769 >= 0.0100060655f * t767)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t770 = 1.0f / t769;
   const float t771 = t396 * t403;
   const float t772 = 0.707106769f * t771;
@@ -9417,6 +9429,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t859 = t858 - t843;
   const float t860 = t859 - t845;
   if (!(t860 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t860 >= 0.0100060655f * t857)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t861 = 1.0f / t860;
   const float t862 = t435 * t470;
   const float t863 = t480 * t862;
@@ -9531,6 +9544,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t972 = t971 - t936;
   const float t973 = t972 - t957;
   if (!(t973 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t973 >= 0.0100060655f * t969)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t974 = 1.0f / t973;
   const float t975 = t596 * t603;
   const float t976 = t512 * t975;
@@ -9671,6 +9685,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1111 = t1110 - t1093;
   const float t1112 = t1111 - t1095;
   if (!(t1112 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1112 >= 0.0100060655f * t1107)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1113 = 1.0f / t1112;
   const float t1114 = t85 * t91;
   const float t1115 = t83 * t98;
@@ -11617,6 +11632,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t3055 = t3029 + t3054;
   const float t3056 = t3055 - t3042;
   if (!(t3056 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3056 >= 0.0330942795f * t3055)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3057 = 1.0f / t3056;
   const float t3058 = t841 * t955;
   const float t3059 = t3058 - t934;
@@ -12486,6 +12502,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t3923 = t3922 - t3891;
   const float t3924 = t3923 - t3909;
   if (!(t3924 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3924 >= 0.0330942795f * t3922)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3925 = 1.0f / t3924;
   const float t3926 = t955 * t1087;
   const float t3927 = t3926 - t1069;
@@ -13370,6 +13387,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t4806 = t4805 - t4771;
   const float t4807 = t4806 - t4791;
   if (!(t4807 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4807 >= 0.0330942795f * t4804)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4808 = 1.0f / t4807;
   const float t4809 = t1087 * t1113;
   const float t4810 = t1087 * t4809;
@@ -14281,6 +14299,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t5716 = t5715 - t5698;
   const float t5717 = t5716 - t5700;
   if (!(t5717 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5717 >= 0.0330942795f * t5713)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5718 = 1.0f / t5717;
   const float t5719 = t1045 * t1113;
   const float t5720 = t955 * t4809;
@@ -15206,6 +15225,7 @@ int hexa_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t6640 = t6639 - t6621;
   const float t6641 = t6640 - t6623;
   if (!(t6641 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6641 >= 0.0330942795f * t6636)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6642 = 1.0f / t6641;
   const float t6643 = t505 * omega[0];
   const float t6644 = t512 * omega[1];

@@ -748,6 +748,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t696 = t693 + t695;
   const double t697 = t696 - t684;
   if (!(t697 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= 3.3717842608558549e-07 * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t698 = 1.0 / t697;
   const double t699 = t235 * t258;
   const double t700 = t283 * t699;
@@ -822,6 +823,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t769 = t768 - t754;
   const double t770 = t769 - t756;
   if (!(t770 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= 3.3717842608558549e-07 * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t771 = 1.0 / t770;
   const double t772 = t398 * t403;
   const double t773 = 0.70710678118654757 * t772;
@@ -914,6 +916,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t860 = t859 - t844;
   const double t861 = t860 - t846;
   if (!(t861 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= 3.3717842608558549e-07 * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t862 = 1.0 / t861;
   const double t863 = t493 * t502;
   const double t864 = 0.70710678118654757 * t863;
@@ -1028,6 +1031,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t973 = t972 - t956;
   const double t974 = t973 - t958;
   if (!(t974 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= 3.3717842608558549e-07 * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t975 = 1.0 / t974;
   const double t976 = t527 * t572;
   const double t977 = t583 * t976;
@@ -1168,6 +1172,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t1112 = t1111 - t1094;
   const double t1113 = t1112 - t1096;
   if (!(t1113 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= 3.3717842608558549e-07 * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1114 = 1.0 / t1113;
   const double t1115 = t682 * t752;
   const double t1116 = t1115 - t737;
@@ -3317,6 +3322,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t3259 = t3212 + t3258;
   const double t3260 = t3259 - t3225;
   if (!(t3260 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3260 >= 3.3720389317368296e-07 * t3259)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3261 = 1.0 / t3260;
   const double t3262 = t842 * t954;
   const double t3263 = t3262 - t937;
@@ -4328,6 +4334,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t4269 = t4268 - t4232;
   const double t4270 = t4269 - t4234;
   if (!(t4270 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4270 >= 3.3720389317368296e-07 * t4268)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4271 = 1.0 / t4270;
   const double t4272 = t954 * t1092;
   const double t4273 = t4272 - t1067;
@@ -5381,6 +5388,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t5321 = t5320 - t5244;
   const double t5322 = t5321 - t5285;
   if (!(t5322 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5322 >= 3.3720389317368296e-07 * t5319)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5323 = 1.0 / t5322;
   const double t5324 = t1092 * t1114;
   const double t5325 = t994 * t5324;
@@ -6468,6 +6476,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t6407 = t6406 - t6368;
   const double t6408 = t6407 - t6370;
   if (!(t6408 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6408 >= 3.3720389317368296e-07 * t6404)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6409 = 1.0 / t6408;
   const double t6410 = t954 * t5324;
   const double t6411 = t1067 * t1114;
@@ -7597,6 +7606,7 @@ int hexa_geometry_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t7535 = t7534 - t7495;
   const double t7536 = t7535 - t7497;
   if (!(t7536 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7536 >= 3.3720389317368296e-07 * t7531)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7537 = 1.0 / t7536;
   const double t7538 = t10 * omega[0];
   const double t7539 = t3 * omega[1];
@@ -10399,6 +10409,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t696 = t693 + t695;
   const float t697 = t696 - t684;
   if (!(t697 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= 0.0100060655f * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t698 = 1.0f / t697;
   const float t699 = t235 * t258;
   const float t700 = t283 * t699;
@@ -10473,6 +10484,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t769 = t768 - t754;
   const float t770 = t769 - t756;
   if (!(t770 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= 0.0100060655f * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t771 = 1.0f / t770;
   const float t772 = t398 * t403;
   const float t773 = 0.707106769f * t772;
@@ -10565,6 +10577,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t860 = t859 - t844;
   const float t861 = t860 - t846;
   if (!(t861 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= 0.0100060655f * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t862 = 1.0f / t861;
   const float t863 = t493 * t502;
   const float t864 = 0.707106769f * t863;
@@ -10679,6 +10692,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t973 = t972 - t956;
   const float t974 = t973 - t958;
   if (!(t974 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= 0.0100060655f * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t975 = 1.0f / t974;
   const float t976 = t527 * t572;
   const float t977 = t583 * t976;
@@ -10819,6 +10833,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1112 = t1111 - t1094;
   const float t1113 = t1112 - t1096;
   if (!(t1113 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= 0.0100060655f * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1114 = 1.0f / t1113;
   const float t1115 = t682 * t752;
   const float t1116 = t1115 - t737;
@@ -12968,6 +12983,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t3259 = t3212 + t3258;
   const float t3260 = t3259 - t3225;
   if (!(t3260 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3260 >= 0.0330942795f * t3259)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3261 = 1.0f / t3260;
   const float t3262 = t842 * t954;
   const float t3263 = t3262 - t937;
@@ -13979,6 +13995,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t4269 = t4268 - t4232;
   const float t4270 = t4269 - t4234;
   if (!(t4270 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4270 >= 0.0330942795f * t4268)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4271 = 1.0f / t4270;
   const float t4272 = t954 * t1092;
   const float t4273 = t4272 - t1067;
@@ -15032,6 +15049,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t5321 = t5320 - t5244;
   const float t5322 = t5321 - t5285;
   if (!(t5322 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5322 >= 0.0330942795f * t5319)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5323 = 1.0f / t5322;
   const float t5324 = t1092 * t1114;
   const float t5325 = t994 * t5324;
@@ -16119,6 +16137,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t6407 = t6406 - t6368;
   const float t6408 = t6407 - t6370;
   if (!(t6408 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6408 >= 0.0330942795f * t6404)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6409 = 1.0f / t6408;
   const float t6410 = t954 * t5324;
   const float t6411 = t1067 * t1114;
@@ -17248,6 +17267,7 @@ int hexa_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t7535 = t7534 - t7495;
   const float t7536 = t7535 - t7497;
   if (!(t7536 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7536 >= 0.0330942795f * t7531)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7537 = 1.0f / t7536;
   const float t7538 = t10 * omega[0];
   const float t7539 = t3 * omega[1];

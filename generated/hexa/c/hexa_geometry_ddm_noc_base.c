@@ -747,6 +747,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t695 = t692 + t694;
   const double t696 = t695 - t683;
   if (!(t696 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t696 >= 3.3717842608558549e-07 * t695)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t697 = 1.0 / t696;
   const double t698 = t274 * t277;
   const double t699 = t233 * t698;
@@ -821,6 +822,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t768 = t767 - t753;
   const double t769 = t768 - t755;
   if (!(t769 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t769 >= 3.3717842608558549e-07 * t767)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t770 = 1.0 / t769;
   const double t771 = t396 * t403;
   const double t772 = 0.70710678118654757 * t771;
@@ -913,6 +915,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t859 = t858 - t843;
   const double t860 = t859 - t845;
   if (!(t860 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t860 >= 3.3717842608558549e-07 * t857)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t861 = 1.0 / t860;
   const double t862 = t435 * t470;
   const double t863 = t480 * t862;
@@ -1027,6 +1030,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t972 = t971 - t936;
   const double t973 = t972 - t957;
   if (!(t973 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t973 >= 3.3717842608558549e-07 * t969)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t974 = 1.0 / t973;
   const double t975 = t596 * t603;
   const double t976 = t512 * t975;
@@ -1167,6 +1171,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t1111 = t1110 - t1093;
   const double t1112 = t1111 - t1095;
   if (!(t1112 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1112 >= 3.3717842608558549e-07 * t1107)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1113 = 1.0 / t1112;
   const double t1114 = t681 * t751;
   const double t1115 = t1114 - t736;
@@ -2981,6 +2986,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t2923 = t2917 + t2922;
   const double t2924 = t2923 - t2836;
   if (!(t2924 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2924 >= 3.3720389317368296e-07 * t2923)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2925 = 1.0 / t2924;
   const double t2926 = t841 * t955;
   const double t2927 = t2926 - t934;
@@ -3830,6 +3836,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t3771 = t3770 - t3586;
   const double t3772 = t3771 - t3683;
   if (!(t3772 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3772 >= 3.3720389317368296e-07 * t3770)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3773 = 1.0 / t3772;
   const double t3774 = t955 * t1087;
   const double t3775 = t3774 - t1069;
@@ -4748,6 +4755,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t4688 = t4687 - t4602;
   const double t4689 = t4688 - t4604;
   if (!(t4689 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4689 >= 3.3720389317368296e-07 * t4686)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4690 = 1.0 / t4689;
   const double t4691 = t1087 * t1113;
   const double t4692 = t1087 * t4691;
@@ -5718,6 +5726,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t5657 = t5656 - t5580;
   const double t5658 = t5657 - t5582;
   if (!(t5658 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5658 >= 3.3720389317368296e-07 * t5654)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5659 = 1.0 / t5658;
   const double t5660 = t1045 * t1113;
   const double t5661 = t955 * t4691;
@@ -6847,6 +6856,7 @@ int hexa_geometry_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t6785 = t6784 - t6692;
   const double t6786 = t6785 - t6694;
   if (!(t6786 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6786 >= 3.3720389317368296e-07 * t6781)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6787 = 1.0 / t6786;
   const double t6788 = t16 * omega[0];
   const double t6789 = t9 * omega[1];
@@ -9848,6 +9858,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t695 = t692 + t694;
   const float t696 = t695 - t683;
   if (!(t696 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t696 >= 0.0100060655f * t695)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t697 = 1.0f / t696;
   const float t698 = t274 * t277;
   const float t699 = t233 * t698;
@@ -9922,6 +9933,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t768 = t767 - t753;
   const float t769 = t768 - t755;
   if (!(t769 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t769 >= 0.0100060655f * t767)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t770 = 1.0f / t769;
   const float t771 = t396 * t403;
   const float t772 = 0.707106769f * t771;
@@ -10014,6 +10026,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t859 = t858 - t843;
   const float t860 = t859 - t845;
   if (!(t860 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t860 >= 0.0100060655f * t857)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t861 = 1.0f / t860;
   const float t862 = t435 * t470;
   const float t863 = t480 * t862;
@@ -10128,6 +10141,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t972 = t971 - t936;
   const float t973 = t972 - t957;
   if (!(t973 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t973 >= 0.0100060655f * t969)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t974 = 1.0f / t973;
   const float t975 = t596 * t603;
   const float t976 = t512 * t975;
@@ -10268,6 +10282,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1111 = t1110 - t1093;
   const float t1112 = t1111 - t1095;
   if (!(t1112 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1112 >= 0.0100060655f * t1107)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1113 = 1.0f / t1112;
   const float t1114 = t681 * t751;
   const float t1115 = t1114 - t736;
@@ -12082,6 +12097,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t2923 = t2917 + t2922;
   const float t2924 = t2923 - t2836;
   if (!(t2924 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2924 >= 0.0330942795f * t2923)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2925 = 1.0f / t2924;
   const float t2926 = t841 * t955;
   const float t2927 = t2926 - t934;
@@ -12931,6 +12947,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t3771 = t3770 - t3586;
   const float t3772 = t3771 - t3683;
   if (!(t3772 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3772 >= 0.0330942795f * t3770)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3773 = 1.0f / t3772;
   const float t3774 = t955 * t1087;
   const float t3775 = t3774 - t1069;
@@ -13849,6 +13866,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t4688 = t4687 - t4602;
   const float t4689 = t4688 - t4604;
   if (!(t4689 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4689 >= 0.0330942795f * t4686)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4690 = 1.0f / t4689;
   const float t4691 = t1087 * t1113;
   const float t4692 = t1087 * t4691;
@@ -14819,6 +14837,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t5657 = t5656 - t5580;
   const float t5658 = t5657 - t5582;
   if (!(t5658 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5658 >= 0.0330942795f * t5654)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5659 = 1.0f / t5658;
   const float t5660 = t1045 * t1113;
   const float t5661 = t955 * t4691;
@@ -15948,6 +15967,7 @@ int hexa_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t6785 = t6784 - t6692;
   const float t6786 = t6785 - t6694;
   if (!(t6786 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6786 >= 0.0330942795f * t6781)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6787 = 1.0f / t6786;
   const float t6788 = t16 * omega[0];
   const float t6789 = t9 * omega[1];

@@ -748,6 +748,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t696 = t693 + t695;
   const double t697 = t696 - t684;
   if (!(t697 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= 3.3717842608558549e-07 * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t698 = 1.0 / t697;
   const double t699 = t235 * t258;
   const double t700 = t283 * t699;
@@ -822,6 +823,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t769 = t768 - t754;
   const double t770 = t769 - t756;
   if (!(t770 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= 3.3717842608558549e-07 * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t771 = 1.0 / t770;
   const double t772 = t398 * t403;
   const double t773 = 0.70710678118654757 * t772;
@@ -914,6 +916,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t860 = t859 - t844;
   const double t861 = t860 - t846;
   if (!(t861 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= 3.3717842608558549e-07 * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t862 = 1.0 / t861;
   const double t863 = t493 * t502;
   const double t864 = 0.70710678118654757 * t863;
@@ -1028,6 +1031,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t973 = t972 - t956;
   const double t974 = t973 - t958;
   if (!(t974 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= 3.3717842608558549e-07 * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t975 = 1.0 / t974;
   const double t976 = t527 * t572;
   const double t977 = t583 * t976;
@@ -1168,6 +1172,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t1112 = t1111 - t1094;
   const double t1113 = t1112 - t1096;
   if (!(t1113 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= 3.3717842608558549e-07 * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1114 = 1.0 / t1113;
   const double t1115 = t682 * t916;
   const double t1116 = t682 * t752;
@@ -3378,6 +3383,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t3320 = t3314 + t3319;
   const double t3321 = t3320 - t3175;
   if (!(t3321 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3321 >= 3.3720389317368296e-07 * t3320)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3322 = 1.0 / t3321;
   const double t3323 = t842 * t954;
   const double t3324 = t3323 - t937;
@@ -4453,6 +4459,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t4394 = t4393 - t4247;
   const double t4395 = t4394 - t4249;
   if (!(t4395 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4395 >= 3.3720389317368296e-07 * t4393)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4396 = 1.0 / t4395;
   const double t4397 = t954 * t1092;
   const double t4398 = t4397 - t1067;
@@ -5627,6 +5634,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t5567 = t5566 - t5427;
   const double t5568 = t5567 - t5429;
   if (!(t5568 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5568 >= 3.3720389317368296e-07 * t5565)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5569 = 1.0 / t5568;
   const double t5570 = t1092 * t1114;
   const double t5571 = t1050 * t5570;
@@ -6879,6 +6887,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t6818 = t6817 - t6699;
   const double t6819 = t6818 - t6701;
   if (!(t6819 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6819 >= 3.3720389317368296e-07 * t6815)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6820 = 1.0 / t6819;
   const double t6821 = t954 * t5570;
   const double t6822 = t1067 * t1114;
@@ -8292,6 +8301,7 @@ int hexa_geometry_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t8230 = t8229 - t8080;
   const double t8231 = t8230 - t8082;
   if (!(t8231 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8231 >= 3.3720389317368296e-07 * t8226)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t8232 = 1.0 / t8231;
   const double t8233 = t10 * omega[0];
   const double t8234 = t3 * omega[1];
@@ -11542,6 +11552,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t696 = t693 + t695;
   const float t697 = t696 - t684;
   if (!(t697 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= 0.0100060655f * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t698 = 1.0f / t697;
   const float t699 = t235 * t258;
   const float t700 = t283 * t699;
@@ -11616,6 +11627,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t769 = t768 - t754;
   const float t770 = t769 - t756;
   if (!(t770 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= 0.0100060655f * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t771 = 1.0f / t770;
   const float t772 = t398 * t403;
   const float t773 = 0.707106769f * t772;
@@ -11708,6 +11720,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t860 = t859 - t844;
   const float t861 = t860 - t846;
   if (!(t861 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= 0.0100060655f * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t862 = 1.0f / t861;
   const float t863 = t493 * t502;
   const float t864 = 0.707106769f * t863;
@@ -11822,6 +11835,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t973 = t972 - t956;
   const float t974 = t973 - t958;
   if (!(t974 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= 0.0100060655f * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t975 = 1.0f / t974;
   const float t976 = t527 * t572;
   const float t977 = t583 * t976;
@@ -11962,6 +11976,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1112 = t1111 - t1094;
   const float t1113 = t1112 - t1096;
   if (!(t1113 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= 0.0100060655f * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1114 = 1.0f / t1113;
   const float t1115 = t682 * t916;
   const float t1116 = t682 * t752;
@@ -14172,6 +14187,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t3320 = t3314 + t3319;
   const float t3321 = t3320 - t3175;
   if (!(t3321 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3321 >= 0.0330942795f * t3320)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3322 = 1.0f / t3321;
   const float t3323 = t842 * t954;
   const float t3324 = t3323 - t937;
@@ -15247,6 +15263,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t4394 = t4393 - t4247;
   const float t4395 = t4394 - t4249;
   if (!(t4395 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4395 >= 0.0330942795f * t4393)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4396 = 1.0f / t4395;
   const float t4397 = t954 * t1092;
   const float t4398 = t4397 - t1067;
@@ -16421,6 +16438,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t5567 = t5566 - t5427;
   const float t5568 = t5567 - t5429;
   if (!(t5568 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5568 >= 0.0330942795f * t5565)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5569 = 1.0f / t5568;
   const float t5570 = t1092 * t1114;
   const float t5571 = t1050 * t5570;
@@ -17673,6 +17691,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t6818 = t6817 - t6699;
   const float t6819 = t6818 - t6701;
   if (!(t6819 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6819 >= 0.0330942795f * t6815)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6820 = 1.0f / t6819;
   const float t6821 = t954 * t5570;
   const float t6822 = t1067 * t1114;
@@ -19086,6 +19105,7 @@ int hexa_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t8230 = t8229 - t8080;
   const float t8231 = t8230 - t8082;
   if (!(t8231 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8231 >= 0.0330942795f * t8226)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t8232 = 1.0f / t8231;
   const float t8233 = t10 * omega[0];
   const float t8234 = t3 * omega[1];

@@ -750,6 +750,7 @@ int hexa_geometry_pipeline_noc_full_d(const double* R, const double* p, const do
   const double t696 = t693 + t695;
   const double t697 = t696 - t684;
   if (!(t697 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= 3.3717842608558549e-07 * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t698 = 1.0 / t697;
   const double t699 = t297 * t304;
   const double t700 = 0.9659258262890682 * t699;
@@ -824,6 +825,7 @@ int hexa_geometry_pipeline_noc_full_d(const double* R, const double* p, const do
   const double t769 = t768 - t739;
   const double t770 = t769 - t756;
   if (!(t770 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= 3.3717842608558549e-07 * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t771 = 1.0 / t770;
   const double t772 = t334 * t383;
   const double t773 = t372 * t772;
@@ -916,6 +918,7 @@ int hexa_geometry_pipeline_noc_full_d(const double* R, const double* p, const do
   const double t860 = t859 - t844;
   const double t861 = t860 - t846;
   if (!(t861 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= 3.3717842608558549e-07 * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t862 = 1.0 / t861;
   const double t863 = t462 * t482;
   const double t864 = t437 * t863;
@@ -1030,6 +1033,7 @@ int hexa_geometry_pipeline_noc_full_d(const double* R, const double* p, const do
   const double t973 = t972 - t956;
   const double t974 = t973 - t958;
   if (!(t974 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= 3.3717842608558549e-07 * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t975 = 1.0 / t974;
   const double t976 = t601 * t604;
   const double t977 = t506 * t976;
@@ -1170,6 +1174,7 @@ int hexa_geometry_pipeline_noc_full_d(const double* R, const double* p, const do
   const double t1112 = t1111 - t1094;
   const double t1113 = t1112 - t1096;
   if (!(t1113 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= 3.3717842608558549e-07 * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1114 = 1.0 / t1113;
   const double t1115 = geometry[4] * t59;
   const double t1116 = geometry[4] * t63;
@@ -4748,6 +4753,7 @@ int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t696 = t693 + t695;
   const float t697 = t696 - t684;
   if (!(t697 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= 0.0100060655f * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t698 = 1.0f / t697;
   const float t699 = t297 * t304;
   const float t700 = 0.965925813f * t699;
@@ -4822,6 +4828,7 @@ int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t769 = t768 - t739;
   const float t770 = t769 - t756;
   if (!(t770 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= 0.0100060655f * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t771 = 1.0f / t770;
   const float t772 = t334 * t383;
   const float t773 = t372 * t772;
@@ -4914,6 +4921,7 @@ int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t860 = t859 - t844;
   const float t861 = t860 - t846;
   if (!(t861 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= 0.0100060655f * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t862 = 1.0f / t861;
   const float t863 = t462 * t482;
   const float t864 = t437 * t863;
@@ -5028,6 +5036,7 @@ int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t973 = t972 - t956;
   const float t974 = t973 - t958;
   if (!(t974 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= 0.0100060655f * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t975 = 1.0f / t974;
   const float t976 = t601 * t604;
   const float t977 = t506 * t976;
@@ -5168,6 +5177,7 @@ int hexa_geometry_pipeline_noc_full_f(const float* R, const float* p, const floa
   const float t1112 = t1111 - t1094;
   const float t1113 = t1112 - t1096;
   if (!(t1113 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= 0.0100060655f * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1114 = 1.0f / t1113;
   const float t1115 = geometry[4] * t59;
   const float t1116 = geometry[4] * t63;

@@ -666,6 +666,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -739,6 +740,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -831,6 +833,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -945,6 +948,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1085,6 +1089,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t602 * t671;
   const double t1035 = t1034 - t656;
@@ -3040,6 +3045,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t2984 = t2945 + t2983;
   const double t2985 = t2984 - t2971;
   if (!(t2985 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2985 >= 3.3720389317368296e-07 * t2984)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2986 = 1.0 / t2985;
   const double t2987 = t761 * t781;
   const double t2988 = t761 * t871;
@@ -3905,6 +3911,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t3848 = t3847 - t3832;
   const double t3849 = t3848 - t3834;
   if (!(t3849 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3849 >= 3.3720389317368296e-07 * t3847)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3850 = 1.0 / t3849;
   const double t3851 = t871 * t1011;
   const double t3852 = t3851 - t984;
@@ -4787,6 +4794,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t4729 = t4728 - t4712;
   const double t4730 = t4729 - t4714;
   if (!(t4730 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4730 >= 3.3720389317368296e-07 * t4727)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4731 = 1.0 / t4730;
   const double t4732 = t1011 * t1033;
   const double t4733 = t1011 * t4732;
@@ -5689,6 +5697,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t5630 = t5629 - t5612;
   const double t5631 = t5630 - t5614;
   if (!(t5631 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5631 >= 3.3720389317368296e-07 * t5627)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5632 = 1.0 / t5631;
   const double t5633 = t911 * t1033;
   const double t5634 = t965 * t1033;
@@ -6609,6 +6618,7 @@ int hexa_inertia_ddm_ki_base_d(const double* R, const double* p, const double* v
   const double t6549 = t6548 - t6530;
   const double t6550 = t6549 - t6532;
   if (!(t6550 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6550 >= 3.3720389317368296e-07 * t6545)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6551 = 1.0 / t6550;
   const double t6552 = t452 * omega[0];
   const double t6553 = t441 * omega[2];
@@ -9074,6 +9084,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -9147,6 +9158,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -9239,6 +9251,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -9353,6 +9366,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -9493,6 +9507,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t602 * t671;
   const float t1035 = t1034 - t656;
@@ -11448,6 +11463,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t2984 = t2945 + t2983;
   const float t2985 = t2984 - t2971;
   if (!(t2985 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2985 >= 0.0330942795f * t2984)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2986 = 1.0f / t2985;
   const float t2987 = t761 * t781;
   const float t2988 = t761 * t871;
@@ -12313,6 +12329,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t3848 = t3847 - t3832;
   const float t3849 = t3848 - t3834;
   if (!(t3849 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3849 >= 0.0330942795f * t3847)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3850 = 1.0f / t3849;
   const float t3851 = t871 * t1011;
   const float t3852 = t3851 - t984;
@@ -13195,6 +13212,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t4729 = t4728 - t4712;
   const float t4730 = t4729 - t4714;
   if (!(t4730 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4730 >= 0.0330942795f * t4727)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4731 = 1.0f / t4730;
   const float t4732 = t1011 * t1033;
   const float t4733 = t1011 * t4732;
@@ -14097,6 +14115,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t5630 = t5629 - t5612;
   const float t5631 = t5630 - t5614;
   if (!(t5631 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5631 >= 0.0330942795f * t5627)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5632 = 1.0f / t5631;
   const float t5633 = t911 * t1033;
   const float t5634 = t965 * t1033;
@@ -15017,6 +15036,7 @@ int hexa_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, c
   const float t6549 = t6548 - t6530;
   const float t6550 = t6549 - t6532;
   if (!(t6550 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6550 >= 0.0330942795f * t6545)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6551 = 1.0f / t6550;
   const float t6552 = t452 * omega[0];
   const float t6553 = t441 * omega[2];

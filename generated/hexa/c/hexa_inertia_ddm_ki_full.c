@@ -666,6 +666,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -739,6 +740,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -831,6 +833,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -945,6 +948,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1085,6 +1089,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t517 * t522;
   const double t1035 = t525 * t1034;
@@ -3235,6 +3240,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t3179 = t3135 + t3178;
   const double t3180 = t3179 - t3145;
   if (!(t3180 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3180 >= 3.3720389317368296e-07 * t3179)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3181 = 1.0 / t3180;
   const double t3182 = t761 * t781;
   const double t3183 = t761 * t871;
@@ -4243,6 +4249,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t4186 = t4185 - t4112;
   const double t4187 = t4186 - t4151;
   if (!(t4187 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4187 >= 3.3720389317368296e-07 * t4185)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4188 = 1.0 / t4187;
   const double t4189 = t871 * t1011;
   const double t4190 = t4189 - t984;
@@ -5287,6 +5294,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t5229 = t5228 - t5191;
   const double t5230 = t5229 - t5193;
   if (!(t5230 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5230 >= 3.3720389317368296e-07 * t5227)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5231 = 1.0 / t5230;
   const double t5232 = t1011 * t1033;
   const double t5233 = t911 * t5232;
@@ -6370,6 +6378,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t6311 = t6310 - t6272;
   const double t6312 = t6311 - t6274;
   if (!(t6312 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6312 >= 3.3720389317368296e-07 * t6308)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6313 = 1.0 / t6312;
   const double t6314 = t965 * t1033;
   const double t6315 = t871 * t5232;
@@ -7494,6 +7503,7 @@ int hexa_inertia_ddm_ki_full_d(const double* R, const double* p, const double* v
   const double t7434 = t7433 - t7394;
   const double t7435 = t7434 - t7396;
   if (!(t7435 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7435 >= 3.3720389317368296e-07 * t7430)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t7436 = 1.0 / t7435;
   const double t7437 = t17 * omega[0];
   const double t7438 = t2 * omega[2];
@@ -10217,6 +10227,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -10290,6 +10301,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -10382,6 +10394,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -10496,6 +10509,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -10636,6 +10650,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t517 * t522;
   const float t1035 = t525 * t1034;
@@ -12786,6 +12801,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t3179 = t3135 + t3178;
   const float t3180 = t3179 - t3145;
   if (!(t3180 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3180 >= 0.0330942795f * t3179)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3181 = 1.0f / t3180;
   const float t3182 = t761 * t781;
   const float t3183 = t761 * t871;
@@ -13794,6 +13810,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t4186 = t4185 - t4112;
   const float t4187 = t4186 - t4151;
   if (!(t4187 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4187 >= 0.0330942795f * t4185)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4188 = 1.0f / t4187;
   const float t4189 = t871 * t1011;
   const float t4190 = t4189 - t984;
@@ -14838,6 +14855,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t5229 = t5228 - t5191;
   const float t5230 = t5229 - t5193;
   if (!(t5230 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5230 >= 0.0330942795f * t5227)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5231 = 1.0f / t5230;
   const float t5232 = t1011 * t1033;
   const float t5233 = t911 * t5232;
@@ -15921,6 +15939,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t6311 = t6310 - t6272;
   const float t6312 = t6311 - t6274;
   if (!(t6312 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6312 >= 0.0330942795f * t6308)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6313 = 1.0f / t6312;
   const float t6314 = t965 * t1033;
   const float t6315 = t871 * t5232;
@@ -17045,6 +17064,7 @@ int hexa_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, c
   const float t7434 = t7433 - t7394;
   const float t7435 = t7434 - t7396;
   if (!(t7435 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7435 >= 0.0330942795f * t7430)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t7436 = 1.0f / t7435;
   const float t7437 = t17 * omega[0];
   const float t7438 = t2 * omega[2];

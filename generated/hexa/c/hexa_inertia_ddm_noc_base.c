@@ -666,6 +666,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -739,6 +740,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -831,6 +833,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -945,6 +948,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1085,6 +1089,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t602 * t671;
   const double t1035 = t1034 - t656;
@@ -2884,6 +2889,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t2828 = t2822 + t2827;
   const double t2829 = t2828 - t2741;
   if (!(t2829 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2829 >= 3.3720389317368296e-07 * t2828)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t2830 = 1.0 / t2829;
   const double t2831 = t761 * t871;
   const double t2832 = t2831 - t850;
@@ -3735,6 +3741,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t3678 = t3677 - t3493;
   const double t3679 = t3678 - t3590;
   if (!(t3679 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3679 >= 3.3720389317368296e-07 * t3677)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t3680 = 1.0 / t3679;
   const double t3681 = t871 * t1011;
   const double t3682 = t3681 - t984;
@@ -4655,6 +4662,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t4597 = t4596 - t4511;
   const double t4598 = t4597 - t4513;
   if (!(t4598 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4598 >= 3.3720389317368296e-07 * t4595)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t4599 = 1.0 / t4598;
   const double t4600 = t1011 * t1033;
   const double t4601 = t911 * t4600;
@@ -5624,6 +5632,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t5565 = t5564 - t5488;
   const double t5566 = t5565 - t5490;
   if (!(t5566 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5566 >= 3.3720389317368296e-07 * t5562)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t5567 = 1.0 / t5566;
   const double t5568 = t911 * t1033;
   const double t5569 = t965 * t1033;
@@ -6754,6 +6763,7 @@ int hexa_inertia_ddm_noc_base_d(const double* R, const double* p, const double* 
   const double t6694 = t6693 - t6601;
   const double t6695 = t6694 - t6603;
   if (!(t6695 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6695 >= 3.3720389317368296e-07 * t6690)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t6696 = 1.0 / t6695;
   const double t6697 = t17 * omega[0];
   const double t6698 = t2 * omega[2];
@@ -9687,6 +9697,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -9760,6 +9771,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -9852,6 +9864,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -9966,6 +9979,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -10106,6 +10120,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t602 * t671;
   const float t1035 = t1034 - t656;
@@ -11905,6 +11920,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t2828 = t2822 + t2827;
   const float t2829 = t2828 - t2741;
   if (!(t2829 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2829 >= 0.0330942795f * t2828)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t2830 = 1.0f / t2829;
   const float t2831 = t761 * t871;
   const float t2832 = t2831 - t850;
@@ -12756,6 +12772,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t3678 = t3677 - t3493;
   const float t3679 = t3678 - t3590;
   if (!(t3679 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3679 >= 0.0330942795f * t3677)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t3680 = 1.0f / t3679;
   const float t3681 = t871 * t1011;
   const float t3682 = t3681 - t984;
@@ -13676,6 +13693,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t4597 = t4596 - t4511;
   const float t4598 = t4597 - t4513;
   if (!(t4598 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4598 >= 0.0330942795f * t4595)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t4599 = 1.0f / t4598;
   const float t4600 = t1011 * t1033;
   const float t4601 = t911 * t4600;
@@ -14645,6 +14663,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t5565 = t5564 - t5488;
   const float t5566 = t5565 - t5490;
   if (!(t5566 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5566 >= 0.0330942795f * t5562)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t5567 = 1.0f / t5566;
   const float t5568 = t911 * t1033;
   const float t5569 = t965 * t1033;
@@ -15775,6 +15794,7 @@ int hexa_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v, 
   const float t6694 = t6693 - t6601;
   const float t6695 = t6694 - t6603;
   if (!(t6695 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6695 >= 0.0330942795f * t6690)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t6696 = 1.0f / t6695;
   const float t6697 = t17 * omega[0];
   const float t6698 = t2 * omega[2];

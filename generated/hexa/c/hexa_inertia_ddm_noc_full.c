@@ -666,6 +666,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t616 = t613 + t615;
   const double t617 = t616 - t604;
   if (!(t617 >= 2.6770025490973527e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 3.3717842608558549e-07 * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const double t618 = 1.0 / t617;
   const double t619 = t260 * t267;
   const double t620 = t185 * t619;
@@ -739,6 +740,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t688 = t687 - t673;
   const double t689 = t688 - t675;
   if (!(t689 >= 2.6770904051833031e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 3.3717842608558549e-07 * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t350 * t357;
   const double t692 = 0.70710678118654757 * t691;
@@ -831,6 +833,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t779 = t778 - t763;
   const double t780 = t779 - t765;
   if (!(t780 >= 2.435436915584391e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 3.3717842608558549e-07 * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const double t781 = 1.0 / t780;
   const double t782 = t431 * t440;
   const double t783 = t366 * t782;
@@ -945,6 +948,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t892 = t891 - t875;
   const double t893 = t892 - t877;
   if (!(t893 >= 2.0932492511809898e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 3.3717842608558549e-07 * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const double t894 = 1.0 / t893;
   const double t895 = t520 * t525;
   const double t896 = 0.9659258262890682 * t895;
@@ -1085,6 +1089,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t1031 = t1030 - t1013;
   const double t1032 = t1031 - t1015;
   if (!(t1032 >= 1.865507087093322e-10)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 3.3717842608558549e-07 * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const double t1033 = 1.0 / t1032;
   const double t1034 = t602 * t671;
   const double t1035 = t1034 - t656;
@@ -3294,6 +3299,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t3238 = t3232 + t3237;
   const double t3239 = t3238 - t3094;
   if (!(t3239 >= 1.0439717947142084e-14)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3239 >= 3.3720389317368296e-07 * t3238)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t3240 = 1.0 / t3239;
   const double t3241 = t761 * t871;
   const double t3242 = t3241 - t850;
@@ -4370,6 +4376,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t4313 = t4312 - t4166;
   const double t4314 = t4313 - t4168;
   if (!(t4314 >= 7.6065697580869706e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4314 >= 3.3720389317368296e-07 * t4312)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t4315 = 1.0 / t4314;
   const double t4316 = t871 * t1011;
   const double t4317 = t4316 - t984;
@@ -5540,6 +5547,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t5482 = t5481 - t5228;
   const double t5483 = t5482 - t5344;
   if (!(t5483 >= 8.065492280260106e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5483 >= 3.3720389317368296e-07 * t5480)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t5484 = 1.0 / t5483;
   const double t5485 = t1011 * t1033;
   const double t5486 = t911 * t5485;
@@ -6793,6 +6801,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t6734 = t6733 - t6615;
   const double t6735 = t6734 - t6617;
   if (!(t6735 >= 6.7065304908915837e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6735 >= 3.3720389317368296e-07 * t6731)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t6736 = 1.0 / t6735;
   const double t6737 = t911 * t1033;
   const double t6738 = t965 * t1033;
@@ -8205,6 +8214,7 @@ int hexa_inertia_ddm_noc_full_d(const double* R, const double* p, const double* 
   const double t8145 = t8144 - t7995;
   const double t8146 = t8145 - t7997;
   if (!(t8146 >= 6.6188028244066043e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8146 >= 3.3720389317368296e-07 * t8141)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t8147 = 1.0 / t8146;
   const double t8148 = t17 * omega[0];
   const double t8149 = t2 * omega[2];
@@ -11393,6 +11403,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t616 = t613 + t615;
   const float t617 = t616 - t604;
   if (!(t617 >= 0.130713016f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= 0.0100060655f * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const float t618 = 1.0f / t617;
   const float t619 = t260 * t267;
   const float t620 = t185 * t619;
@@ -11466,6 +11477,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t688 = t687 - t673;
   const float t689 = t688 - t675;
   if (!(t689 >= 0.130717307f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= 0.0100060655f * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t350 * t357;
   const float t692 = 0.707106769f * t691;
@@ -11558,6 +11570,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t779 = t778 - t763;
   const float t780 = t779 - t765;
   if (!(t780 >= 0.118917815f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= 0.0100060655f * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const float t781 = 1.0f / t780;
   const float t782 = t431 * t440;
   const float t783 = t366 * t782;
@@ -11672,6 +11685,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t892 = t891 - t875;
   const float t893 = t892 - t877;
   if (!(t893 >= 0.102209434f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= 0.0100060655f * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const float t894 = 1.0f / t893;
   const float t895 = t520 * t525;
   const float t896 = 0.965925813f * t895;
@@ -11812,6 +11826,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t1031 = t1030 - t1013;
   const float t1032 = t1031 - t1015;
   if (!(t1032 >= 0.0910892114f)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= 0.0100060655f * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const float t1033 = 1.0f / t1032;
   const float t1034 = t602 * t671;
   const float t1035 = t1034 - t656;
@@ -14021,6 +14036,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t3238 = t3232 + t3237;
   const float t3239 = t3238 - t3094;
   if (!(t3239 >= 5.09751862e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3239 >= 0.0330942795f * t3238)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t3240 = 1.0f / t3239;
   const float t3241 = t761 * t871;
   const float t3242 = t3241 - t850;
@@ -15097,6 +15113,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t4313 = t4312 - t4166;
   const float t4314 = t4313 - t4168;
   if (!(t4314 >= 3.71414535e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4314 >= 0.0330942795f * t4312)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t4315 = 1.0f / t4314;
   const float t4316 = t871 * t1011;
   const float t4317 = t4316 - t984;
@@ -16267,6 +16284,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t5482 = t5481 - t5228;
   const float t5483 = t5482 - t5344;
   if (!(t5483 >= 3.93822847e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5483 >= 0.0330942795f * t5480)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t5484 = 1.0f / t5483;
   const float t5485 = t1011 * t1033;
   const float t5486 = t911 * t5485;
@@ -17520,6 +17538,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t6734 = t6733 - t6615;
   const float t6735 = t6734 - t6617;
   if (!(t6735 >= 3.27467319e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6735 >= 0.0330942795f * t6731)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t6736 = 1.0f / t6735;
   const float t6737 = t911 * t1033;
   const float t6738 = t965 * t1033;
@@ -18932,6 +18951,7 @@ int hexa_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v, 
   const float t8145 = t8144 - t7995;
   const float t8146 = t8145 - t7997;
   if (!(t8146 >= 3.23183735e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8146 >= 0.0330942795f * t8141)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t8147 = 1.0f / t8146;
   const float t8148 = t17 * omega[0];
   const float t8149 = t2 * omega[2];

@@ -31,7 +31,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 3813, div 36, add 2745, atan2 6, sqrt 24.
+// Operations: mul 3823, div 36, add 2745, atan2 6, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -700,6 +700,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t616 = t613 + t615;
   const T t617 = t616 - t604;
   if (!(t617 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t618 = T(1.0) / t617;
   const T t619 = t260 * t267;
   const T t620 = t185 * t619;
@@ -773,6 +774,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t688 = t687 - t673;
   const T t689 = t688 - t675;
   if (!(t689 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t690 = T(1.0) / t689;
   const T t691 = t350 * t357;
   const T t692 = T(0.70710678118654757) * t691;
@@ -865,6 +867,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t779 = t778 - t763;
   const T t780 = t779 - t765;
   if (!(t780 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t781 = T(1.0) / t780;
   const T t782 = t431 * t440;
   const T t783 = t366 * t782;
@@ -979,6 +982,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t892 = t891 - t875;
   const T t893 = t892 - t877;
   if (!(t893 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t894 = T(1.0) / t893;
   const T t895 = t520 * t525;
   const T t896 = T(0.9659258262890682) * t895;
@@ -1119,6 +1123,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1031 = t1030 - t1013;
   const T t1032 = t1031 - t1015;
   if (!(t1032 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1033 = T(1.0) / t1032;
   const T t1034 = t602 * t671;
   const T t1035 = t1034 - t656;
@@ -2698,6 +2703,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2608 = t2588 + t2607;
   const T t2609 = t2608 - t2605;
   if (!(t2609 >= guard_threshold<T>(1.0439717947142084e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2609 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2608)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2610 = T(1.0) / t2609;
   const T t2611 = t761 * t781;
   const T t2612 = t761 * t871;
@@ -3372,6 +3378,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3281 = t3280 - t3269;
   const T t3282 = t3281 - t3277;
   if (!(t3282 >= guard_threshold<T>(7.6065697580869706e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3282 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3280)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3283 = T(1.0) / t3282;
   const T t3284 = t871 * t1011;
   const T t3285 = t3284 - t984;
@@ -4052,6 +4059,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3960 = t3959 - t3953;
   const T t3961 = t3960 - t3955;
   if (!(t3961 >= guard_threshold<T>(8.065492280260106e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3961 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3958)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t3962 = T(1.0) / t3961;
   const T t3963 = t1011 * t1033;
   const T t3964 = t1011 * t3963;
@@ -4737,6 +4745,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4644 = t4643 - t4636;
   const T t4645 = t4644 - t4638;
   if (!(t4645 >= guard_threshold<T>(6.7065304908915837e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4645 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4641)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t4646 = T(1.0) / t4645;
   const T t4647 = t965 * t1033;
   const T t4648 = t871 * t3963;
@@ -5433,6 +5442,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5339 = t5338 - t5330;
   const T t5340 = t5339 - t5332;
   if (!(t5340 >= guard_threshold<T>(6.6188028244066043e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5340 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5335)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t5341 = T(1.0) / t5340;
   const T t5342 = T(0.25881904510252074) * t528;
   const T t5343 = T(0.9659258262890682) * t47;

@@ -31,7 +31,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4471, div 36, add 2815, atan2 6, sqrt 24.
+// Operations: mul 4481, div 36, add 2815, atan2 6, sqrt 24.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -700,6 +700,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t616 = t613 + t615;
   const T t617 = t616 - t604;
   if (!(t617 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t618 = T(1.0) / t617;
   const T t619 = t260 * t267;
   const T t620 = t185 * t619;
@@ -773,6 +774,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t688 = t687 - t673;
   const T t689 = t688 - t675;
   if (!(t689 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t690 = T(1.0) / t689;
   const T t691 = t350 * t357;
   const T t692 = T(0.70710678118654757) * t691;
@@ -865,6 +867,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t779 = t778 - t763;
   const T t780 = t779 - t765;
   if (!(t780 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t781 = T(1.0) / t780;
   const T t782 = t431 * t440;
   const T t783 = t366 * t782;
@@ -979,6 +982,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t892 = t891 - t875;
   const T t893 = t892 - t877;
   if (!(t893 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t894 = T(1.0) / t893;
   const T t895 = t520 * t525;
   const T t896 = T(0.9659258262890682) * t895;
@@ -1119,6 +1123,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1031 = t1030 - t1013;
   const T t1032 = t1031 - t1015;
   if (!(t1032 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1033 = T(1.0) / t1032;
   const T t1034 = t602 * t671;
   const T t1035 = t1034 - t656;
@@ -2614,6 +2619,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2524 = t2518 + t2523;
   const T t2525 = t2524 - t2424;
   if (!(t2525 >= guard_threshold<T>(1.0439717947142084e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2525 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2524)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2526 = T(1.0) / t2525;
   const T t2527 = t761 * t871;
   const T t2528 = t2527 - t850;
@@ -3264,6 +3270,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3173 = t3172 - t3070;
   const T t3174 = t3173 - t3072;
   if (!(t3174 >= guard_threshold<T>(7.6065697580869706e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3174 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3172)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3175 = T(1.0) / t3174;
   const T t3176 = t871 * t1011;
   const T t3177 = t3176 - t984;
@@ -3955,6 +3962,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3863 = t3862 - t3766;
   const T t3864 = t3863 - t3768;
   if (!(t3864 >= guard_threshold<T>(8.065492280260106e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t3864 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3861)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t3865 = T(1.0) / t3864;
   const T t3866 = t1011 * t1033;
   const T t3867 = t911 * t3866;
@@ -4694,6 +4702,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4601 = t4600 - t4508;
   const T t4602 = t4601 - t4510;
   if (!(t4602 >= guard_threshold<T>(6.7065304908915837e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t4602 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4598)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t4603 = T(1.0) / t4602;
   const T t4604 = t911 * t1033;
   const T t4605 = t965 * t1033;
@@ -5513,6 +5522,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5419 = t5418 - t5313;
   const T t5420 = t5419 - t5315;
   if (!(t5420 >= guard_threshold<T>(6.6188028244066043e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t5420 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5415)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t5421 = T(1.0) / t5420;
   const T t5422 = t452 * omega[0];
   const T t5423 = t441 * omega[2];

@@ -33,7 +33,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4962, div 42, add 3396, atan2 6, sqrt 30.
+// Operations: mul 4972, div 42, add 3396, atan2 6, sqrt 30.
 // Checks first: 142 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -785,6 +785,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t695 = t692 + t694;
   const T t696 = t695 - t683;
   if (!(t696 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t696 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t695)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t697 = T(1.0) / t696;
   const T t698 = t274 * t277;
   const T t699 = t233 * t698;
@@ -859,6 +860,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t768 = t767 - t753;
   const T t769 = t768 - t755;
   if (!(t769 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t769 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t767)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t770 = T(1.0) / t769;
   const T t771 = t396 * t403;
   const T t772 = T(0.70710678118654757) * t771;
@@ -951,6 +953,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t859 = t858 - t843;
   const T t860 = t859 - t845;
   if (!(t860 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t860 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t857)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t861 = T(1.0) / t860;
   const T t862 = t435 * t470;
   const T t863 = t480 * t862;
@@ -1065,6 +1068,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t972 = t971 - t936;
   const T t973 = t972 - t957;
   if (!(t973 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t973 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t969)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t974 = T(1.0) / t973;
   const T t975 = t596 * t603;
   const T t976 = t512 * t975;
@@ -1205,6 +1209,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1111 = t1110 - t1093;
   const T t1112 = t1111 - t1095;
   if (!(t1112 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1112 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1107)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1113 = T(1.0) / t1112;
   const T t1114 = t85 * t91;
   const T t1115 = t83 * t98;
@@ -3151,6 +3156,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3055 = t3029 + t3054;
   const T t3056 = t3055 - t3042;
   if (!(t3056 >= guard_threshold<T>(1.0439717947142084e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3056 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3055)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3057 = T(1.0) / t3056;
   const T t3058 = t841 * t955;
   const T t3059 = t3058 - t934;
@@ -4020,6 +4026,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3923 = t3922 - t3891;
   const T t3924 = t3923 - t3909;
   if (!(t3924 >= guard_threshold<T>(7.6065697580869706e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3924 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3922)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3925 = T(1.0) / t3924;
   const T t3926 = t955 * t1087;
   const T t3927 = t3926 - t1069;
@@ -4904,6 +4911,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4806 = t4805 - t4771;
   const T t4807 = t4806 - t4791;
   if (!(t4807 >= guard_threshold<T>(8.065492280260106e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4807 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4804)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4808 = T(1.0) / t4807;
   const T t4809 = t1087 * t1113;
   const T t4810 = t1087 * t4809;
@@ -5815,6 +5823,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5716 = t5715 - t5698;
   const T t5717 = t5716 - t5700;
   if (!(t5717 >= guard_threshold<T>(6.7065304908915837e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5717 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5713)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5718 = T(1.0) / t5717;
   const T t5719 = t1045 * t1113;
   const T t5720 = t955 * t4809;
@@ -6740,6 +6749,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6640 = t6639 - t6621;
   const T t6641 = t6640 - t6623;
   if (!(t6641 >= guard_threshold<T>(6.6188028244066043e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6641 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6636)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6642 = T(1.0) / t6641;
   const T t6643 = t505 * omega[0];
   const T t6644 = t512 * omega[1];

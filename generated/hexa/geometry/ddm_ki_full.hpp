@@ -33,7 +33,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5563, div 42, add 3942, atan2 6, sqrt 30.
+// Operations: mul 5573, div 42, add 3942, atan2 6, sqrt 30.
 // Checks first: 250 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -786,6 +786,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t696 = t693 + t695;
   const T t697 = t696 - t684;
   if (!(t697 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t698 = T(1.0) / t697;
   const T t699 = t235 * t258;
   const T t700 = t283 * t699;
@@ -860,6 +861,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t769 = t768 - t754;
   const T t770 = t769 - t756;
   if (!(t770 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t771 = T(1.0) / t770;
   const T t772 = t398 * t403;
   const T t773 = T(0.70710678118654757) * t772;
@@ -952,6 +954,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t860 = t859 - t844;
   const T t861 = t860 - t846;
   if (!(t861 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t862 = T(1.0) / t861;
   const T t863 = t493 * t502;
   const T t864 = T(0.70710678118654757) * t863;
@@ -1066,6 +1069,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t973 = t972 - t956;
   const T t974 = t973 - t958;
   if (!(t974 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t975 = T(1.0) / t974;
   const T t976 = t527 * t572;
   const T t977 = t583 * t976;
@@ -1206,6 +1210,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1112 = t1111 - t1094;
   const T t1113 = t1112 - t1096;
   if (!(t1113 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1114 = T(1.0) / t1113;
   const T t1115 = t682 * t752;
   const T t1116 = t1115 - t737;
@@ -3355,6 +3360,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3259 = t3212 + t3258;
   const T t3260 = t3259 - t3225;
   if (!(t3260 >= guard_threshold<T>(1.0439717947142084e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3260 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3259)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3261 = T(1.0) / t3260;
   const T t3262 = t842 * t954;
   const T t3263 = t3262 - t937;
@@ -4366,6 +4372,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4269 = t4268 - t4232;
   const T t4270 = t4269 - t4234;
   if (!(t4270 >= guard_threshold<T>(7.6065697580869706e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4270 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4268)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4271 = T(1.0) / t4270;
   const T t4272 = t954 * t1092;
   const T t4273 = t4272 - t1067;
@@ -5419,6 +5426,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5321 = t5320 - t5244;
   const T t5322 = t5321 - t5285;
   if (!(t5322 >= guard_threshold<T>(8.065492280260106e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5322 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5319)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5323 = T(1.0) / t5322;
   const T t5324 = t1092 * t1114;
   const T t5325 = t994 * t5324;
@@ -6506,6 +6514,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6407 = t6406 - t6368;
   const T t6408 = t6407 - t6370;
   if (!(t6408 >= guard_threshold<T>(6.7065304908915837e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6408 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6404)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t6409 = T(1.0) / t6408;
   const T t6410 = t954 * t5324;
   const T t6411 = t1067 * t1114;
@@ -7635,6 +7644,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t7535 = t7534 - t7495;
   const T t7536 = t7535 - t7497;
   if (!(t7536 >= guard_threshold<T>(6.6188028244066043e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t7536 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t7531)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t7537 = T(1.0) / t7536;
   const T t7538 = t10 * omega[0];
   const T t7539 = t3 * omega[1];

@@ -33,7 +33,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5383, div 42, add 3572, atan2 6, sqrt 30.
+// Operations: mul 5393, div 42, add 3572, atan2 6, sqrt 30.
 // Checks first: 142 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -785,6 +785,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t695 = t692 + t694;
   const T t696 = t695 - t683;
   if (!(t696 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t696 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t695)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t697 = T(1.0) / t696;
   const T t698 = t274 * t277;
   const T t699 = t233 * t698;
@@ -859,6 +860,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t768 = t767 - t753;
   const T t769 = t768 - t755;
   if (!(t769 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t769 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t767)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t770 = T(1.0) / t769;
   const T t771 = t396 * t403;
   const T t772 = T(0.70710678118654757) * t771;
@@ -951,6 +953,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t859 = t858 - t843;
   const T t860 = t859 - t845;
   if (!(t860 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t860 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t857)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t861 = T(1.0) / t860;
   const T t862 = t435 * t470;
   const T t863 = t480 * t862;
@@ -1065,6 +1068,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t972 = t971 - t936;
   const T t973 = t972 - t957;
   if (!(t973 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t973 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t969)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t974 = T(1.0) / t973;
   const T t975 = t596 * t603;
   const T t976 = t512 * t975;
@@ -1205,6 +1209,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1111 = t1110 - t1093;
   const T t1112 = t1111 - t1095;
   if (!(t1112 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1112 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1107)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1113 = T(1.0) / t1112;
   const T t1114 = t681 * t751;
   const T t1115 = t1114 - t736;
@@ -3019,6 +3024,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2923 = t2917 + t2922;
   const T t2924 = t2923 - t2836;
   if (!(t2924 >= guard_threshold<T>(1.0439717947142084e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2924 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2923)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2925 = T(1.0) / t2924;
   const T t2926 = t841 * t955;
   const T t2927 = t2926 - t934;
@@ -3868,6 +3874,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3771 = t3770 - t3586;
   const T t3772 = t3771 - t3683;
   if (!(t3772 >= guard_threshold<T>(7.6065697580869706e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3772 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3770)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3773 = T(1.0) / t3772;
   const T t3774 = t955 * t1087;
   const T t3775 = t3774 - t1069;
@@ -4786,6 +4793,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4688 = t4687 - t4602;
   const T t4689 = t4688 - t4604;
   if (!(t4689 >= guard_threshold<T>(8.065492280260106e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4689 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4686)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4690 = T(1.0) / t4689;
   const T t4691 = t1087 * t1113;
   const T t4692 = t1087 * t4691;
@@ -5756,6 +5764,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5657 = t5656 - t5580;
   const T t5658 = t5657 - t5582;
   if (!(t5658 >= guard_threshold<T>(6.7065304908915837e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5658 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5654)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5659 = T(1.0) / t5658;
   const T t5660 = t1045 * t1113;
   const T t5661 = t955 * t4691;
@@ -6885,6 +6894,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6785 = t6784 - t6692;
   const T t6786 = t6785 - t6694;
   if (!(t6786 >= guard_threshold<T>(6.6188028244066043e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6786 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6781)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6787 = T(1.0) / t6786;
   const T t6788 = t16 * omega[0];
   const T t6789 = t9 * omega[1];

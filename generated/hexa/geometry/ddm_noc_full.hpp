@@ -33,7 +33,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 6241, div 42, add 4407, atan2 6, sqrt 30.
+// Operations: mul 6251, div 42, add 4407, atan2 6, sqrt 30.
 // Checks first: 250 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -786,6 +786,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t696 = t693 + t695;
   const T t697 = t696 - t684;
   if (!(t697 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t698 = T(1.0) / t697;
   const T t699 = t235 * t258;
   const T t700 = t283 * t699;
@@ -860,6 +861,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t769 = t768 - t754;
   const T t770 = t769 - t756;
   if (!(t770 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t771 = T(1.0) / t770;
   const T t772 = t398 * t403;
   const T t773 = T(0.70710678118654757) * t772;
@@ -952,6 +954,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t860 = t859 - t844;
   const T t861 = t860 - t846;
   if (!(t861 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t862 = T(1.0) / t861;
   const T t863 = t493 * t502;
   const T t864 = T(0.70710678118654757) * t863;
@@ -1066,6 +1069,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t973 = t972 - t956;
   const T t974 = t973 - t958;
   if (!(t974 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t975 = T(1.0) / t974;
   const T t976 = t527 * t572;
   const T t977 = t583 * t976;
@@ -1206,6 +1210,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1112 = t1111 - t1094;
   const T t1113 = t1112 - t1096;
   if (!(t1113 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1114 = T(1.0) / t1113;
   const T t1115 = t682 * t916;
   const T t1116 = t682 * t752;
@@ -3416,6 +3421,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3320 = t3314 + t3319;
   const T t3321 = t3320 - t3175;
   if (!(t3321 >= guard_threshold<T>(1.0439717947142084e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t3321 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3320)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t3322 = T(1.0) / t3321;
   const T t3323 = t842 * t954;
   const T t3324 = t3323 - t937;
@@ -4491,6 +4497,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4394 = t4393 - t4247;
   const T t4395 = t4394 - t4249;
   if (!(t4395 >= guard_threshold<T>(7.6065697580869706e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t4395 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4393)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t4396 = T(1.0) / t4395;
   const T t4397 = t954 * t1092;
   const T t4398 = t4397 - t1067;
@@ -5665,6 +5672,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5567 = t5566 - t5427;
   const T t5568 = t5567 - t5429;
   if (!(t5568 >= guard_threshold<T>(8.065492280260106e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t5568 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5565)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t5569 = T(1.0) / t5568;
   const T t5570 = t1092 * t1114;
   const T t5571 = t1050 * t5570;
@@ -6917,6 +6925,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6818 = t6817 - t6699;
   const T t6819 = t6818 - t6701;
   if (!(t6819 >= guard_threshold<T>(6.7065304908915837e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t6819 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6815)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t6820 = T(1.0) / t6819;
   const T t6821 = t954 * t5570;
   const T t6822 = t1067 * t1114;
@@ -8330,6 +8339,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t8230 = t8229 - t8080;
   const T t8231 = t8230 - t8082;
   if (!(t8231 >= guard_threshold<T>(6.6188028244066043e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t8231 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t8226)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t8232 = T(1.0) / t8231;
   const T t8233 = t10 * omega[0];
   const T t8234 = t3 * omega[1];

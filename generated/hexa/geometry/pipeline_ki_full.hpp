@@ -35,7 +35,7 @@ struct pipeline_ki_full_signature {
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1994, div 36, add 1252, atan2 18, sqrt 30.
+// Operations: mul 1999, div 36, add 1252, atan2 18, sqrt 30.
 // Checks first: 250 isfinite on the input elements (not counted).
 template <class T>
 int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* geometry, const T* chi, T* q, T* lambda, T* tau) {
@@ -790,6 +790,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t696 = t693 + t695;
   const T t697 = t696 - t684;
   if (!(t697 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t697 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t696)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t698 = T(1.0) / t697;
   const T t699 = t297 * t304;
   const T t700 = T(0.9659258262890682) * t699;
@@ -864,6 +865,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t769 = t768 - t739;
   const T t770 = t769 - t756;
   if (!(t770 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t770 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t768)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t771 = T(1.0) / t770;
   const T t772 = t334 * t383;
   const T t773 = t372 * t772;
@@ -956,6 +958,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t860 = t859 - t844;
   const T t861 = t860 - t846;
   if (!(t861 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t861 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t858)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t862 = T(1.0) / t861;
   const T t863 = t462 * t482;
   const T t864 = t437 * t863;
@@ -1070,6 +1073,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t973 = t972 - t956;
   const T t974 = t973 - t958;
   if (!(t974 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t974 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t970)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t975 = T(1.0) / t974;
   const T t976 = t601 * t604;
   const T t977 = t506 * t976;
@@ -1210,6 +1214,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t1112 = t1111 - t1094;
   const T t1113 = t1112 - t1096;
   if (!(t1113 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1113 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1108)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1114 = T(1.0) / t1113;
   const T t1115 = geometry[4] * t59;
   const T t1116 = geometry[4] * t63;

@@ -32,7 +32,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 4886, div 36, add 3390, atan2 6, sqrt 24.
+// Operations: mul 4896, div 36, add 3390, atan2 6, sqrt 24.
 // Checks first: 112 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -703,6 +703,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t616 = t613 + t615;
   const T t617 = t616 - t604;
   if (!(t617 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t618 = T(1.0) / t617;
   const T t619 = t260 * t267;
   const T t620 = t185 * t619;
@@ -776,6 +777,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t688 = t687 - t673;
   const T t689 = t688 - t675;
   if (!(t689 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t690 = T(1.0) / t689;
   const T t691 = t350 * t357;
   const T t692 = T(0.70710678118654757) * t691;
@@ -868,6 +870,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t779 = t778 - t763;
   const T t780 = t779 - t765;
   if (!(t780 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t781 = T(1.0) / t780;
   const T t782 = t431 * t440;
   const T t783 = t366 * t782;
@@ -982,6 +985,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t892 = t891 - t875;
   const T t893 = t892 - t877;
   if (!(t893 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t894 = T(1.0) / t893;
   const T t895 = t520 * t525;
   const T t896 = T(0.9659258262890682) * t895;
@@ -1122,6 +1126,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1031 = t1030 - t1013;
   const T t1032 = t1031 - t1015;
   if (!(t1032 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1033 = T(1.0) / t1032;
   const T t1034 = t602 * t671;
   const T t1035 = t1034 - t656;
@@ -3077,6 +3082,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2984 = t2945 + t2983;
   const T t2985 = t2984 - t2971;
   if (!(t2985 >= guard_threshold<T>(1.0439717947142084e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2985 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2984)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2986 = T(1.0) / t2985;
   const T t2987 = t761 * t781;
   const T t2988 = t761 * t871;
@@ -3942,6 +3948,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t3848 = t3847 - t3832;
   const T t3849 = t3848 - t3834;
   if (!(t3849 >= guard_threshold<T>(7.6065697580869706e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3849 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3847)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3850 = T(1.0) / t3849;
   const T t3851 = t871 * t1011;
   const T t3852 = t3851 - t984;
@@ -4824,6 +4831,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t4729 = t4728 - t4712;
   const T t4730 = t4729 - t4714;
   if (!(t4730 >= guard_threshold<T>(8.065492280260106e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4730 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4727)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4731 = T(1.0) / t4730;
   const T t4732 = t1011 * t1033;
   const T t4733 = t1011 * t4732;
@@ -5726,6 +5734,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t5630 = t5629 - t5612;
   const T t5631 = t5630 - t5614;
   if (!(t5631 >= guard_threshold<T>(6.7065304908915837e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5631 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5627)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5632 = T(1.0) / t5631;
   const T t5633 = t911 * t1033;
   const T t5634 = t965 * t1033;
@@ -6646,6 +6655,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t6549 = t6548 - t6530;
   const T t6550 = t6549 - t6532;
   if (!(t6550 >= guard_threshold<T>(6.6188028244066043e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6550 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6545)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6551 = T(1.0) / t6550;
   const T t6552 = t452 * omega[0];
   const T t6553 = t441 * omega[2];

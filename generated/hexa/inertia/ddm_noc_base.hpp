@@ -32,7 +32,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 5325, div 36, add 3564, atan2 6, sqrt 24.
+// Operations: mul 5335, div 36, add 3564, atan2 6, sqrt 24.
 // Checks first: 112 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -703,6 +703,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t616 = t613 + t615;
   const T t617 = t616 - t604;
   if (!(t617 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t618 = T(1.0) / t617;
   const T t619 = t260 * t267;
   const T t620 = t185 * t619;
@@ -776,6 +777,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t688 = t687 - t673;
   const T t689 = t688 - t675;
   if (!(t689 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t690 = T(1.0) / t689;
   const T t691 = t350 * t357;
   const T t692 = T(0.70710678118654757) * t691;
@@ -868,6 +870,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t779 = t778 - t763;
   const T t780 = t779 - t765;
   if (!(t780 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t781 = T(1.0) / t780;
   const T t782 = t431 * t440;
   const T t783 = t366 * t782;
@@ -982,6 +985,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t892 = t891 - t875;
   const T t893 = t892 - t877;
   if (!(t893 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t894 = T(1.0) / t893;
   const T t895 = t520 * t525;
   const T t896 = T(0.9659258262890682) * t895;
@@ -1122,6 +1126,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1031 = t1030 - t1013;
   const T t1032 = t1031 - t1015;
   if (!(t1032 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1033 = T(1.0) / t1032;
   const T t1034 = t602 * t671;
   const T t1035 = t1034 - t656;
@@ -2921,6 +2926,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2828 = t2822 + t2827;
   const T t2829 = t2828 - t2741;
   if (!(t2829 >= guard_threshold<T>(1.0439717947142084e-14, 5.09751862e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t2829 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2828)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t2830 = T(1.0) / t2829;
   const T t2831 = t761 * t871;
   const T t2832 = t2831 - t850;
@@ -3772,6 +3778,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t3678 = t3677 - t3493;
   const T t3679 = t3678 - t3590;
   if (!(t3679 >= guard_threshold<T>(7.6065697580869706e-15, 3.71414535e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t3679 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t3677)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t3680 = T(1.0) / t3679;
   const T t3681 = t871 * t1011;
   const T t3682 = t3681 - t984;
@@ -4692,6 +4699,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t4597 = t4596 - t4511;
   const T t4598 = t4597 - t4513;
   if (!(t4598 >= guard_threshold<T>(8.065492280260106e-15, 3.93822847e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t4598 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t4595)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t4599 = T(1.0) / t4598;
   const T t4600 = t1011 * t1033;
   const T t4601 = t911 * t4600;
@@ -5661,6 +5669,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t5565 = t5564 - t5488;
   const T t5566 = t5565 - t5490;
   if (!(t5566 >= guard_threshold<T>(6.7065304908915837e-15, 3.27467319e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t5566 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t5562)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t5567 = T(1.0) / t5566;
   const T t5568 = t911 * t1033;
   const T t5569 = t965 * t1033;
@@ -6791,6 +6800,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t6694 = t6693 - t6601;
   const T t6695 = t6694 - t6603;
   if (!(t6695 >= guard_threshold<T>(6.6188028244066043e-15, 3.23183735e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t6695 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t6690)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t6696 = T(1.0) / t6695;
   const T t6697 = t17 * omega[0];
   const T t6698 = t2 * omega[2];

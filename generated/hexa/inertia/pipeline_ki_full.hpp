@@ -34,7 +34,7 @@ struct pipeline_ki_full_signature {
 //   q[18]: joint positions, leg by leg in KK order (rad for R, m for P)
 //   lambda[6]: virtual joint forces on the active joints, legs in order, KK order (N m for R, N for P)
 //   tau[6]: motor torques tau = A^-T lambda, leg by leg (N m)
-// Operations: mul 1934, div 30, add 1246, atan2 18, sqrt 24.
+// Operations: mul 1939, div 30, add 1246, atan2 18, sqrt 24.
 // Checks first: 220 isfinite on the input elements (not counted).
 template <class T>
 int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* vdot, const T* omegadot, const T* wrench, const T* chi, T* q, T* lambda, T* tau) {
@@ -707,6 +707,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t616 = t613 + t615;
   const T t617 = t616 - t604;
   if (!(t617 >= guard_threshold<T>(2.6770025490973527e-10, 0.130713016f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2
+  if (!(t617 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t616)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 2 small against its diagonal
   const T t618 = T(1.0) / t617;
   const T t619 = t260 * t267;
   const T t620 = t185 * t619;
@@ -780,6 +781,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t688 = t687 - t673;
   const T t689 = t688 - t675;
   if (!(t689 >= guard_threshold<T>(2.6770904051833031e-10, 0.130717307f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3
+  if (!(t689 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t687)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 3 small against its diagonal
   const T t690 = T(1.0) / t689;
   const T t691 = t350 * t357;
   const T t692 = T(0.70710678118654757) * t691;
@@ -872,6 +874,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t779 = t778 - t763;
   const T t780 = t779 - t765;
   if (!(t780 >= guard_threshold<T>(2.435436915584391e-10, 0.118917815f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4
+  if (!(t780 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t777)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 4 small against its diagonal
   const T t781 = T(1.0) / t780;
   const T t782 = t431 * t440;
   const T t783 = t366 * t782;
@@ -986,6 +989,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t892 = t891 - t875;
   const T t893 = t892 - t877;
   if (!(t893 >= guard_threshold<T>(2.0932492511809898e-10, 0.102209434f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5
+  if (!(t893 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t889)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 5 small against its diagonal
   const T t894 = T(1.0) / t893;
   const T t895 = t520 * t525;
   const T t896 = T(0.9659258262890682) * t895;
@@ -1126,6 +1130,7 @@ int pipeline_ki_full(const T* R, const T* p, const T* v, const T* omega, const T
   const T t1031 = t1030 - t1013;
   const T t1032 = t1031 - t1015;
   if (!(t1032 >= guard_threshold<T>(1.865507087093322e-10, 0.0910892114f))) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6
+  if (!(t1032 >= guard_threshold<T>(3.3717842608558549e-07, 0.0100060655f) * t1027)) return -3;  // parallel singularity: J_M^-1 loses rank (Gram matrix of J_M^-1), pivot 6 small against its diagonal
   const T t1033 = T(1.0) / t1032;
   const T t1034 = t51 * T(0.29999999999999999);
   const T t1035 = t56 * T(0.29999999999999999);

@@ -795,6 +795,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t758 = t578 + t757;
   const double t759 = t758 - t754;
   if (!(t759 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t759 >= 3.3720389317368296e-07 * t758)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t760 = 1.0 / t759;
   const double t761 = t101 * t203;
   const double t762 = t201 * t761;
@@ -1126,6 +1127,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t1088 = t1087 - t991;
   const double t1089 = t1088 - t1000;
   if (!(t1089 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1089 >= 3.3720389317368296e-07 * t1087)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1090 = 1.0 / t1089;
   const double t1091 = t98 * t203;
   const double t1092 = t201 * t1091;
@@ -1440,6 +1442,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t1401 = t1400 - t1393;
   const double t1402 = t1401 - t1395;
   if (!(t1402 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1402 >= 3.3720389317368296e-07 * t1399)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1403 = 1.0 / t1402;
   const double t1404 = t145 * t216;
   const double t1405 = t198 * t1404;
@@ -1851,6 +1854,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t1811 = t1810 - t1719;
   const double t1812 = t1811 - t1721;
   if (!(t1812 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1812 >= 3.3720389317368296e-07 * t1808)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1813 = 1.0 / t1812;
   const double t1814 = t144 * t216;
   const double t1815 = t198 * t1814;
@@ -2249,6 +2253,7 @@ int mepam_fixed_ddm_ki_full_d(const double* R, const double* p, const double* v,
   const double t2208 = t2207 - t2198;
   const double t2209 = t2208 - t2200;
   if (!(t2209 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2209 >= 3.3720389317368296e-07 * t2204)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2210 = 1.0 / t2209;
   const double t2211 = t48 * omega[0];
   const double t2212 = t54 * omega[1];
@@ -3718,6 +3723,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t758 = t578 + t757;
   const float t759 = t758 - t754;
   if (!(t759 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t759 >= 0.0330942795f * t758)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t760 = 1.0f / t759;
   const float t761 = t101 * t203;
   const float t762 = t201 * t761;
@@ -4049,6 +4055,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1088 = t1087 - t991;
   const float t1089 = t1088 - t1000;
   if (!(t1089 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1089 >= 0.0330942795f * t1087)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1090 = 1.0f / t1089;
   const float t1091 = t98 * t203;
   const float t1092 = t201 * t1091;
@@ -4363,6 +4370,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1401 = t1400 - t1393;
   const float t1402 = t1401 - t1395;
   if (!(t1402 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1402 >= 0.0330942795f * t1399)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1403 = 1.0f / t1402;
   const float t1404 = t145 * t216;
   const float t1405 = t198 * t1404;
@@ -4774,6 +4782,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t1811 = t1810 - t1719;
   const float t1812 = t1811 - t1721;
   if (!(t1812 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1812 >= 0.0330942795f * t1808)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1813 = 1.0f / t1812;
   const float t1814 = t144 * t216;
   const float t1815 = t198 * t1814;
@@ -5172,6 +5181,7 @@ int mepam_fixed_ddm_ki_full_f(const float* R, const float* p, const float* v, co
   const float t2208 = t2207 - t2198;
   const float t2209 = t2208 - t2200;
   if (!(t2209 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2209 >= 0.0330942795f * t2204)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2210 = 1.0f / t2209;
   const float t2211 = t48 * omega[0];
   const float t2212 = t54 * omega[1];

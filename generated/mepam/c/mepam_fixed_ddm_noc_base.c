@@ -497,6 +497,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t460 = 0.00024379700000000002 + t459;
   const double t461 = t460 - t448;
   if (!(t461 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t461 >= 3.3720389317368296e-07 * t460)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t462 = 1.0 / t461;
   const double t463 = t178 - 1.1547005383792517;
   const double t464 = t94 * t463;
@@ -691,6 +692,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t653 = t652 - t575;
   const double t654 = t653 - t577;
   if (!(t654 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t654 >= 3.3720389317368296e-07 * t652)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t655 = 1.0 / t654;
   const double t656 = t93 * t463;
   const double t657 = t98 * t205;
@@ -842,6 +844,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t803 = t802 - t787;
   const double t804 = t803 - t789;
   if (!(t804 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t804 >= 3.3720389317368296e-07 * t801)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t805 = 1.0 / t804;
   const double t806 = t145 * t195;
   const double t807 = t152 * t178;
@@ -1074,6 +1077,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t1034 = t1033 - t955;
   const double t1035 = t1034 - t957;
   if (!(t1035 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1035 >= 3.3720389317368296e-07 * t1031)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1036 = 1.0 / t1035;
   const double t1037 = t144 * t195;
   const double t1038 = t149 * t178;
@@ -1269,6 +1273,7 @@ int mepam_fixed_ddm_noc_base_d(const double* R, const double* p, const double* v
   const double t1228 = t1227 - t1210;
   const double t1229 = t1228 - t1212;
   if (!(t1229 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1229 >= 3.3720389317368296e-07 * t1224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1230 = 1.0 / t1229;
   const double t1231 = t144 * t155;
   const double t1232 = t118 * omega[0];
@@ -2455,6 +2460,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t460 = 0.000243796996f + t459;
   const float t461 = t460 - t448;
   if (!(t461 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t461 >= 0.0330942795f * t460)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t462 = 1.0f / t461;
   const float t463 = t178 - 1.15470052f;
   const float t464 = t94 * t463;
@@ -2649,6 +2655,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t653 = t652 - t575;
   const float t654 = t653 - t577;
   if (!(t654 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t654 >= 0.0330942795f * t652)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t655 = 1.0f / t654;
   const float t656 = t93 * t463;
   const float t657 = t98 * t205;
@@ -2800,6 +2807,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t803 = t802 - t787;
   const float t804 = t803 - t789;
   if (!(t804 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t804 >= 0.0330942795f * t801)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t805 = 1.0f / t804;
   const float t806 = t145 * t195;
   const float t807 = t152 * t178;
@@ -3032,6 +3040,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t1034 = t1033 - t955;
   const float t1035 = t1034 - t957;
   if (!(t1035 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1035 >= 0.0330942795f * t1031)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1036 = 1.0f / t1035;
   const float t1037 = t144 * t195;
   const float t1038 = t149 * t178;
@@ -3227,6 +3236,7 @@ int mepam_fixed_ddm_noc_base_f(const float* R, const float* p, const float* v, c
   const float t1228 = t1227 - t1210;
   const float t1229 = t1228 - t1212;
   if (!(t1229 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1229 >= 0.0330942795f * t1224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1230 = 1.0f / t1229;
   const float t1231 = t144 * t155;
   const float t1232 = t118 * omega[0];

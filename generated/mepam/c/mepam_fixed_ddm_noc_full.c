@@ -742,6 +742,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t705 = t699 + t704;
   const double t706 = t705 - t666;
   if (!(t706 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t706 >= 3.3720389317368296e-07 * t705)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t707 = 1.0 / t706;
   const double t708 = t178 - 1.1547005383792517;
   const double t709 = t94 * t708;
@@ -1104,6 +1105,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t1066 = t1065 - t935;
   const double t1067 = t1066 - t937;
   if (!(t1067 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1067 >= 3.3720389317368296e-07 * t1065)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1068 = 1.0 / t1067;
   const double t1069 = t93 * t708;
   const double t1070 = t98 * t205;
@@ -1414,6 +1416,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t1375 = t1374 - t1276;
   const double t1376 = t1375 - t1337;
   if (!(t1376 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1376 >= 3.3720389317368296e-07 * t1373)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1377 = 1.0 / t1376;
   const double t1378 = t145 * t195;
   const double t1379 = t152 * t178;
@@ -1848,6 +1851,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t1808 = t1807 - t1641;
   const double t1809 = t1808 - t1678;
   if (!(t1809 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1809 >= 3.3720389317368296e-07 * t1805)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1810 = 1.0 / t1809;
   const double t1811 = t144 * t195;
   const double t1812 = t149 * t178;
@@ -2237,6 +2241,7 @@ int mepam_fixed_ddm_noc_full_d(const double* R, const double* p, const double* v
   const double t2196 = t2195 - t2154;
   const double t2197 = t2196 - t2156;
   if (!(t2197 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2197 >= 3.3720389317368296e-07 * t2192)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2198 = 1.0 / t2197;
   const double t2199 = t105 * omega[0];
   const double t2200 = t109 * omega[1];
@@ -3885,6 +3890,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t705 = t699 + t704;
   const float t706 = t705 - t666;
   if (!(t706 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t706 >= 0.0330942795f * t705)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t707 = 1.0f / t706;
   const float t708 = t178 - 1.15470052f;
   const float t709 = t94 * t708;
@@ -4247,6 +4253,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1066 = t1065 - t935;
   const float t1067 = t1066 - t937;
   if (!(t1067 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1067 >= 0.0330942795f * t1065)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1068 = 1.0f / t1067;
   const float t1069 = t93 * t708;
   const float t1070 = t98 * t205;
@@ -4557,6 +4564,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1375 = t1374 - t1276;
   const float t1376 = t1375 - t1337;
   if (!(t1376 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1376 >= 0.0330942795f * t1373)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1377 = 1.0f / t1376;
   const float t1378 = t145 * t195;
   const float t1379 = t152 * t178;
@@ -4991,6 +4999,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t1808 = t1807 - t1641;
   const float t1809 = t1808 - t1678;
   if (!(t1809 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1809 >= 0.0330942795f * t1805)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1810 = 1.0f / t1809;
   const float t1811 = t144 * t195;
   const float t1812 = t149 * t178;
@@ -5380,6 +5389,7 @@ int mepam_fixed_ddm_noc_full_f(const float* R, const float* p, const float* v, c
   const float t2196 = t2195 - t2154;
   const float t2197 = t2196 - t2156;
   if (!(t2197 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2197 >= 0.0330942795f * t2192)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2198 = 1.0f / t2197;
   const float t2199 = t105 * omega[0];
   const float t2200 = t109 * omega[1];

@@ -652,6 +652,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t611 = t488 - t610;
   const double t612 = t611 - t607;
   if (!(t612 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t612 >= 3.3720389317368296e-07 * t611)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t613 = 1.0 / t612;
   const double t614 = t111 * t306;
   const double t615 = t108 * t296;
@@ -886,6 +887,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t844 = t843 - t775;
   const double t845 = t844 - t777;
   if (!(t845 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t845 >= 3.3720389317368296e-07 * t843)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t846 = 1.0 / t845;
   const double t847 = t102 * t222;
   const double t848 = t414 * t847;
@@ -1104,6 +1106,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t1061 = t1060 - t1053;
   const double t1062 = t1061 - t1055;
   if (!(t1062 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1062 >= 3.3720389317368296e-07 * t1059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1063 = 1.0 / t1062;
   const double t1064 = t175 * t221;
   const double t1065 = t414 * t1064;
@@ -1395,6 +1398,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t1351 = t1350 - t1272;
   const double t1352 = t1351 - t1285;
   if (!(t1352 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1352 >= 3.3720389317368296e-07 * t1348)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1353 = 1.0 / t1352;
   const double t1354 = t172 * t254;
   const double t1355 = t166 * t238;
@@ -1675,6 +1679,7 @@ int mepam_geometry_ddm_ki_base_d(const double* R, const double* p, const double*
   const double t1630 = t1629 - t1620;
   const double t1631 = t1630 - t1622;
   if (!(t1631 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1631 >= 3.3720389317368296e-07 * t1626)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1632 = 1.0 / t1631;
   const double t1633 = t6 * omega[0];
   const double t1634 = t0 * omega[1];
@@ -2903,6 +2908,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t611 = t488 - t610;
   const float t612 = t611 - t607;
   if (!(t612 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t612 >= 0.0330942795f * t611)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t613 = 1.0f / t612;
   const float t614 = t111 * t306;
   const float t615 = t108 * t296;
@@ -3137,6 +3143,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t844 = t843 - t775;
   const float t845 = t844 - t777;
   if (!(t845 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t845 >= 0.0330942795f * t843)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t846 = 1.0f / t845;
   const float t847 = t102 * t222;
   const float t848 = t414 * t847;
@@ -3355,6 +3362,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1061 = t1060 - t1053;
   const float t1062 = t1061 - t1055;
   if (!(t1062 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1062 >= 0.0330942795f * t1059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1063 = 1.0f / t1062;
   const float t1064 = t175 * t221;
   const float t1065 = t414 * t1064;
@@ -3646,6 +3654,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1351 = t1350 - t1272;
   const float t1352 = t1351 - t1285;
   if (!(t1352 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1352 >= 0.0330942795f * t1348)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1353 = 1.0f / t1352;
   const float t1354 = t172 * t254;
   const float t1355 = t166 * t238;
@@ -3926,6 +3935,7 @@ int mepam_geometry_ddm_ki_base_f(const float* R, const float* p, const float* v,
   const float t1630 = t1629 - t1620;
   const float t1631 = t1630 - t1622;
   if (!(t1631 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1631 >= 0.0330942795f * t1626)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1632 = 1.0f / t1631;
   const float t1633 = t6 * omega[0];
   const float t1634 = t0 * omega[1];

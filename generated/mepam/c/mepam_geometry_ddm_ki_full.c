@@ -846,6 +846,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t805 = t794 - t804;
   const double t806 = t805 - t801;
   if (!(t806 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t806 >= 3.3720389317368296e-07 * t805)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t807 = 1.0 / t806;
   const double t808 = t333 - 1.1547005383792517;
   const double t809 = t111 * t808;
@@ -1196,6 +1197,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t1154 = t1153 - t1051;
   const double t1155 = t1154 - t1060;
   if (!(t1155 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1155 >= 3.3720389317368296e-07 * t1153)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1156 = 1.0 / t1155;
   const double t1157 = t103 * t216;
   const double t1158 = chi[99] * t1157;
@@ -1532,6 +1534,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t1489 = t1488 - t1481;
   const double t1490 = t1489 - t1483;
   if (!(t1490 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1490 >= 3.3720389317368296e-07 * t1487)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1491 = 1.0 / t1490;
   const double t1492 = t175 * t253;
   const double t1493 = t172 * t247;
@@ -1968,6 +1971,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t1924 = t1923 - t1829;
   const double t1925 = t1924 - t1831;
   if (!(t1925 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1925 >= 3.3720389317368296e-07 * t1921)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1926 = 1.0 / t1925;
   const double t1927 = t166 * t253;
   const double t1928 = t171 * t247;
@@ -2396,6 +2400,7 @@ int mepam_geometry_ddm_ki_full_d(const double* R, const double* p, const double*
   const double t2351 = t2350 - t2341;
   const double t2352 = t2351 - t2343;
   if (!(t2352 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2352 >= 3.3720389317368296e-07 * t2347)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2353 = 1.0 / t2352;
   const double t2354 = t10 * omega[0];
   const double t2355 = t0 * omega[1];
@@ -3972,6 +3977,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t805 = t794 - t804;
   const float t806 = t805 - t801;
   if (!(t806 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t806 >= 0.0330942795f * t805)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t807 = 1.0f / t806;
   const float t808 = t333 - 1.15470052f;
   const float t809 = t111 * t808;
@@ -4322,6 +4328,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1154 = t1153 - t1051;
   const float t1155 = t1154 - t1060;
   if (!(t1155 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1155 >= 0.0330942795f * t1153)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1156 = 1.0f / t1155;
   const float t1157 = t103 * t216;
   const float t1158 = chi[99] * t1157;
@@ -4658,6 +4665,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1489 = t1488 - t1481;
   const float t1490 = t1489 - t1483;
   if (!(t1490 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1490 >= 0.0330942795f * t1487)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1491 = 1.0f / t1490;
   const float t1492 = t175 * t253;
   const float t1493 = t172 * t247;
@@ -5094,6 +5102,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t1924 = t1923 - t1829;
   const float t1925 = t1924 - t1831;
   if (!(t1925 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1925 >= 0.0330942795f * t1921)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1926 = 1.0f / t1925;
   const float t1927 = t166 * t253;
   const float t1928 = t171 * t247;
@@ -5522,6 +5531,7 @@ int mepam_geometry_ddm_ki_full_f(const float* R, const float* p, const float* v,
   const float t2351 = t2350 - t2341;
   const float t2352 = t2351 - t2343;
   if (!(t2352 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2352 >= 0.0330942795f * t2347)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2353 = 1.0f / t2352;
   const float t2354 = t10 * omega[0];
   const float t2355 = t0 * omega[1];

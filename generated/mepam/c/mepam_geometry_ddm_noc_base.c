@@ -534,6 +534,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t493 = chi_base[3] + t492;
   const double t494 = t493 - t481;
   if (!(t494 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t494 >= 3.3720389317368296e-07 * t493)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t495 = 1.0 / t494;
   const double t496 = t111 * t198;
   const double t497 = R[0] * t496;
@@ -730,6 +731,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t688 = t687 - t594;
   const double t689 = t688 - t610;
   if (!(t689 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t689 >= 3.3720389317368296e-07 * t687)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t690 = 1.0 / t689;
   const double t691 = t102 * t198;
   const double t692 = R[2] * t691;
@@ -881,6 +883,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t838 = t837 - t822;
   const double t839 = t838 - t824;
   if (!(t839 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t839 >= 3.3720389317368296e-07 * t836)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t840 = 1.0 / t839;
   const double t841 = t175 * t197;
   const double t842 = R[1] * t841;
@@ -1115,6 +1118,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t1071 = t1070 - t972;
   const double t1072 = t1071 - t992;
   if (!(t1072 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1072 >= 3.3720389317368296e-07 * t1068)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1073 = 1.0 / t1072;
   const double t1074 = t172 * t197;
   const double t1075 = R[1] * t1074;
@@ -1310,6 +1314,7 @@ int mepam_geometry_ddm_noc_base_d(const double* R, const double* p, const double
   const double t1265 = t1264 - t1225;
   const double t1266 = t1265 - t1249;
   if (!(t1266 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1266 >= 3.3720389317368296e-07 * t1261)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1267 = 1.0 / t1266;
   const double t1268 = t6 * omega[0];
   const double t1269 = t0 * omega[1];
@@ -2541,6 +2546,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t493 = chi_base[3] + t492;
   const float t494 = t493 - t481;
   if (!(t494 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t494 >= 0.0330942795f * t493)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t495 = 1.0f / t494;
   const float t496 = t111 * t198;
   const float t497 = R[0] * t496;
@@ -2737,6 +2743,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t688 = t687 - t594;
   const float t689 = t688 - t610;
   if (!(t689 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t689 >= 0.0330942795f * t687)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t690 = 1.0f / t689;
   const float t691 = t102 * t198;
   const float t692 = R[2] * t691;
@@ -2888,6 +2895,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t838 = t837 - t822;
   const float t839 = t838 - t824;
   if (!(t839 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t839 >= 0.0330942795f * t836)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t840 = 1.0f / t839;
   const float t841 = t175 * t197;
   const float t842 = R[1] * t841;
@@ -3122,6 +3130,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t1071 = t1070 - t972;
   const float t1072 = t1071 - t992;
   if (!(t1072 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1072 >= 0.0330942795f * t1068)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1073 = 1.0f / t1072;
   const float t1074 = t172 * t197;
   const float t1075 = R[1] * t1074;
@@ -3317,6 +3326,7 @@ int mepam_geometry_ddm_noc_base_f(const float* R, const float* p, const float* v
   const float t1265 = t1264 - t1225;
   const float t1266 = t1265 - t1249;
   if (!(t1266 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1266 >= 0.0330942795f * t1261)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1267 = 1.0f / t1266;
   const float t1268 = t6 * omega[0];
   const float t1269 = t0 * omega[1];

@@ -782,6 +782,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t741 = t735 + t740;
   const double t742 = t741 - t710;
   if (!(t742 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t742 >= 3.3720389317368296e-07 * t741)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t743 = 1.0 / t742;
   const double t744 = t104 * t197;
   const double t745 = R[2] * t744;
@@ -1171,6 +1172,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t1129 = t1128 - t950;
   const double t1130 = t1129 - t980;
   if (!(t1130 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1130 >= 3.3720389317368296e-07 * t1128)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1131 = 1.0 / t1130;
   const double t1132 = t103 * t197;
   const double t1133 = R[1] * t1132;
@@ -1490,6 +1492,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t1447 = t1446 - t1412;
   const double t1448 = t1447 - t1414;
   if (!(t1448 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1448 >= 3.3720389317368296e-07 * t1445)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1449 = 1.0 / t1448;
   const double t1450 = t175 * t198;
   const double t1451 = R[2] * t1450;
@@ -1962,6 +1965,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t1918 = t1917 - t1766;
   const double t1919 = t1918 - t1768;
   if (!(t1919 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1919 >= 3.3720389317368296e-07 * t1915)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1920 = 1.0 / t1919;
   const double t1921 = t166 * t198;
   const double t1922 = R[2] * t1921;
@@ -2372,6 +2376,7 @@ int mepam_geometry_ddm_noc_full_d(const double* R, const double* p, const double
   const double t2327 = t2326 - t2290;
   const double t2328 = t2327 - t2292;
   if (!(t2328 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2328 >= 3.3720389317368296e-07 * t2323)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2329 = 1.0 / t2328;
   const double t2330 = t26 * t49;
   const double t2331 = t43 * t49;
@@ -4105,6 +4110,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t741 = t735 + t740;
   const float t742 = t741 - t710;
   if (!(t742 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t742 >= 0.0330942795f * t741)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t743 = 1.0f / t742;
   const float t744 = t104 * t197;
   const float t745 = R[2] * t744;
@@ -4494,6 +4500,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1129 = t1128 - t950;
   const float t1130 = t1129 - t980;
   if (!(t1130 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1130 >= 0.0330942795f * t1128)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1131 = 1.0f / t1130;
   const float t1132 = t103 * t197;
   const float t1133 = R[1] * t1132;
@@ -4813,6 +4820,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1447 = t1446 - t1412;
   const float t1448 = t1447 - t1414;
   if (!(t1448 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1448 >= 0.0330942795f * t1445)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1449 = 1.0f / t1448;
   const float t1450 = t175 * t198;
   const float t1451 = R[2] * t1450;
@@ -5285,6 +5293,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t1918 = t1917 - t1766;
   const float t1919 = t1918 - t1768;
   if (!(t1919 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1919 >= 0.0330942795f * t1915)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1920 = 1.0f / t1919;
   const float t1921 = t166 * t198;
   const float t1922 = R[2] * t1921;
@@ -5695,6 +5704,7 @@ int mepam_geometry_ddm_noc_full_f(const float* R, const float* p, const float* v
   const float t2327 = t2326 - t2290;
   const float t2328 = t2327 - t2292;
   if (!(t2328 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2328 >= 0.0330942795f * t2323)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2329 = 1.0f / t2328;
   const float t2330 = t26 * t49;
   const float t2331 = t43 * t49;

@@ -617,6 +617,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t578 = t567 + t577;
   const double t579 = t578 - t574;
   if (!(t579 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t579 >= 3.3720389317368296e-07 * t578)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t580 = 1.0 / t579;
   const double t581 = t101 * t253;
   const double t582 = t383 * t581;
@@ -851,6 +852,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t811 = t810 - t734;
   const double t812 = t811 - t743;
   if (!(t812 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t812 >= 3.3720389317368296e-07 * t810)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t813 = 1.0 / t812;
   const double t814 = t98 * t320;
   const double t815 = t396 * t814;
@@ -1066,6 +1068,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t1025 = t1024 - t975;
   const double t1026 = t1025 - t1019;
   if (!(t1026 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1026 >= 3.3720389317368296e-07 * t1023)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1027 = 1.0 / t1026;
   const double t1028 = t145 * t195;
   const double t1029 = t152 * t178;
@@ -1358,6 +1361,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t1316 = t1315 - t1244;
   const double t1317 = t1316 - t1246;
   if (!(t1317 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1317 >= 3.3720389317368296e-07 * t1313)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1318 = 1.0 / t1317;
   const double t1319 = t144 * t324;
   const double t1320 = t396 * t1319;
@@ -1635,6 +1639,7 @@ int mepam_inertia_ddm_ki_base_d(const double* R, const double* p, const double* 
   const double t1592 = t1591 - t1582;
   const double t1593 = t1592 - t1584;
   if (!(t1593 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1593 >= 3.3720389317368296e-07 * t1588)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1594 = 1.0 / t1593;
   const double t1595 = t0 * omega[1];
   const double t1596 = t4 * omega[0];
@@ -2820,6 +2825,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t578 = t567 + t577;
   const float t579 = t578 - t574;
   if (!(t579 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t579 >= 0.0330942795f * t578)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t580 = 1.0f / t579;
   const float t581 = t101 * t253;
   const float t582 = t383 * t581;
@@ -3054,6 +3060,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t811 = t810 - t734;
   const float t812 = t811 - t743;
   if (!(t812 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t812 >= 0.0330942795f * t810)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t813 = 1.0f / t812;
   const float t814 = t98 * t320;
   const float t815 = t396 * t814;
@@ -3269,6 +3276,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1025 = t1024 - t975;
   const float t1026 = t1025 - t1019;
   if (!(t1026 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1026 >= 0.0330942795f * t1023)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1027 = 1.0f / t1026;
   const float t1028 = t145 * t195;
   const float t1029 = t152 * t178;
@@ -3561,6 +3569,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1316 = t1315 - t1244;
   const float t1317 = t1316 - t1246;
   if (!(t1317 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1317 >= 0.0330942795f * t1313)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1318 = 1.0f / t1317;
   const float t1319 = t144 * t324;
   const float t1320 = t396 * t1319;
@@ -3838,6 +3847,7 @@ int mepam_inertia_ddm_ki_base_f(const float* R, const float* p, const float* v, 
   const float t1592 = t1591 - t1582;
   const float t1593 = t1592 - t1584;
   if (!(t1593 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1593 >= 0.0330942795f * t1588)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1594 = 1.0f / t1593;
   const float t1595 = t0 * omega[1];
   const float t1596 = t4 * omega[0];

@@ -809,6 +809,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t770 = t590 + t769;
   const double t771 = t770 - t766;
   if (!(t771 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t771 >= 3.3720389317368296e-07 * t770)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t772 = 1.0 / t771;
   const double t773 = t303 - 1.1547005383792517;
   const double t774 = t94 * t773;
@@ -1159,6 +1160,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t1119 = t1118 - t1021;
   const double t1120 = t1119 - t1023;
   if (!(t1120 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1120 >= 3.3720389317368296e-07 * t1118)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1121 = 1.0 / t1120;
   const double t1122 = t98 * t211;
   const double t1123 = t242 * t1122;
@@ -1491,6 +1493,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t1450 = t1449 - t1442;
   const double t1451 = t1450 - t1444;
   if (!(t1451 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1451 >= 3.3720389317368296e-07 * t1448)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1452 = 1.0 / t1451;
   const double t1453 = t145 * t314;
   const double t1454 = t152 * t303;
@@ -1928,6 +1931,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t1886 = t1885 - t1786;
   const double t1887 = t1886 - t1788;
   if (!(t1887 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1887 >= 3.3720389317368296e-07 * t1883)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1888 = 1.0 / t1887;
   const double t1889 = t144 * t314;
   const double t1890 = t149 * t303;
@@ -2352,6 +2356,7 @@ int mepam_inertia_ddm_ki_full_d(const double* R, const double* p, const double* 
   const double t2309 = t2308 - t2299;
   const double t2310 = t2309 - t2301;
   if (!(t2310 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2310 >= 3.3720389317368296e-07 * t2305)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2311 = 1.0 / t2310;
   const double t2312 = t0 * omega[1];
   const double t2313 = t4 * omega[0];
@@ -3880,6 +3885,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t770 = t590 + t769;
   const float t771 = t770 - t766;
   if (!(t771 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t771 >= 0.0330942795f * t770)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t772 = 1.0f / t771;
   const float t773 = t303 - 1.15470052f;
   const float t774 = t94 * t773;
@@ -4230,6 +4236,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1119 = t1118 - t1021;
   const float t1120 = t1119 - t1023;
   if (!(t1120 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1120 >= 0.0330942795f * t1118)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1121 = 1.0f / t1120;
   const float t1122 = t98 * t211;
   const float t1123 = t242 * t1122;
@@ -4562,6 +4569,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1450 = t1449 - t1442;
   const float t1451 = t1450 - t1444;
   if (!(t1451 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1451 >= 0.0330942795f * t1448)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1452 = 1.0f / t1451;
   const float t1453 = t145 * t314;
   const float t1454 = t152 * t303;
@@ -4999,6 +5007,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t1886 = t1885 - t1786;
   const float t1887 = t1886 - t1788;
   if (!(t1887 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1887 >= 0.0330942795f * t1883)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1888 = 1.0f / t1887;
   const float t1889 = t144 * t314;
   const float t1890 = t149 * t303;
@@ -5423,6 +5432,7 @@ int mepam_inertia_ddm_ki_full_f(const float* R, const float* p, const float* v, 
   const float t2309 = t2308 - t2299;
   const float t2310 = t2309 - t2301;
   if (!(t2310 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2310 >= 0.0330942795f * t2305)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2311 = 1.0f / t2310;
   const float t2312 = t0 * omega[1];
   const float t2313 = t4 * omega[0];

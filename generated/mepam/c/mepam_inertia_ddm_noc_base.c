@@ -499,6 +499,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t460 = chi_base[3] + t459;
   const double t461 = t460 - t448;
   if (!(t461 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t461 >= 3.3720389317368296e-07 * t460)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t462 = 1.0 / t461;
   const double t463 = t101 * t171;
   const double t464 = R[0] * t463;
@@ -695,6 +696,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t655 = t654 - t561;
   const double t656 = t655 - t577;
   if (!(t656 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t656 >= 3.3720389317368296e-07 * t654)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t657 = 1.0 / t656;
   const double t658 = t98 * t171;
   const double t659 = R[2] * t658;
@@ -847,6 +849,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t806 = t805 - t771;
   const double t807 = t806 - t792;
   if (!(t807 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t807 >= 3.3720389317368296e-07 * t804)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t808 = 1.0 / t807;
   const double t809 = t145 * t170;
   const double t810 = R[2] * t809;
@@ -1081,6 +1084,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t1039 = t1038 - t958;
   const double t1040 = t1039 - t960;
   if (!(t1040 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1040 >= 3.3720389317368296e-07 * t1036)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1041 = 1.0 / t1040;
   const double t1042 = t144 * t170;
   const double t1043 = R[2] * t1042;
@@ -1276,6 +1280,7 @@ int mepam_inertia_ddm_noc_base_d(const double* R, const double* p, const double*
   const double t1233 = t1232 - t1193;
   const double t1234 = t1233 - t1217;
   if (!(t1234 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1234 >= 3.3720389317368296e-07 * t1229)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t1235 = 1.0 / t1234;
   const double t1236 = t0 * omega[1];
   const double t1237 = t4 * omega[0];
@@ -2471,6 +2476,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t460 = chi_base[3] + t459;
   const float t461 = t460 - t448;
   if (!(t461 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t461 >= 0.0330942795f * t460)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t462 = 1.0f / t461;
   const float t463 = t101 * t171;
   const float t464 = R[0] * t463;
@@ -2667,6 +2673,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t655 = t654 - t561;
   const float t656 = t655 - t577;
   if (!(t656 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t656 >= 0.0330942795f * t654)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t657 = 1.0f / t656;
   const float t658 = t98 * t171;
   const float t659 = R[2] * t658;
@@ -2819,6 +2826,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t806 = t805 - t771;
   const float t807 = t806 - t792;
   if (!(t807 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t807 >= 0.0330942795f * t804)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t808 = 1.0f / t807;
   const float t809 = t145 * t170;
   const float t810 = R[2] * t809;
@@ -3053,6 +3061,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1039 = t1038 - t958;
   const float t1040 = t1039 - t960;
   if (!(t1040 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1040 >= 0.0330942795f * t1036)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1041 = 1.0f / t1040;
   const float t1042 = t144 * t170;
   const float t1043 = R[2] * t1042;
@@ -3248,6 +3257,7 @@ int mepam_inertia_ddm_noc_base_f(const float* R, const float* p, const float* v,
   const float t1233 = t1232 - t1193;
   const float t1234 = t1233 - t1217;
   if (!(t1234 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1234 >= 0.0330942795f * t1229)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t1235 = 1.0f / t1234;
   const float t1236 = t0 * omega[1];
   const float t1237 = t4 * omega[0];

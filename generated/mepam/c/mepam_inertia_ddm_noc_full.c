@@ -748,6 +748,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t709 = t703 + t708;
   const double t710 = t709 - t678;
   if (!(t710 >= 1.0804505967480977e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t710 >= 3.3720389317368296e-07 * t709)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const double t711 = 1.0 / t710;
   const double t712 = t101 * t171;
   const double t713 = R[2] * t712;
@@ -1136,6 +1137,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t1096 = t1095 - t945;
   const double t1097 = t1096 - t947;
   if (!(t1097 >= 3.4208161365648671e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1097 >= 3.3720389317368296e-07 * t1095)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const double t1098 = 1.0 / t1097;
   const double t1099 = t98 * t171;
   const double t1100 = R[2] * t1099;
@@ -1452,6 +1454,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t1411 = t1410 - t1311;
   const double t1412 = t1411 - t1380;
   if (!(t1412 >= 1.0722515999409261e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1412 >= 3.3720389317368296e-07 * t1409)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const double t1413 = 1.0 / t1412;
   const double t1414 = t145 * t170;
   const double t1415 = R[2] * t1414;
@@ -1923,6 +1926,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t1881 = t1880 - t1729;
   const double t1882 = t1881 - t1731;
   if (!(t1882 >= 3.2415790058297242e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1882 >= 3.3720389317368296e-07 * t1878)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const double t1883 = 1.0 / t1882;
   const double t1884 = t144 * t170;
   const double t1885 = R[2] * t1884;
@@ -2336,6 +2340,7 @@ int mepam_inertia_ddm_noc_full_d(const double* R, const double* p, const double*
   const double t2293 = t2292 - t2256;
   const double t2294 = t2293 - t2258;
   if (!(t2294 >= 1.0671838919543717e-15)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2294 >= 3.3720389317368296e-07 * t2289)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const double t2295 = 1.0 / t2294;
   const double t2296 = t0 * omega[1];
   const double t2297 = t4 * omega[0];
@@ -4033,6 +4038,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t709 = t703 + t708;
   const float t710 = t709 - t678;
   if (!(t710 >= 5.2756377e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t710 >= 0.0330942795f * t709)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const float t711 = 1.0f / t710;
   const float t712 = t101 * t171;
   const float t713 = R[2] * t712;
@@ -4421,6 +4427,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1096 = t1095 - t945;
   const float t1097 = t1096 - t947;
   if (!(t1097 >= 1.67032033e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1097 >= 0.0330942795f * t1095)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const float t1098 = 1.0f / t1097;
   const float t1099 = t98 * t171;
   const float t1100 = R[2] * t1099;
@@ -4737,6 +4744,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1411 = t1410 - t1311;
   const float t1412 = t1411 - t1380;
   if (!(t1412 >= 5.23560345e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1412 >= 0.0330942795f * t1409)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const float t1413 = 1.0f / t1412;
   const float t1414 = t145 * t170;
   const float t1415 = R[2] * t1414;
@@ -5208,6 +5216,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t1881 = t1880 - t1729;
   const float t1882 = t1881 - t1731;
   if (!(t1882 >= 1.58280227e-06f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1882 >= 0.0330942795f * t1878)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const float t1883 = 1.0f / t1882;
   const float t1884 = t144 * t170;
   const float t1885 = R[2] * t1884;
@@ -5621,6 +5630,7 @@ int mepam_inertia_ddm_noc_full_f(const float* R, const float* p, const float* v,
   const float t2293 = t2292 - t2256;
   const float t2294 = t2293 - t2258;
   if (!(t2294 >= 5.21085894e-07f)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2294 >= 0.0330942795f * t2289)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const float t2295 = 1.0f / t2294;
   const float t2296 = t0 * omega[1];
   const float t2297 = t4 * omega[0];

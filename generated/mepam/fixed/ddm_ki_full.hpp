@@ -31,7 +31,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1661, div 13, add 1199, sqrt 3.
+// Operations: mul 1666, div 13, add 1199, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -831,6 +831,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t758 = t578 + t757;
   const T t759 = t758 - t754;
   if (!(t759 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t759 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t758)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t760 = T(1.0) / t759;
   const T t761 = t101 * t203;
   const T t762 = t201 * t761;
@@ -1162,6 +1163,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1088 = t1087 - t991;
   const T t1089 = t1088 - t1000;
   if (!(t1089 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1089 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1087)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1090 = T(1.0) / t1089;
   const T t1091 = t98 * t203;
   const T t1092 = t201 * t1091;
@@ -1476,6 +1478,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1401 = t1400 - t1393;
   const T t1402 = t1401 - t1395;
   if (!(t1402 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1402 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1399)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1403 = T(1.0) / t1402;
   const T t1404 = t145 * t216;
   const T t1405 = t198 * t1404;
@@ -1887,6 +1890,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1811 = t1810 - t1719;
   const T t1812 = t1811 - t1721;
   if (!(t1812 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1812 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1808)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1813 = T(1.0) / t1812;
   const T t1814 = t144 * t216;
   const T t1815 = t198 * t1814;
@@ -2285,6 +2289,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2208 = t2207 - t2198;
   const T t2209 = t2208 - t2200;
   if (!(t2209 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2209 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2204)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2210 = T(1.0) / t2209;
   const T t2211 = t48 * omega[0];
   const T t2212 = t54 * omega[1];

@@ -31,7 +31,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1107, div 13, add 788, sqrt 3.
+// Operations: mul 1112, div 13, add 788, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -533,6 +533,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t460 = T(0.00024379700000000002) + t459;
   const T t461 = t460 - t448;
   if (!(t461 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t461 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t460)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t462 = T(1.0) / t461;
   const T t463 = t178 - T(1.1547005383792517);
   const T t464 = t94 * t463;
@@ -727,6 +728,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t653 = t652 - t575;
   const T t654 = t653 - t577;
   if (!(t654 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t654 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t652)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t655 = T(1.0) / t654;
   const T t656 = t93 * t463;
   const T t657 = t98 * t205;
@@ -878,6 +880,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t803 = t802 - t787;
   const T t804 = t803 - t789;
   if (!(t804 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t804 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t801)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t805 = T(1.0) / t804;
   const T t806 = t145 * t195;
   const T t807 = t152 * t178;
@@ -1110,6 +1113,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1034 = t1033 - t955;
   const T t1035 = t1034 - t957;
   if (!(t1035 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1035 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1031)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1036 = T(1.0) / t1035;
   const T t1037 = t144 * t195;
   const T t1038 = t149 * t178;
@@ -1305,6 +1309,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1228 = t1227 - t1210;
   const T t1229 = t1228 - t1212;
   if (!(t1229 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1229 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1224)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1230 = T(1.0) / t1229;
   const T t1231 = t144 * t155;
   const T t1232 = t118 * omega[0];

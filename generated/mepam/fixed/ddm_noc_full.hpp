@@ -31,7 +31,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1784, div 13, add 1296, sqrt 3.
+// Operations: mul 1789, div 13, add 1296, sqrt 3.
 // Checks first: 30 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, T* qdd, T* platform_acceleration) {
@@ -778,6 +778,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t705 = t699 + t704;
   const T t706 = t705 - t666;
   if (!(t706 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t706 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t705)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t707 = T(1.0) / t706;
   const T t708 = t178 - T(1.1547005383792517);
   const T t709 = t94 * t708;
@@ -1140,6 +1141,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1066 = t1065 - t935;
   const T t1067 = t1066 - t937;
   if (!(t1067 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1067 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1065)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1068 = T(1.0) / t1067;
   const T t1069 = t93 * t708;
   const T t1070 = t98 * t205;
@@ -1450,6 +1452,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1375 = t1374 - t1276;
   const T t1376 = t1375 - t1337;
   if (!(t1376 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1376 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1373)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1377 = T(1.0) / t1376;
   const T t1378 = t145 * t195;
   const T t1379 = t152 * t178;
@@ -1884,6 +1887,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1808 = t1807 - t1641;
   const T t1809 = t1808 - t1678;
   if (!(t1809 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1809 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1805)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1810 = T(1.0) / t1809;
   const T t1811 = t144 * t195;
   const T t1812 = t149 * t178;
@@ -2273,6 +2277,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2196 = t2195 - t2154;
   const T t2197 = t2196 - t2156;
   if (!(t2197 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2197 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2192)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2198 = T(1.0) / t2197;
   const T t2199 = t105 * omega[0];
   const T t2200 = t109 * omega[1];

@@ -33,7 +33,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1280, div 16, add 901, sqrt 3.
+// Operations: mul 1285, div 16, add 901, sqrt 3.
 // Checks first: 75 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -690,6 +690,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t611 = t488 - t610;
   const T t612 = t611 - t607;
   if (!(t612 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t612 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t611)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t613 = T(1.0) / t612;
   const T t614 = t111 * t306;
   const T t615 = t108 * t296;
@@ -924,6 +925,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t844 = t843 - t775;
   const T t845 = t844 - t777;
   if (!(t845 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t845 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t843)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t846 = T(1.0) / t845;
   const T t847 = t102 * t222;
   const T t848 = t414 * t847;
@@ -1142,6 +1144,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1061 = t1060 - t1053;
   const T t1062 = t1061 - t1055;
   if (!(t1062 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1062 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1059)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1063 = T(1.0) / t1062;
   const T t1064 = t175 * t221;
   const T t1065 = t414 * t1064;
@@ -1433,6 +1436,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1351 = t1350 - t1272;
   const T t1352 = t1351 - t1285;
   if (!(t1352 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1352 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1348)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1353 = T(1.0) / t1352;
   const T t1354 = t172 * t254;
   const T t1355 = t166 * t238;
@@ -1713,6 +1717,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1630 = t1629 - t1620;
   const T t1631 = t1630 - t1622;
   if (!(t1631 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1631 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1626)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1632 = T(1.0) / t1631;
   const T t1633 = t6 * omega[0];
   const T t1634 = t0 * omega[1];

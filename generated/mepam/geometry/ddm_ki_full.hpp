@@ -33,7 +33,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1781, div 16, add 1275, sqrt 3.
+// Operations: mul 1786, div 16, add 1275, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -884,6 +884,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t805 = t794 - t804;
   const T t806 = t805 - t801;
   if (!(t806 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t806 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t805)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t807 = T(1.0) / t806;
   const T t808 = t333 - T(1.1547005383792517);
   const T t809 = t111 * t808;
@@ -1234,6 +1235,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1154 = t1153 - t1051;
   const T t1155 = t1154 - t1060;
   if (!(t1155 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1155 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1153)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1156 = T(1.0) / t1155;
   const T t1157 = t103 * t216;
   const T t1158 = chi[99] * t1157;
@@ -1570,6 +1572,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1489 = t1488 - t1481;
   const T t1490 = t1489 - t1483;
   if (!(t1490 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1490 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1487)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1491 = T(1.0) / t1490;
   const T t1492 = t175 * t253;
   const T t1493 = t172 * t247;
@@ -2006,6 +2009,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1924 = t1923 - t1829;
   const T t1925 = t1924 - t1831;
   if (!(t1925 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1925 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1921)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1926 = T(1.0) / t1925;
   const T t1927 = t166 * t253;
   const T t1928 = t171 * t247;
@@ -2434,6 +2438,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2351 = t2350 - t2341;
   const T t2352 = t2351 - t2343;
   if (!(t2352 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2352 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2347)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2353 = T(1.0) / t2352;
   const T t2354 = t10 * omega[0];
   const T t2355 = t0 * omega[1];

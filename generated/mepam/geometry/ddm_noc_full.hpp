@@ -33,7 +33,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1856, div 16, add 1397, sqrt 3.
+// Operations: mul 1861, div 16, add 1397, sqrt 3.
 // Checks first: 147 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* geometry, const T* chi, T* qdd, T* platform_acceleration) {
@@ -820,6 +820,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t741 = t735 + t740;
   const T t742 = t741 - t710;
   if (!(t742 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t742 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t741)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t743 = T(1.0) / t742;
   const T t744 = t104 * t197;
   const T t745 = R[2] * t744;
@@ -1209,6 +1210,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1129 = t1128 - t950;
   const T t1130 = t1129 - t980;
   if (!(t1130 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1130 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1128)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1131 = T(1.0) / t1130;
   const T t1132 = t103 * t197;
   const T t1133 = R[1] * t1132;
@@ -1528,6 +1530,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1447 = t1446 - t1412;
   const T t1448 = t1447 - t1414;
   if (!(t1448 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1448 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1445)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1449 = T(1.0) / t1448;
   const T t1450 = t175 * t198;
   const T t1451 = R[2] * t1450;
@@ -2000,6 +2003,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1918 = t1917 - t1766;
   const T t1919 = t1918 - t1768;
   if (!(t1919 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1919 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1915)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1920 = T(1.0) / t1919;
   const T t1921 = t166 * t198;
   const T t1922 = R[2] * t1921;
@@ -2410,6 +2414,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2327 = t2326 - t2290;
   const T t2328 = t2327 - t2292;
   if (!(t2328 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2328 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2323)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2329 = T(1.0) / t2328;
   const T t2330 = t26 * t49;
   const T t2331 = t43 * t49;

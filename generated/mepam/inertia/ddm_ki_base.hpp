@@ -32,7 +32,7 @@ struct ddm_ki_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1247, div 13, add 891, sqrt 3.
+// Operations: mul 1252, div 13, add 891, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -654,6 +654,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t578 = t567 + t577;
   const T t579 = t578 - t574;
   if (!(t579 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t579 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t578)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t580 = T(1.0) / t579;
   const T t581 = t101 * t253;
   const T t582 = t383 * t581;
@@ -888,6 +889,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t811 = t810 - t734;
   const T t812 = t811 - t743;
   if (!(t812 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t812 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t810)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t813 = T(1.0) / t812;
   const T t814 = t98 * t320;
   const T t815 = t396 * t814;
@@ -1103,6 +1105,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1025 = t1024 - t975;
   const T t1026 = t1025 - t1019;
   if (!(t1026 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1026 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1023)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1027 = T(1.0) / t1026;
   const T t1028 = t145 * t195;
   const T t1029 = t152 * t178;
@@ -1395,6 +1398,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1316 = t1315 - t1244;
   const T t1317 = t1316 - t1246;
   if (!(t1317 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1317 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1313)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1318 = T(1.0) / t1317;
   const T t1319 = t144 * t324;
   const T t1320 = t396 * t1319;
@@ -1672,6 +1676,7 @@ int ddm_ki_base(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1592 = t1591 - t1582;
   const T t1593 = t1592 - t1584;
   if (!(t1593 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1593 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1588)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1594 = T(1.0) / t1593;
   const T t1595 = t0 * omega[1];
   const T t1596 = t4 * omega[0];

@@ -32,7 +32,7 @@ struct ddm_ki_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1738, div 13, add 1268, sqrt 3.
+// Operations: mul 1743, div 13, add 1268, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 template <class T>
 int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi, T* qdd, T* platform_acceleration) {
@@ -846,6 +846,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t770 = t590 + t769;
   const T t771 = t770 - t766;
   if (!(t771 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t771 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t770)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t772 = T(1.0) / t771;
   const T t773 = t303 - T(1.1547005383792517);
   const T t774 = t94 * t773;
@@ -1196,6 +1197,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1119 = t1118 - t1021;
   const T t1120 = t1119 - t1023;
   if (!(t1120 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1120 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1118)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1121 = T(1.0) / t1120;
   const T t1122 = t98 * t211;
   const T t1123 = t242 * t1122;
@@ -1528,6 +1530,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1450 = t1449 - t1442;
   const T t1451 = t1450 - t1444;
   if (!(t1451 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1451 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1448)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1452 = T(1.0) / t1451;
   const T t1453 = t145 * t314;
   const T t1454 = t152 * t303;
@@ -1965,6 +1968,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t1886 = t1885 - t1786;
   const T t1887 = t1886 - t1788;
   if (!(t1887 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1887 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1883)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1888 = T(1.0) / t1887;
   const T t1889 = t144 * t314;
   const T t1890 = t149 * t303;
@@ -2389,6 +2393,7 @@ int ddm_ki_full(const T* R, const T* p, const T* v, const T* omega, const T* lam
   const T t2309 = t2308 - t2299;
   const T t2310 = t2309 - t2301;
   if (!(t2310 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2310 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2305)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2311 = T(1.0) / t2310;
   const T t2312 = t0 * omega[1];
   const T t2313 = t4 * omega[0];

@@ -32,7 +32,7 @@ struct ddm_noc_base_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1115, div 13, add 792, sqrt 3.
+// Operations: mul 1120, div 13, add 792, sqrt 3.
 // Checks first: 58 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi_base, T* qdd, T* platform_acceleration) {
@@ -536,6 +536,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t460 = chi_base[3] + t459;
   const T t461 = t460 - t448;
   if (!(t461 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t461 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t460)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t462 = T(1.0) / t461;
   const T t463 = t101 * t171;
   const T t464 = R[0] * t463;
@@ -732,6 +733,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t655 = t654 - t561;
   const T t656 = t655 - t577;
   if (!(t656 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t656 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t654)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t657 = T(1.0) / t656;
   const T t658 = t98 * t171;
   const T t659 = R[2] * t658;
@@ -884,6 +886,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t806 = t805 - t771;
   const T t807 = t806 - t792;
   if (!(t807 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t807 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t804)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t808 = T(1.0) / t807;
   const T t809 = t145 * t170;
   const T t810 = R[2] * t809;
@@ -1118,6 +1121,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1039 = t1038 - t958;
   const T t1040 = t1039 - t960;
   if (!(t1040 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1040 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1036)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1041 = T(1.0) / t1040;
   const T t1042 = t144 * t170;
   const T t1043 = R[2] * t1042;
@@ -1313,6 +1317,7 @@ int ddm_noc_base(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1233 = t1232 - t1193;
   const T t1234 = t1233 - t1217;
   if (!(t1234 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t1234 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1229)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t1235 = T(1.0) / t1234;
   const T t1236 = t0 * omega[1];
   const T t1237 = t4 * omega[0];

@@ -32,7 +32,7 @@ struct ddm_noc_full_signature {
 // Outputs:
 //   qdd[6]: active joint accelerations, legs in order, KK order (rad/s^2 for R, m/s^2 for P)
 //   platform_acceleration[6]: [vdot; omegadot], acceleration of P's origin and angular acceleration of the platform, in B (m/s^2, rad/s^2)
-// Operations: mul 1827, div 13, add 1393, sqrt 3.
+// Operations: mul 1832, div 13, add 1393, sqrt 3.
 // Checks first: 130 isfinite on the input elements (not counted).
 template <class T>
 int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* lambda, const T* wrench, const T* chi, T* qdd, T* platform_acceleration) {
@@ -785,6 +785,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t709 = t703 + t708;
   const T t710 = t709 - t678;
   if (!(t710 >= guard_threshold<T>(1.0804505967480977e-15, 5.2756377e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2
+  if (!(t710 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t709)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 2 small against its diagonal
   const T t711 = T(1.0) / t710;
   const T t712 = t101 * t171;
   const T t713 = R[2] * t712;
@@ -1173,6 +1174,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1096 = t1095 - t945;
   const T t1097 = t1096 - t947;
   if (!(t1097 >= guard_threshold<T>(3.4208161365648671e-15, 1.67032033e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3
+  if (!(t1097 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1095)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 3 small against its diagonal
   const T t1098 = T(1.0) / t1097;
   const T t1099 = t98 * t171;
   const T t1100 = R[2] * t1099;
@@ -1489,6 +1491,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1411 = t1410 - t1311;
   const T t1412 = t1411 - t1380;
   if (!(t1412 >= guard_threshold<T>(1.0722515999409261e-15, 5.23560345e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4
+  if (!(t1412 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1409)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 4 small against its diagonal
   const T t1413 = T(1.0) / t1412;
   const T t1414 = t145 * t170;
   const T t1415 = R[2] * t1414;
@@ -1960,6 +1963,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t1881 = t1880 - t1729;
   const T t1882 = t1881 - t1731;
   if (!(t1882 >= guard_threshold<T>(3.2415790058297242e-15, 1.58280227e-06f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5
+  if (!(t1882 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t1878)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 5 small against its diagonal
   const T t1883 = T(1.0) / t1882;
   const T t1884 = t144 * t170;
   const T t1885 = R[2] * t1884;
@@ -2373,6 +2377,7 @@ int ddm_noc_full(const T* R, const T* p, const T* v, const T* omega, const T* la
   const T t2293 = t2292 - t2256;
   const T t2294 = t2293 - t2258;
   if (!(t2294 >= guard_threshold<T>(1.0671838919543717e-15, 5.21085894e-07f))) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6
+  if (!(t2294 >= guard_threshold<T>(3.3720389317368296e-07, 0.0330942795f) * t2289)) return -5;  // the generalised inertia matrix I_M is not positive definite, pivot 6 small against its diagonal
   const T t2295 = T(1.0) / t2294;
   const T t2296 = t0 * omega[1];
   const T t2297 = t4 * omega[0];
