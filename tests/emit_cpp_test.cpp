@@ -229,6 +229,34 @@ TEST_CASE("printer: acos, asin") {
   }
 }
 
+TEST_CASE("a joint's closed-form sine and cosine replace sin and cos, and differentiate through its rate") {
+  tiny t(3);  // x[0], x[1]: an atan2's arguments; x[2]: the angle's declared rate
+  const ex y = t.x[0], x = t.x[1], qd = t.x[2];
+  const ex q = t.p.name(GiNaC::atan2(y, x));
+  const ex inv_r = t.p.name(GiNaC::pow(GiNaC::sqrt(t.p.name(x * x + y * y)), -1));
+  t.p.set_sin_cos(q, y * inv_r, x * inv_r);
+  t.p.set_derivative(q, qd);
+  const ex s = t.p.sin_of(q), c = t.p.cos_of(q);
+  // d/dt goes through q's declared rate, not through the definitions of y and x.
+  // (dt names its result: the same temporary as the expected product, by hash-consing.)
+  CHECK((t.p.dt(s) - t.p.name(c * qd)).is_zero());
+  CHECK((t.p.dt(c) - t.p.name(-s * qd)).is_zero());
+  const gen::ir_function f = t.lower({s, c, q});
+  INFO(str(f.counts()));
+  CHECK(f.counts() == counts(4, 1, 1, {{"atan2", 1}, {"sqrt", 1}}));
+  std::vector<std::vector<double>> out;
+  REQUIRE(f.evaluate({{0.3, -0.4, 1.0}}, out) == 0);
+  CHECK(out[0][0] == Approx(0.6).epsilon(1e-15));
+  CHECK(out[0][1] == Approx(-0.8).epsilon(1e-15));
+  CHECK(out[0][2] == Approx(std::atan2(0.3, -0.4)).epsilon(1e-15));
+  SECTION("an angle without a closed form keeps sin and cos") {
+    tiny u(1);
+    const ex a = u.p.name(GiNaC::atan2(u.x[0], 2));
+    const gen::ir_function g = u.lower({u.p.sin_of(a), u.p.cos_of(a)});
+    CHECK(g.counts() == counts(0, 0, 0, {{"atan2", 1}, {"sin", 1}, {"cos", 1}}));
+  }
+}
+
 // --- constants, folding, guards, CSE, dead code ----------------------------------------
 
 TEST_CASE("constants print with 17 significant digits") {
