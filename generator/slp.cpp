@@ -76,9 +76,7 @@ void program::guard(const ex& value, bool at_least, guard_threshold threshold, i
                     bool absolute, const ex& protects, const ex& scale) {
   // A derivation repeated on shared temporaries (regressor columns) asks for the same check again.
   for (const auto& g : guards_)
-    if (g.at_least == at_least && g.threshold.value == threshold.value && g.threshold.home == threshold.home &&
-        g.threshold.amplification == threshold.amplification && g.threshold.rounding == threshold.rounding &&
-        g.status == status && g.absolute == absolute && (g.value - value).is_zero() && (g.scale - scale).is_zero())
+    if (g.at_least == at_least && g.threshold == threshold && g.status == status && g.absolute == absolute && (g.value - value).is_zero() && (g.scale - scale).is_zero())
       return;
   guards_.push_back({value, at_least, threshold, status, reason, absolute, protects, scale});
 }

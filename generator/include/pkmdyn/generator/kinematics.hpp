@@ -1,6 +1,6 @@
 // Symbolic kinematics of the legs and the platform (mepam-model.md sections 2–3):
-// frames, recursive twists and accelerations, J_3i, J_ti, J_M^-1, the inverse
-// geometry of 2R-P legs, and the joint rates and accelerations a platform
+// frames, recursive twists and accelerations, J_3i, J_ti, J_M^-1, the legs'
+// closed-form inverse geometry (legs/), and the joint rates and accelerations a platform
 // motion imposes.
 #pragma once
 
@@ -78,8 +78,9 @@ std::array<ex, 6> platform_row(program& p, const vec3& r, const vec3& rho);
 std::vector<ex> inverse_manipulator_jacobian(program& p, const sym_mechanism& m, const std::vector<leg_inverse>& inv,
                                              const std::vector<vec3>& rho);
 
-// Closed-form inverse geometry of a 2R-P leg (planar 2R arm, prismatic axis
-// parallel to its joint axes). Guards unreachable poses.
+// Closed-form inverse geometry of a leg of a known type (legs/leg_type.hpp),
+// its revolute joints' sines and cosines registered with the program
+// (program::set_sin_cos). Guards unreachable and out-of-range poses.
 bool has_closed_form_igm(const sym_leg& leg);
 joint_values leg_inverse_geometry(program& p, const sym_leg& leg, const vec3& vertex_B, int leg_index);
 
@@ -139,7 +140,7 @@ std::array<ex, 6> declare_wrench_input(program& p);
 // a fraction of (guard_threshold), and the LU pivot order.
 struct reference_values {
   // The rounding error of |det J_3i| grows as the leg nears its singularity:
-  // a 2R-P leg's closed-form geometry takes acos of a cosine near 1 there, so
+  // a 2R-P leg's closed-form geometry takes sqrt(1 - c^2) of a cosine c near 1 there, so
   // its det carries about 4 eps |home| |home| / |det| (guard_threshold).
   static constexpr double leg_det_amplification = 16.0;
   std::vector<guard_threshold> det_threshold;  // per leg, |det J_3i| below: leg singular

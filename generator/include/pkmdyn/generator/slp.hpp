@@ -60,6 +60,9 @@ struct guard_threshold {
   // Implicit from a number: a fixed limit.
   guard_threshold(double v = 0.0, double h = 0.0, double a = 0.0, double r = guard_rounding)
       : value(v), home(h), amplification(a), rounding(r) {}
+  bool operator==(const guard_threshold& o) const {
+    return value == o.value && home == o.home && amplification == o.amplification && rounding == o.rounding;
+  }
 };
 
 // A runtime check the generated code performs before it goes on: returns

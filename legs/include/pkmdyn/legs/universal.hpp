@@ -29,7 +29,8 @@ inline std::string mismatch(const leg_description& leg) {
 // The U angles (q2, q3) that put the vertex at w, the vector from C to the
 // vertex in frame 2 at q2 = 0. There
 //   w = s (cos(q2 + gamma3) cos q3, sin(q2 + gamma3) cos q3, sin(alpha3) sin q3),
-// and the U rule takes cos q3 > 0; both atan2 arguments are scaled by s^2 > 0.
+// and the U rule takes cos q3 > 0: q2's atan2 arguments are scaled by s, q3's
+// by |s| (its second one is |s| times the positive n below).
 template <class Ops, class Leg>
 std::array<typename Ops::scalar, 2> angles(Ops& o, const Leg& leg, const vec<typename Ops::scalar>& w) {
   using S = typename Ops::scalar;
